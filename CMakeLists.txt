@@ -1,0 +1,73 @@
+cmake_minimum_required(VERSION 3.24)
+project(tryon VERSION 0.1.0 LANGUAGES CXX)
+
+set(TRYON_CUDA AUTO CACHE STRING "Build the CUDA backend: AUTO (where nvcc is found), ON or OFF")
+set_property(CACHE TRYON_CUDA PROPERTY STRINGS AUTO ON OFF)
+set(TRYON_CUDA_ARCHITECTURES 90 CACHE STRING "CUDA architectures of the CUDA backend")
+option(TRYON_BUILD_TESTS "Build the tests" ON)
+option(TRYON_BUILD_BENCH "Build the benchmarks" ON)
+option(TRYON_BUILD_EXAMPLES "Build the examples and the tryon-drape command" ON)
+option(TRYON_BENCH_EMBREE "Compare the CPU LBVH build with Embree's in the benchmarks" ON)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+
+include(GNUInstallDirs)
+find_package(Eigen3 3.4 REQUIRED CONFIG)
+find_package(OpenMP REQUIRED)
+
+# --- tryon::tryon: the headers and the CPU backend
+add_library(tryon INTERFACE)
+add_library(tryon::tryon ALIAS tryon)
+target_include_directories(tryon INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/backends/cpu/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(tryon INTERFACE Eigen3::Eigen OpenMP::OpenMP_CXX)
+target_compile_features(tryon INTERFACE cxx_std_17)
+
+# --- tryon::cuda: the CUDA backend, compiled, for any C++ compiler
+set(TRYON_HAVE_CUDA OFF)
+if(NOT TRYON_CUDA STREQUAL "OFF")
+  include(CheckLanguage)
+  check_language(CUDA)
+  if(CMAKE_CUDA_COMPILER)
+    set(TRYON_HAVE_CUDA ON)
+  elseif(TRYON_CUDA STREQUAL "ON")
+    message(FATAL_ERROR "TRYON_CUDA=ON but no CUDA compiler was found (is nvcc on PATH?)")
+  endif()
+endif()
+if(TRYON_HAVE_CUDA)
+  set(CMAKE_CUDA_ARCHITECTURES ${TRYON_CUDA_ARCHITECTURES})
+  enable_language(CUDA)
+  find_package(CUDAToolkit REQUIRED)
+  add_subdirectory(backends/cuda)
+endif()
+message(STATUS "tryon: CUDA backend ${TRYON_HAVE_CUDA}")
+
+if(TRYON_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(TRYON_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+if(TRYON_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+
+# --- install and export: find_package(tryon CONFIG)
+include(CMakePackageConfigHelpers)
+install(DIRECTORY include/ backends/cpu/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS tryon EXPORT tryonTargets)
+install(EXPORT tryonTargets NAMESPACE tryon:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tryon)
+configure_package_config_file(cmake/tryonConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/tryonConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tryon)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/tryonConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/tryonConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/tryonConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tryon)

@@ -1,0 +1,106 @@
+// tryon::cuda — the CUDA backend for any C++ compiler.
+//
+// This header holds no CUDA headers: a program built with plain g++ links the
+// prebuilt tryon::cuda library and runs on the GPU. Every class here is an
+// owning handle over the templates of the header-only library, instantiated
+// with CudaBackend inside the library. Each throws tryon::BackendError when no
+// CUDA device is usable or a CUDA call fails (the message names the call).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "tryon/bvh/lbvh.hpp"
+#include "tryon/simulator.hpp"
+
+namespace tryon {
+namespace cuda {
+
+// Whether a CUDA device is usable; if not, `reason` says why.
+bool available(std::string* reason = nullptr);
+// The name of the current device ("NVIDIA H100 80GB HBM3", ...).
+std::string device_name();
+
+// A copy of a tree built on the GPU, for checks against the CPU backend.
+struct LbvhSnapshot {
+  std::vector<std::uint32_t> codes;  // sorted Morton codes
+  std::vector<unsigned> leaf_prim;
+  std::vector<int> left, right, parent;
+  std::vector<Aabb> boxes;
+  BvhStatus status;
+};
+
+// An LBVH over boxes that live on the GPU.
+class Lbvh {
+ public:
+  Lbvh();
+  ~Lbvh();
+  Lbvh(const Lbvh&) = delete;
+  Lbvh& operator=(const Lbvh&) = delete;
+
+  // Uploads the boxes and builds (build) or refits the last topology (refit).
+  void build(const std::vector<Aabb>& boxes);
+  void refit(const std::vector<Aabb>& boxes);
+  LbvhSnapshot snapshot() const;
+
+  // Queries on the GPU. nearest_triangles: each point's nearest triangle of
+  // the mesh (whose triangle boxes the tree was built on) within `radius`.
+  std::vector<Nearest> nearest_triangles(const std::vector<Vec3>& vertices, const std::vector<Tri>& triangles,
+                                         const std::vector<Vec3>& points, float radius) const;
+  // For each query box, the overlapping primitives, up to `capacity` a query:
+  // counts[q] is the true number, which exceeds capacity on overflow.
+  void overlaps(const std::vector<Aabb>& queries, int capacity, std::vector<int>& counts,
+                std::vector<int>& hits) const;
+
+  // Median device time (CUDA events) of `repeats` builds or refits of the
+  // boxes already on the GPU, after a warm-up.
+  double time_build_ms(int repeats);
+  double time_refit_ms(int repeats);
+  // Median device time of nearest-triangle queries (the points and mesh
+  // uploaded first, not timed).
+  double time_nearest_ms(const std::vector<Vec3>& vertices, const std::vector<Tri>& triangles,
+                         const std::vector<Vec3>& points, float radius, int repeats);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// The simulator on the GPU. Integrator: tryon::Verlet or tryon::Xpbd. BVH:
+// tryon::Lbvh or tryon::BruteForce. Same interface as tryon::Simulator.
+template <class Integrator, template <class> class BVH = tryon::Lbvh>
+class Simulator {
+ public:
+  Simulator(const Garment& garment, const Body& body, const SimParams& params);
+  ~Simulator();
+  Simulator(const Simulator&) = delete;
+  Simulator& operator=(const Simulator&) = delete;
+
+  void step(const MatrixX3f& body_k);
+  const FrameStats& stats();
+  MatrixX3f positions() const;
+  // Device pointer to N packed xyz floats, valid until the next step().
+  const float* positions_view() const;
+  int num_vertices() const;
+  int frame() const;
+  std::vector<int> feature_point_triangles() const;
+  std::vector<int> contact_triangles() const;
+  std::vector<float> signed_distances();
+  QualityMetrics measure();
+  // Waits for the queued work of the frame (for timing from the host).
+  void synchronize();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+extern template class Simulator<Verlet, tryon::Lbvh>;
+extern template class Simulator<Xpbd, tryon::Lbvh>;
+extern template class Simulator<Verlet, tryon::BruteForce>;
+extern template class Simulator<Xpbd, tryon::BruteForce>;
+
+}  // namespace cuda
+}  // namespace tryon

@@ -1,0 +1,61 @@
+// Inputs shared by the benchmarks: triangle soups and a body-and-garment scene.
+#pragma once
+
+#include <vector>
+
+#include "../tests/bvh_cases.hpp"
+#include "tryon/simulator.hpp"
+
+namespace bench {
+using namespace tryon;
+
+// A capsule-and-sphere "body" (about `tris` triangles) and a tube "garment"
+// of about `verts` vertices around it, just outside the surface.
+struct Scene {
+  Garment garment;
+  Body body;
+  TriMesh body_mesh;
+};
+
+inline Scene make_scene(int body_tris, int garment_verts) {
+  Scene s;
+  // Torso: a vertical capsule built from the x-capsule, rotated.
+  const int slices = std::max(8, static_cast<int>(std::sqrt(body_tris / 2.0)));
+  TriMesh torso = make_capsule(-0.3f, 0.3f, 0.15f, {0.f, 0.f, 0.f}, slices, slices / 2);
+  for (Vec3& v : torso.vertices) v = {v.y, v.x + 1.1f, v.z};  // along y, centred at 1.1 m
+  s.body_mesh = torso;
+  s.body = Body{to_matrix(torso.vertices), to_matrix(torso.triangles)};
+  // Garment: a tube of radius 0.17 m around the torso, 0.5 m long.
+  const int around = std::max(8, static_cast<int>(std::sqrt(garment_verts * 3.0)));
+  const int rows = std::max(2, garment_verts / around);
+  TriMesh tube;
+  for (int r = 0; r < rows; ++r)
+    for (int k = 0; k < around; ++k) {
+      const float a = 6.2831853f * k / around;
+      tube.vertices.push_back({0.17f * std::cos(a), 0.85f + 0.5f * r / (rows - 1), 0.17f * std::sin(a)});
+    }
+  for (int r = 0; r + 1 < rows; ++r)
+    for (int k = 0; k < around; ++k) {
+      const int a = r * around + k, b = r * around + (k + 1) % around, c = a + around, d = b + around;
+      tube.triangles.push_back({a, b, d});
+      tube.triangles.push_back({a, d, c});
+    }
+  s.garment.positions = to_matrix(tube.vertices);
+  s.garment.triangles = to_matrix(tube.triangles);
+  // The top row hangs from the shoulders.
+  for (int k = 0; k < around; ++k) s.garment.pinned.push_back((rows - 1) * around + k);
+  return s;
+}
+
+// The body at frame f of a sway: each vertex moves sideways and bobs.
+inline MatrixX3f body_pose(const Scene& s, int f) {
+  MatrixX3f v = s.body.rest_vertices;
+  const float dx = 0.03f * std::sin(0.3f * f), dy = 0.01f * std::sin(0.5f * f);
+  for (Eigen::Index i = 0; i < v.rows(); ++i) {
+    v(i, 0) += dx * (v(i, 1) - 0.6f);
+    v(i, 1) += dy;
+  }
+  return v;
+}
+
+}  // namespace bench

@@ -1,0 +1,32 @@
+// A full simulator frame and its stages on the CPU backend: a tube garment on
+// a capsule body of about 10K triangles, 25 iterations.
+#include <benchmark/benchmark.h>
+
+#include "bench_common.hpp"
+#include "tryon/backends/cpu.hpp"
+
+using namespace tryon;
+
+static void BM_CpuFrame(benchmark::State& state) {
+  const bench::Scene scene = bench::make_scene(10000, static_cast<int>(state.range(0)));
+  Simulator<CpuBackend, Verlet, Lbvh> sim(scene.garment, scene.body, SimParams{});
+  int f = 0;
+  double dbvh = 0, fp = 0, sbvh = 0, it = 0;
+  for (auto _ : state) {
+    sim.step(bench::body_pose(scene, ++f));
+    const FrameStats& s = sim.stats();
+    dbvh += s.dbvh_ms;
+    fp += s.feature_points_ms;
+    sbvh += s.sbvh_ms;
+    it += s.iterations_ms;
+  }
+  const double n = static_cast<double>(state.iterations());
+  state.counters["vertices"] = sim.num_vertices();
+  state.counters["dbvh_ms"] = dbvh / n;
+  state.counters["features_ms"] = fp / n;
+  state.counters["sbvh_ms"] = sbvh / n;
+  state.counters["iter_ms"] = it / n;
+}
+BENCHMARK(BM_CpuFrame)->Arg(7000)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+
+BENCHMARK_MAIN();

@@ -1,0 +1,2 @@
+add_executable(example_drape_sphere drape_sphere.cpp)
+target_link_libraries(example_drape_sphere PRIVATE tryon::tryon)

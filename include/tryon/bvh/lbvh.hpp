@@ -1,0 +1,270 @@
+// Linear BVH after Karras 2012: Morton keys, radix sort, the parallel radix
+// tree from longest common prefixes, and boxes bottom-up through atomic
+// counters. Written once for every backend.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "tryon/bvh/bvh_view.hpp"
+#include "tryon/error.hpp"
+
+namespace tryon {
+namespace lbvh_detail {
+
+struct MergeBoxes {
+  TRYON_HD Aabb operator()(const Aabb& a, const Aabb& b) const { return merge(a, b); }
+};
+
+// Reads a box that another thread wrote, past the non-coherent L1 cache.
+TRYON_INLINE Aabb load_coherent(const Aabb* box) {
+#if defined(__CUDA_ARCH__)
+  const float* f = reinterpret_cast<const float*>(box);
+  return {{__ldcg(f + 0), __ldcg(f + 1), __ldcg(f + 2)}, {__ldcg(f + 3), __ldcg(f + 4), __ldcg(f + 5)}};
+#else
+  return *box;
+#endif
+}
+TRYON_INLINE int load_coherent(const int* v) {
+#if defined(__CUDA_ARCH__)
+  return __ldcg(v);
+#else
+  return __atomic_load_n(v, __ATOMIC_ACQUIRE);
+#endif
+}
+
+struct MortonKeys {
+  const Aabb* prim_boxes;
+  const Aabb* scene;  // one box, in backend memory
+  std::uint32_t* keys;
+  std::uint32_t* values;
+  TRYON_HD void operator()(int i) const {
+    keys[i] = morton30(to_unit_cube(*scene, centroid(prim_boxes[i])));
+    values[i] = static_cast<std::uint32_t>(i);
+  }
+};
+
+// Length of the common prefix of sorted keys i and j; equal codes extend it by
+// the index bits, which makes every key unique (Karras 2012, section 4).
+TRYON_INLINE int common_prefix(const std::uint32_t* codes, int n, int i, int j) {
+  if (j < 0 || j >= n) return -1;
+  const std::uint32_t a = codes[i], b = codes[j];
+  if (a == b) return 32 + count_leading_zeros(static_cast<std::uint32_t>(i ^ j));
+  return count_leading_zeros(a ^ b);
+}
+
+// One internal node: find its key range and split (Karras 2012, Figure 4).
+struct BuildTopology {
+  const std::uint32_t* codes;
+  int n;
+  int* left;
+  int* right;
+  int* parent;
+  TRYON_HD void operator()(int i) const {
+    const int d = common_prefix(codes, n, i, i + 1) - common_prefix(codes, n, i, i - 1) >= 0 ? 1 : -1;
+    const int delta_min = common_prefix(codes, n, i, i - d);
+    int l_max = 2;
+    while (common_prefix(codes, n, i, i + l_max * d) > delta_min) l_max *= 2;
+    int l = 0;
+    for (int t = l_max / 2; t >= 1; t /= 2)
+      if (common_prefix(codes, n, i, i + (l + t) * d) > delta_min) l += t;
+    const int j = i + l * d;
+    const int delta_node = common_prefix(codes, n, i, j);
+    int s = 0;
+    for (int div = 2;; div *= 2) {
+      const int t = (l + div - 1) / div;
+      if (common_prefix(codes, n, i, i + (s + t) * d) > delta_node) s += t;
+      if (t <= 1) break;
+    }
+    const int split = i + s * d + (d < 0 ? -1 : 0);
+    const int leaf0 = n - 1;
+    const int lo = i < j ? i : j, hi = i < j ? j : i;
+    const int l_child = lo == split ? leaf0 + split : split;
+    const int r_child = hi == split + 1 ? leaf0 + split + 1 : split + 1;
+    left[i] = l_child;
+    right[i] = r_child;
+    parent[l_child] = i;
+    parent[r_child] = i;
+  }
+};
+
+// One leaf: write its box, then walk up. The first child to arrive at a node
+// stops; the second merges both boxes, so each node is written once, after its
+// children. Heights give the tree depth for free.
+struct RefitBoxes {
+  const Aabb* prim_boxes;
+  const unsigned* leaf_prim;
+  const int* left;
+  const int* right;
+  const int* parent;
+  Aabb* boxes;
+  int* height;
+  int* arrivals;  // n-1 counters, zero on entry
+  int* status;    // [0]: tree depth, [1]: primitives with non-finite boxes
+  int n;
+  TRYON_HD void operator()(int i) const {
+    const int node = n - 1 + i;
+    Aabb box = prim_boxes[leaf_prim[i]];
+    if (!is_finite(box.lo) || !is_finite(box.hi)) {
+      atomic_add(&status[1], 1);
+      box = empty_aabb();
+    }
+    boxes[node] = box;
+    height[node] = 0;
+    int p = parent[node];
+    if (p < 0) {
+      status[0] = 0;
+      return;
+    }
+    while (p >= 0) {
+      memory_fence();  // publish this subtree before signalling the parent
+      if (atomic_add(&arrivals[p], 1) == 0) return;
+      memory_fence();  // and see the sibling's subtree after the signal
+      const int l = left[p], r = right[p];
+      boxes[p] = merge(load_coherent(&boxes[l]), load_coherent(&boxes[r]));
+      const int hl = load_coherent(&height[l]), hr = load_coherent(&height[r]);
+      height[p] = 1 + (hl > hr ? hl : hr);
+      if (parent[p] < 0) status[0] = height[p];
+      p = parent[p];
+    }
+  }
+};
+
+}  // namespace lbvh_detail
+
+// Build and refit status, read back from the backend.
+struct BvhStatus {
+  int depth = 0;               // edges from the root to the deepest leaf
+  int non_finite_boxes = 0;    // primitives whose box had NaN or Inf
+};
+
+template <class Backend>
+class Lbvh {
+ public:
+  using View = LbvhView;
+
+  explicit Lbvh(Backend& backend) : backend_(&backend) {}
+
+  // Builds over n primitive boxes in backend memory. Enqueues the work only;
+  // `check` then synchronizes and throws on NaN/Inf boxes or a too-deep tree.
+  void build(const Aabb* prim_boxes, int n, bool check = true) {
+    if (n < 0) throw InputError("tryon::Lbvh: negative primitive count");
+    n_ = n;
+    if (n == 0) return;
+    resize(n);
+    Backend& be = *backend_;
+    be.reduce(prim_boxes, static_cast<std::size_t>(n), empty_aabb(), lbvh_detail::MergeBoxes{}, scene_.data());
+    be.for_each(n, lbvh_detail::MortonKeys{prim_boxes, scene_.data(), codes_.data(), leaf_prim_.data()});
+    be.sort_pairs(codes_.data(), leaf_prim_.data(), static_cast<std::size_t>(n), 30);
+    be.fill(parent_.data(), parent_.size(), -1);
+    if (n > 1)
+      be.for_each(n - 1, lbvh_detail::BuildTopology{codes_.data(), n, left_.data(), right_.data(), parent_.data()});
+    refit(prim_boxes, n, check);
+  }
+
+  // New boxes on the topology of the last build (the body's per-frame path).
+  void refit(const Aabb* prim_boxes, int n, bool check = true) {
+    if (n != n_) throw InputError("tryon::Lbvh::refit: primitive count " + std::to_string(n) +
+                                  " differs from the built tree's " + std::to_string(n_));
+    if (n == 0) return;
+    Backend& be = *backend_;
+    if (n > 1) be.fill(arrivals_.data(), arrivals_.size(), 0);
+    be.fill(status_.data(), 2, 0);
+    be.for_each(n, lbvh_detail::RefitBoxes{prim_boxes, leaf_prim_.data(), left_.data(), right_.data(),
+                                           parent_.data(), boxes_.data(), height_.data(), arrivals_.data(),
+                                           status_.data(), n});
+    if (check) throw_if_invalid();
+  }
+
+  // Synchronizes and reads the last build's status.
+  BvhStatus status() {
+    BvhStatus s;
+    if (n_ == 0) return s;
+    int v[2];
+    status_host(v);
+    s.depth = v[0];
+    s.non_finite_boxes = v[1];
+    return s;
+  }
+
+  void throw_if_invalid() {
+    const BvhStatus s = status();
+    if (s.non_finite_boxes > 0)
+      throw InputError("tryon::Lbvh: " + std::to_string(s.non_finite_boxes) +
+                       " primitive(s) have NaN or Inf coordinates");
+    // A stack entry per level is needed during traversal.
+    if (s.depth + 1 > kBvhStackSize)
+      throw Error("tryon::Lbvh: tree depth " + std::to_string(s.depth) + " exceeds the traversal stack of " +
+                  std::to_string(kBvhStackSize));
+  }
+
+  View view() const {
+    View v;
+    v.boxes = boxes_.data();
+    v.left = left_.data();
+    v.right = right_.data();
+    v.leaf_prim = leaf_prim_.data();
+    v.num_prims = n_;
+    return v;
+  }
+  int size() const { return n_; }
+
+  // Sorted Morton codes and node arrays, for tests and backend comparisons.
+  const typename Backend::template Buffer<std::uint32_t>& codes() const { return codes_; }
+  const typename Backend::template Buffer<int>& left() const { return left_; }
+  const typename Backend::template Buffer<int>& right() const { return right_; }
+  const typename Backend::template Buffer<int>& parent() const { return parent_; }
+  const typename Backend::template Buffer<unsigned>& leaf_prim() const { return leaf_prim_; }
+  const typename Backend::template Buffer<Aabb>& boxes() const { return boxes_; }
+
+ private:
+  void resize(int n) {
+    const std::size_t nodes = 2 * static_cast<std::size_t>(n) - 1;
+    scene_.resize(1);
+    codes_.resize(n);
+    leaf_prim_.resize(n);
+    left_.resize(n > 1 ? n - 1 : 1);
+    right_.resize(n > 1 ? n - 1 : 1);
+    arrivals_.resize(n > 1 ? n - 1 : 1);
+    parent_.resize(nodes);
+    boxes_.resize(nodes);
+    height_.resize(nodes);
+    status_.resize(2);
+  }
+  void status_host(int* v) {
+    const auto host = status_.to_host();
+    v[0] = host[0];
+    v[1] = host[1];
+  }
+
+  Backend* backend_;
+  int n_ = 0;
+  typename Backend::template Buffer<Aabb> scene_, boxes_;
+  typename Backend::template Buffer<std::uint32_t> codes_;
+  typename Backend::template Buffer<unsigned> leaf_prim_;
+  typename Backend::template Buffer<int> left_, right_, parent_, height_, arrivals_, status_;
+};
+
+// The brute-force policy: same interface, every primitive is tested. The
+// oracle for the LBVH in tests, and for the simulator's BVH policy.
+template <class Backend>
+class BruteForce {
+ public:
+  using View = BruteForceView;
+  explicit BruteForce(Backend& backend) : backend_(&backend) {}
+  void build(const Aabb* prim_boxes, int n, bool = true) {
+    prim_boxes_ = prim_boxes;
+    n_ = n;
+  }
+  void refit(const Aabb* prim_boxes, int n, bool = true) { build(prim_boxes, n); }
+  View view() const { return View{prim_boxes_, n_}; }
+  int size() const { return n_; }
+  BvhStatus status() { return BvhStatus{}; }
+
+ private:
+  Backend* backend_;
+  const Aabb* prim_boxes_ = nullptr;
+  int n_ = 0;
+};
+
+}  // namespace tryon

@@ -1,0 +1,359 @@
+// Per-element functions of the simulator, written once for every backend.
+// Each struct is a view of raw pointers with a host/device operator()(i).
+#pragma once
+
+#include <cfloat>
+
+#include "tryon/bvh/bvh_view.hpp"
+#include "tryon/cloth/model.hpp"
+
+namespace tryon {
+
+// The body at one pose, with the normals that decide inside from outside.
+struct BodyView {
+  const Vec3* verts;
+  const Tri* tris;
+  const Vec3* face_normals;    // per triangle
+  const Vec3* vertex_normals;  // angle-weighted, per vertex
+  const Vec3* edge_normals;    // 3 per triangle: ab, bc, ca
+  int num_tris;
+};
+
+// ---------------------------------------------------------------- body pose
+struct FaceNormals {
+  const Vec3* verts;
+  const Tri* tris;
+  Vec3* out;
+  TRYON_HD void operator()(int t) const {
+    const Tri f = tris[t];
+    out[t] = triangle_normal(verts[f.a], verts[f.b], verts[f.c]);
+  }
+};
+
+// Angle-weighted pseudo-normal of each vertex (Baerentzen and Aanaes 2005),
+// gathered over the vertex's triangles in a fixed order.
+struct VertexNormals {
+  const Vec3* verts;
+  const Tri* tris;
+  const Vec3* face_normals;
+  const int* offsets;
+  const int* corners;
+  Vec3* out;
+  TRYON_HD void operator()(int v) const {
+    Vec3 sum{0.f, 0.f, 0.f};
+    for (int k = offsets[v]; k < offsets[v + 1]; ++k) {
+      const int t = corners[k] / 3, c = corners[k] % 3;
+      const Tri f = tris[t];
+      const int idx[3] = {f.a, f.b, f.c};
+      const float angle = corner_angle(verts[idx[c]], verts[idx[(c + 1) % 3]], verts[idx[(c + 2) % 3]]);
+      sum += face_normals[t] * angle;
+    }
+    out[v] = normalize_or_zero(sum);
+  }
+};
+
+struct EdgeNormals {
+  const Vec3* face_normals;
+  const int* edge_neighbor;
+  Vec3* out;
+  TRYON_HD void operator()(int t) const {
+    for (int k = 0; k < 3; ++k) {
+      const int nb = edge_neighbor[3 * t + k];
+      out[3 * t + k] = nb >= 0 ? normalize_or_zero(face_normals[t] + face_normals[nb]) : face_normals[t];
+    }
+  }
+};
+
+struct TriangleBoxes {
+  const Vec3* verts;
+  const Tri* tris;
+  Aabb* out;
+  TRYON_HD void operator()(int t) const {
+    const Tri f = tris[t];
+    out[t] = triangle_aabb(verts[f.a], verts[f.b], verts[f.c]);
+  }
+};
+
+struct SweptBoxes {
+  const Vec3* prev;
+  const Vec3* cur;
+  const Tri* tris;
+  float inflate_by;
+  Aabb* out;
+  TRYON_HD void operator()(int t) const {
+    const Tri f = tris[t];
+    out[t] = inflate(swept_triangle_aabb(prev[f.a], prev[f.b], prev[f.c], cur[f.a], cur[f.b], cur[f.c]), inflate_by);
+  }
+};
+
+// ---------------------------------------------------------------- body distance
+struct BodyContact {
+  int tri;          // -1: no triangle within the radius
+  float distance;   // signed: negative inside the body
+  Vec3 point;       // closest point on the body
+  Vec3 normal;      // pseudo-normal at that point (outward)
+};
+
+TRYON_INLINE Vec3 pseudo_normal(const BodyView& body, int t, TriangleFeature f) {
+  const Tri tri = body.tris[t];
+  switch (f) {
+    case TriangleFeature::vertex_a: return body.vertex_normals[tri.a];
+    case TriangleFeature::vertex_b: return body.vertex_normals[tri.b];
+    case TriangleFeature::vertex_c: return body.vertex_normals[tri.c];
+    case TriangleFeature::edge_ab: return body.edge_normals[3 * t + 0];
+    case TriangleFeature::edge_bc: return body.edge_normals[3 * t + 1];
+    case TriangleFeature::edge_ca: return body.edge_normals[3 * t + 2];
+    default: return body.face_normals[t];
+  }
+}
+
+TRYON_INLINE float point_triangle_distance2(const BodyView& body, int t, Vec3 p) {
+  const Tri f = body.tris[t];
+  return length_squared(p - closest_point_on_triangle(p, body.verts[f.a], body.verts[f.b], body.verts[f.c]).point);
+}
+
+// Signed distance to one body triangle, with the pseudo-normal of its closest feature.
+TRYON_INLINE BodyContact triangle_contact(const BodyView& body, int t, Vec3 p) {
+  const Tri f = body.tris[t];
+  const ClosestPoint cp = closest_point_on_triangle(p, body.verts[f.a], body.verts[f.b], body.verts[f.c]);
+  const Vec3 n = pseudo_normal(body, t, cp.feature);
+  const float d = length(p - cp.point);
+  return BodyContact{t, dot(p - cp.point, n) < 0.f ? -d : d, cp.point, n};
+}
+
+// Nearest body triangle within `radius`, and p's signed distance to the body.
+// The sign comes from the angle-weighted pseudo-normal of the closest feature,
+// which is exact at edges and vertices of a closed mesh.
+template <class View>
+TRYON_HD BodyContact body_contact(const BodyView& body, const View& bvh, Vec3 p, float radius) {
+  const float r2 = radius < FLT_MAX ? radius * radius : FLT_MAX;
+  const Nearest hit = query_nearest(bvh, p, r2, [&](int t) { return point_triangle_distance2(body, t, p); });
+  if (hit.prim < 0) return BodyContact{-1, FLT_MAX, p, Vec3{0.f, 0.f, 0.f}};
+  return triangle_contact(body, hit.prim, p);
+}
+
+// ---------------------------------------------------------------- feature points
+// Step 1 of a frame (local driving): a cloth vertex inside the prism that a
+// body triangle sweeps from pose k-1 to k is hit by it. Among such triangles
+// the one nearest to the vertex's old position wins (ties: lower index). The
+// vertex is carried with the triangle: Eq. 1 projects p(k-1) along the normal
+// onto T(k-1) for barycentric theta, Eq. 2 places
+// p(k) = sum(theta * v(k)) + dist * n(k), with dist at least the thickness.
+// x_prev moves by the same amount, so the vertex keeps its velocity.
+template <class View>
+struct FeaturePoints {
+  Vec3* x;
+  Vec3* x_prev;
+  const float* inv_mass;
+  const Vec3* body_prev;
+  const Vec3* body_cur;
+  const Tri* tris;
+  View dbvh;
+  float thickness;
+  int* hit_triangle;  // per vertex: the driving triangle, or -1
+  TRYON_HD void operator()(int i) const {
+    hit_triangle[i] = -1;
+    if (inv_mass[i] == 0.f) return;
+    const Vec3 p = x[i];
+    int best = -1;
+    float best_h = 0.f;
+    query_point(dbvh, p, [&](int t) {
+      const Tri f = tris[t];
+      float h;
+      if (in_swept_prism(p, body_prev[f.a], body_prev[f.b], body_prev[f.c], body_cur[f.a], body_cur[f.b],
+                         body_cur[f.c], thickness, h)) {
+        if (best < 0 || fabsf(h) < fabsf(best_h) || (fabsf(h) == fabsf(best_h) && t < best)) {
+          best = t;
+          best_h = h;
+        }
+      }
+      return true;
+    });
+    if (best < 0) return;
+    const Tri f = tris[best];
+    float u, v, w;
+    if (!project_barycentric(p, body_prev[f.a], body_prev[f.b], body_prev[f.c], u, v, w)) return;
+    const Vec3 n1 = triangle_normal(body_cur[f.a], body_cur[f.b], body_cur[f.c]);
+    const float dist = fmaxf(best_h, thickness);
+    const Vec3 target = body_cur[f.a] * u + body_cur[f.b] * v + body_cur[f.c] * w + n1 * dist;
+    const Vec3 moved = target - p;
+    x[i] = target;
+    x_prev[i] = x_prev[i] + moved;
+    hit_triangle[i] = best;
+  }
+};
+
+// ---------------------------------------------------------------- the iterations
+// Integration of one iteration (substep h): Verlet prediction for free
+// vertices, exact placement for pinned and attached ones.
+template <class Integrator>
+struct Integrate {
+  Vec3* x;
+  Vec3* x_prev;
+  const float* inv_mass;
+  const Vec3* pin_target;      // per vertex; used where inv_mass == 0 and attach_tri < 0
+  const Attachment* attach;    // per vertex; triangle -1 when not attached
+  const Vec3* body_verts;
+  const Tri* body_tris;
+  const Vec3* body_face_normals;
+  Vec3 gravity;
+  float h;
+  float velocity_keep;  // 1 - damping over this substep
+  TRYON_HD void operator()(int i) const {
+    if (inv_mass[i] == 0.f) {
+      const Attachment a = attach[i];
+      Vec3 target = pin_target[i];
+      if (a.triangle >= 0) {
+        const Tri f = body_tris[a.triangle];
+        target = body_verts[f.a] * a.u + body_verts[f.b] * a.v + body_verts[f.c] * a.w +
+                 body_face_normals[a.triangle] * a.offset;
+      }
+      x[i] = target;
+      x_prev[i] = target;
+      return;
+    }
+    const Vec3 cur = x[i];
+    x[i] = Integrator::predict(cur, x_prev[i], gravity, h, velocity_keep);
+    x_prev[i] = cur;
+  }
+};
+
+// Projects the constraints [begin, begin + n) of one colour: no two of them
+// share a vertex, so each writes its vertices' positions directly, without
+// atomics, and the result does not depend on the order of the threads.
+template <class Integrator>
+struct ProjectColour {
+  Vec3* x;
+  const float* inv_mass;
+  const DistanceConstraint* constraints;
+  int begin;
+  const float* type_stiffness;   // per type
+  const float* type_compliance;  // per type
+  float h;
+  float relaxation;
+  TRYON_HD void operator()(int i) const {
+    const DistanceConstraint k = constraints[begin + i];
+    Vec3 p[4] = {};
+    Vec3 end0{0.f, 0.f, 0.f}, end1{0.f, 0.f, 0.f};
+    float w_sum = 0.f;
+    for (int s = 0; s < 4; ++s) {
+      if (k.v[s] < 0) continue;
+      p[s] = x[k.v[s]];
+      if (s < 2) end0 += p[s] * k.weight[s]; else end1 += p[s] * k.weight[s];
+      w_sum += inv_mass[k.v[s]] * k.weight[s] * k.weight[s];
+    }
+    const Vec3 d = end0 - end1;
+    const float len = length(d);
+    if (!(w_sum > 0.f) || !(len > 1e-12f)) return;
+    const Vec3 dir = d * (1.f / len);
+    const float lambda =
+        relaxation * Integrator::correction(len - k.rest, w_sum, type_stiffness[k.type], type_compliance[k.type], h);
+    for (int s = 0; s < 4; ++s) {
+      if (k.v[s] < 0) continue;
+      const float sign = s < 2 ? 1.f : -1.f;
+      x[k.v[s]] = p[s] + dir * (sign * lambda * k.weight[s] * inv_mass[k.v[s]]);
+    }
+  }
+};
+
+// Once per frame, after the S-BVH: each cloth vertex's nearest body triangle
+// within reach, the candidate that the iterations collide with. The body is
+// static during the iterations, so one query a frame replaces one per
+// iteration; the reach grows with the vertex's speed, so that a vertex falling
+// fast still finds the surface that it will reach within this frame.
+template <class View>
+struct ContactCandidates {
+  const Vec3* x;
+  const Vec3* x_prev;
+  const float* inv_mass;
+  BodyView body;
+  View sbvh;
+  float radius;
+  float substeps;  // iterations per frame: substep motion times this is the frame's motion
+  int* candidate;
+  TRYON_HD void operator()(int i) const {
+    candidate[i] = -1;
+    if (inv_mass[i] == 0.f) return;
+    const Vec3 p = x[i];
+    const float reach = radius + 1.5f * substeps * length(p - x_prev[i]);
+    candidate[i] = query_nearest(sbvh, p, reach * reach, [&](int t) { return point_triangle_distance2(body, t, p); }).prim;
+  }
+};
+
+// Per vertex, after the constraints: collide with the vertex's candidate
+// triangle. Push out to the thickness along the pseudo-normal, and apply
+// static and kinetic friction to the substep's tangential motion.
+struct Collide {
+  Vec3* x;
+  const Vec3* x_prev;
+  const float* inv_mass;
+  BodyView body;
+  const int* candidate;
+  float thickness;
+  float mu_static;
+  float mu_kinetic;
+  int* contact;  // per vertex: the body triangle in contact, or -1
+  TRYON_HD void operator()(int i) const {
+    contact[i] = -1;
+    const int t = candidate[i];
+    if (t < 0 || inv_mass[i] == 0.f) return;
+    Vec3 p = x[i];
+    const BodyContact c = triangle_contact(body, t, p);
+    if (!(c.distance < thickness)) return;
+    const Vec3 n = c.normal;
+    const float depth = thickness - c.distance;
+    p = p + n * depth;
+    const Vec3 motion = p - x_prev[i];
+    const Vec3 tangent = motion - n * dot(motion, n);
+    const float t_len = length(tangent);
+    if (t_len < mu_static * depth)
+      p -= tangent;
+    else if (t_len > 0.f)
+      p -= tangent * fminf(mu_kinetic * depth / t_len, 1.f);
+    x[i] = p;
+    contact[i] = t;
+  }
+};
+
+// ---------------------------------------------------------------- metrics
+template <class View>
+struct SignedDistances {
+  const Vec3* x;
+  BodyView body;
+  View sbvh;
+  float* out;
+  TRYON_HD void operator()(int i) const { out[i] = body_contact(body, sbvh, x[i], FLT_MAX).distance; }
+};
+
+// |l - l0| / l0 of each constraint of one type (others: -1).
+struct ConstraintStrain {
+  const Vec3* x;
+  const DistanceConstraint* constraints;
+  int type;
+  float* out;
+  TRYON_HD void operator()(int c) const {
+    const DistanceConstraint k = constraints[c];
+    if (k.type != type || !(k.rest > 0.f)) {
+      out[c] = -1.f;
+      return;
+    }
+    out[c] = fabsf(length(x[k.v[0]] - x[k.v[2]]) - k.rest) / k.rest;
+  }
+};
+
+struct ConstraintGap {
+  const Vec3* x;
+  const DistanceConstraint* constraints;
+  float* out;
+  TRYON_HD void operator()(int c) const {
+    const DistanceConstraint k = constraints[c];
+    Vec3 e0{0.f, 0.f, 0.f}, e1{0.f, 0.f, 0.f};
+    for (int s = 0; s < 4; ++s)
+      if (k.v[s] >= 0) {
+        if (s < 2) e0 += x[k.v[s]] * k.weight[s]; else e1 += x[k.v[s]] * k.weight[s];
+      }
+    out[c] = length(e0 - e1);
+  }
+};
+
+}  // namespace tryon

@@ -1,0 +1,209 @@
+// Host-side cooking of a garment and a body: constraints from the topology,
+// masses from areas, the adjacency that per-element gathers read.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "tryon/error.hpp"
+#include "tryon/geometry.hpp"
+
+namespace tryon {
+
+enum ConstraintType : int { kStretch = 0, kBend = 1, kSeam = 2, kConstraintTypes = 3 };
+
+// A distance constraint between two ends; each end is a weighted sum of up to
+// two vertices (-1 unused). Edges and bends use one vertex an end; a stitch
+// joins a vertex to a point on an edge.
+struct DistanceConstraint {
+  int v[4];
+  float weight[4];
+  float rest;
+  int type;
+};
+
+// Stitch a to the point (1-ratio)*b + ratio*c of edge (b, c), at zero length.
+struct Stitch {
+  int a, b, c;
+  float ratio;
+};
+
+// A garment vertex bound to a body triangle: it sits at the barycentric point
+// (u, v, w) plus `offset` along the triangle's normal, at every body pose.
+struct Attachment {
+  int vertex;
+  int triangle;
+  float u, v, w;
+  float offset;
+};
+
+struct ClothTopology {
+  // Sorted by colour: no two constraints of one colour share a vertex, so a
+  // colour is projected in parallel and the colours in sequence (coloured
+  // Gauss-Seidel, deterministic on every backend).
+  std::vector<DistanceConstraint> constraints;
+  std::vector<int> colour_offsets;  // colour c is constraints [offsets[c], offsets[c+1])
+  std::vector<float> inv_mass;
+  int count(ConstraintType t) const {
+    return static_cast<int>(std::count_if(constraints.begin(), constraints.end(),
+                                          [t](const DistanceConstraint& c) { return c.type == t; }));
+  }
+};
+
+// Greedy colouring in constraint order, stretch first: each constraint takes
+// the lowest colour that none of its vertices has yet. Then a stable sort by
+// colour. The same input always gives the same colouring.
+inline void colour_constraints(ClothTopology& topo, int num_vertices) {
+  std::vector<std::vector<char>> used(num_vertices);  // used[v][c]: colour c touches v
+  std::vector<int> colour(topo.constraints.size());
+  int colours = 0;
+  for (std::size_t ci = 0; ci < topo.constraints.size(); ++ci) {
+    const DistanceConstraint& k = topo.constraints[ci];
+    int c = 0;
+    for (;; ++c) {
+      bool free = true;
+      for (int s = 0; s < 4 && free; ++s)
+        if (k.v[s] >= 0 && static_cast<int>(used[k.v[s]].size()) > c && used[k.v[s]][c]) free = false;
+      if (free) break;
+    }
+    for (int s = 0; s < 4; ++s)
+      if (k.v[s] >= 0) {
+        if (static_cast<int>(used[k.v[s]].size()) <= c) used[k.v[s]].resize(c + 1, 0);
+        used[k.v[s]][c] = 1;
+      }
+    colour[ci] = c;
+    colours = std::max(colours, c + 1);
+  }
+  std::vector<DistanceConstraint> sorted;
+  sorted.reserve(topo.constraints.size());
+  topo.colour_offsets.assign(1, 0);
+  for (int c = 0; c < colours; ++c) {
+    for (std::size_t ci = 0; ci < topo.constraints.size(); ++ci)
+      if (colour[ci] == c) sorted.push_back(topo.constraints[ci]);
+    topo.colour_offsets.push_back(static_cast<int>(sorted.size()));
+  }
+  topo.constraints.swap(sorted);
+}
+
+inline std::string vertex_name(int i) { return "vertex " + std::to_string(i); }
+
+// Checks a triangle mesh: non-empty, finite coordinates, indices in range and
+// distinct within a triangle. `what` names the mesh in the message.
+inline void validate_mesh(const std::vector<Vec3>& v, const std::vector<Tri>& f, const std::string& what) {
+  if (v.empty()) throw InputError(what + ": the mesh has no vertices");
+  if (f.empty()) throw InputError(what + ": the mesh has no triangles");
+  for (std::size_t i = 0; i < v.size(); ++i)
+    if (!is_finite(v[i])) throw InputError(what + ": " + vertex_name(static_cast<int>(i)) + " is NaN or Inf");
+  const int n = static_cast<int>(v.size());
+  for (std::size_t t = 0; t < f.size(); ++t) {
+    const Tri& tri = f[t];
+    for (int k : {tri.a, tri.b, tri.c})
+      if (k < 0 || k >= n)
+        throw InputError(what + ": triangle " + std::to_string(t) + " has index " + std::to_string(k) +
+                         " out of range [0, " + std::to_string(n) + ")");
+    if (tri.a == tri.b || tri.b == tri.c || tri.a == tri.c)
+      throw InputError(what + ": triangle " + std::to_string(t) + " repeats a vertex index");
+  }
+}
+
+// Builds the constraints of a garment whose rest shape is `rest`. Masses come
+// from triangle areas times `density`; `fixed` vertices (pins, attachments)
+// get zero inverse mass.
+inline ClothTopology build_cloth_topology(const std::vector<Vec3>& rest, const std::vector<Tri>& tris,
+                                          const std::vector<Stitch>& stitches, float density,
+                                          const std::vector<char>& fixed) {
+  const int n = static_cast<int>(rest.size());
+  ClothTopology topo;
+  // Masses: a third of each adjacent triangle's area.
+  std::vector<double> mass(n, 0.0);
+  double total_area = 0.0;
+  for (const Tri& t : tris) {
+    const double area = 0.5 * length(cross(rest[t.b] - rest[t.a], rest[t.c] - rest[t.a]));
+    total_area += area;
+    for (int k : {t.a, t.b, t.c}) mass[k] += area * density / 3.0;
+  }
+  // Vertices of only degenerate triangles still need a finite mass.
+  const double floor_mass = std::max(1e-9, 1e-3 * total_area * density / std::max(1, n));
+  topo.inv_mass.resize(n);
+  for (int i = 0; i < n; ++i)
+    topo.inv_mass[i] = fixed.size() > static_cast<std::size_t>(i) && fixed[i] ? 0.f
+                                                                                : static_cast<float>(1.0 / std::max(mass[i], floor_mass));
+
+  auto add = [&](int a, int b, int type) {
+    DistanceConstraint c{{a, -1, b, -1}, {1.f, 0.f, 1.f, 0.f}, length(rest[a] - rest[b]), type};
+    topo.constraints.push_back(c);
+  };
+  // Edges, with the vertex opposite each side, to find interior edges.
+  std::map<std::pair<int, int>, std::vector<int>> opposite;
+  for (const Tri& t : tris) {
+    const int v[3] = {t.a, t.b, t.c};
+    for (int k = 0; k < 3; ++k) {
+      const int a = v[k], b = v[(k + 1) % 3], o = v[(k + 2) % 3];
+      opposite[{std::min(a, b), std::max(a, b)}].push_back(o);
+    }
+  }
+  for (const auto& e : opposite) add(e.first.first, e.first.second, kStretch);
+  for (const auto& e : opposite)
+    if (e.second.size() == 2 && e.second[0] != e.second[1]) add(e.second[0], e.second[1], kBend);
+  for (std::size_t s = 0; s < stitches.size(); ++s) {
+    const Stitch& st = stitches[s];
+    for (int k : {st.a, st.b, st.c})
+      if (k < 0 || k >= n) throw InputError("tryon: stitch " + std::to_string(s) + " names vertex " +
+                                            std::to_string(k) + " out of range");
+    if (!(st.ratio >= 0.f && st.ratio <= 1.f))
+      throw InputError("tryon: stitch " + std::to_string(s) + " has ratio outside [0, 1]");
+    topo.constraints.push_back({{st.a, -1, st.b, st.c}, {1.f, 0.f, 1.f - st.ratio, st.ratio}, 0.f, kSeam});
+  }
+  colour_constraints(topo, n);
+  return topo;
+}
+
+// The body's fixed topology: the triangle across each edge (for the edge
+// pseudo-normals) and the triangles around each vertex (for vertex normals).
+struct BodyTopology {
+  std::vector<Tri> tris;
+  std::vector<int> edge_neighbor;  // 3 per triangle: across ab, bc, ca; -1 on a border
+  std::vector<int> vertex_offsets;  // CSR, nv+1
+  std::vector<int> vertex_corners;  // 3*triangle + corner
+  int num_vertices = 0;
+};
+
+inline BodyTopology build_body_topology(int num_vertices, const std::vector<Tri>& tris) {
+  BodyTopology b;
+  b.tris = tris;
+  b.num_vertices = num_vertices;
+  const int m = static_cast<int>(tris.size());
+  b.edge_neighbor.assign(3 * static_cast<std::size_t>(m), -1);
+  std::map<std::pair<int, int>, std::vector<int>> edge_tris;  // edge -> 3*tri + edge slot
+  for (int t = 0; t < m; ++t) {
+    const int v[3] = {tris[t].a, tris[t].b, tris[t].c};
+    for (int k = 0; k < 3; ++k) {
+      const int a = v[k], c = v[(k + 1) % 3];
+      edge_tris[{std::min(a, c), std::max(a, c)}].push_back(3 * t + k);
+    }
+  }
+  // Non-manifold edges (more than two triangles) keep -1: their pseudo-normal
+  // falls back to the triangle's own normal.
+  for (const auto& e : edge_tris)
+    if (e.second.size() == 2) {
+      b.edge_neighbor[e.second[0]] = e.second[1] / 3;
+      b.edge_neighbor[e.second[1]] = e.second[0] / 3;
+    }
+  b.vertex_offsets.assign(num_vertices + 1, 0);
+  for (const Tri& t : tris)
+    for (int k : {t.a, t.b, t.c}) ++b.vertex_offsets[k + 1];
+  for (int i = 0; i < num_vertices; ++i) b.vertex_offsets[i + 1] += b.vertex_offsets[i];
+  b.vertex_corners.resize(b.vertex_offsets[num_vertices]);
+  std::vector<int> fill(b.vertex_offsets.begin(), b.vertex_offsets.end() - 1);
+  for (int t = 0; t < m; ++t) {
+    const int v[3] = {tris[t].a, tris[t].b, tris[t].c};
+    for (int k = 0; k < 3; ++k) b.vertex_corners[fill[v[k]]++] = 3 * t + k;
+  }
+  return b;
+}
+
+}  // namespace tryon

@@ -1,0 +1,66 @@
+// Parameters of the simulation and the material presets.
+#pragma once
+
+#include <string>
+
+#include "tryon/math.hpp"
+
+namespace tryon {
+
+// Stiffness per constraint type: stretch (mesh edges), bend (the two vertices
+// opposite each interior edge) and seam (stitches, zero rest length). `*_stiffness` (0..1, per iteration) is used
+// by the position-Verlet integrator; `*_compliance` (m/N, the inverse
+// stiffness) by XPBD, whose stiffness does not depend on the iteration count.
+struct Material {
+  std::string name = "cotton";
+  float density = 0.15f;  // kg per m^2 of cloth
+  float stretch_stiffness = 1.0f;
+  float bend_stiffness = 0.05f;
+  float stretch_compliance = 1e-8f;
+  float bend_compliance = 1e-4f;
+  float seam_stiffness = 1.0f;
+  float seam_compliance = 0.f;
+  float damping = 0.5f;  // 1/s: the share of velocity removed per second (approximately)
+
+  static Material cotton() { return Material{}; }
+  static Material silk() {
+    Material m;
+    m.name = "silk";
+    m.density = 0.08f;
+    m.bend_stiffness = 0.01f;
+    m.bend_compliance = 1e-3f;
+    return m;
+  }
+  static Material denim() {
+    Material m;
+    m.name = "denim";
+    m.density = 0.4f;
+    m.bend_stiffness = 0.3f;
+    m.bend_compliance = 1e-5f;
+    return m;
+  }
+  static Material by_name(const std::string& name);
+};
+
+struct SimParams {
+  float frame_dt = 0.04f;  // seconds between body frames
+  int iterations = 25;     // iterations of the static simulation per frame (each is a substep)
+  Vec3 gravity{0.f, -9.81f, 0.f};
+  float thickness = 0.004f;        // cloth-body separation kept by collision handling (m)
+  float collision_radius = 0.02f;  // search radius for body contacts (m); at least the thickness
+  float friction_static = 0.4f;
+  float friction_kinetic = 0.3f;
+  float relaxation = 1.0f;  // over-relaxation of the Gauss-Seidel constraint projection
+  bool feature_points = true;  // the method's local driving; off only to measure its effect
+  // 1: rebuild the D-BVH every frame; N: rebuild every N frames and refit between.
+  int dbvh_rebuild_interval = 1;
+  int sbvh_rebuild_interval = 1;
+  // A garment that starts inside the body is an error unless this is set; then
+  // its inside vertices are pushed out at construction.
+  bool resolve_initial_penetration = false;
+  Material material;
+
+  void validate() const;
+};
+
+}  // namespace tryon

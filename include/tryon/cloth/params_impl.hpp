@@ -1,0 +1,39 @@
+// Out-of-line members of params.hpp (header-only, inline).
+#pragma once
+
+#include <cmath>
+#include <string>
+
+#include "tryon/cloth/params.hpp"
+#include "tryon/error.hpp"
+
+namespace tryon {
+
+inline Material Material::by_name(const std::string& name) {
+  if (name == "cotton") return cotton();
+  if (name == "silk") return silk();
+  if (name == "denim") return denim();
+  throw InputError("tryon: unknown material preset '" + name + "' (known: cotton, silk, denim)");
+}
+
+inline void SimParams::validate() const {
+  auto fail = [](const std::string& what) { throw InputError("tryon::SimParams: " + what); };
+  if (!(frame_dt > 0.f) || !std::isfinite(frame_dt)) fail("frame_dt must be positive and finite");
+  if (iterations < 1 || iterations > 10000) fail("iterations must be in [1, 10000], got " + std::to_string(iterations));
+  if (!(thickness > 0.f) || !std::isfinite(thickness)) fail("thickness must be positive and finite");
+  if (!(collision_radius >= thickness) || !std::isfinite(collision_radius))
+    fail("collision_radius must be finite and at least the thickness");
+  if (!(friction_static >= 0.f) || !(friction_kinetic >= 0.f)) fail("friction coefficients must be non-negative");
+  if (!(relaxation > 0.f && relaxation < 2.f)) fail("relaxation must be in (0, 2)");
+  if (!is_finite(gravity)) fail("gravity must be finite");
+  if (dbvh_rebuild_interval < 1 || sbvh_rebuild_interval < 1) fail("BVH rebuild intervals must be at least 1");
+  const Material& m = material;
+  if (!(m.density > 0.f)) fail("material density must be positive");
+  for (float s : {m.stretch_stiffness, m.bend_stiffness, m.seam_stiffness})
+    if (!(s >= 0.f && s <= 1.f)) fail("material stiffness values must be in [0, 1]");
+  for (float c : {m.stretch_compliance, m.bend_compliance, m.seam_compliance})
+    if (!(c >= 0.f) || !std::isfinite(c)) fail("material compliance values must be non-negative and finite");
+  if (!(m.damping >= 0.f) || !std::isfinite(m.damping)) fail("material damping must be non-negative");
+}
+
+}  // namespace tryon

@@ -1,0 +1,75 @@
+// Host/device portability: the one macro that marks code for both compilers.
+#pragma once
+
+#include <cstdint>
+
+#if defined(__CUDACC__)
+#define TRYON_HD __host__ __device__
+#define TRYON_DEVICE_CODE_POSSIBLE 1
+#else
+#define TRYON_HD
+#define TRYON_DEVICE_CODE_POSSIBLE 0
+#endif
+
+#define TRYON_INLINE TRYON_HD inline
+
+namespace tryon {
+
+// Atomics used by per-element functions. On the host they are GCC builtins,
+// because the CPU backend runs the same functions from OpenMP threads.
+TRYON_INLINE int atomic_add(int* address, int value) {
+#if defined(__CUDA_ARCH__)
+  return atomicAdd(address, value);
+#else
+  return __atomic_fetch_add(address, value, __ATOMIC_ACQ_REL);
+#endif
+}
+
+TRYON_INLINE unsigned atomic_add(unsigned* address, unsigned value) {
+#if defined(__CUDA_ARCH__)
+  return atomicAdd(address, value);
+#else
+  return __atomic_fetch_add(address, value, __ATOMIC_ACQ_REL);
+#endif
+}
+
+TRYON_INLINE int atomic_max(int* address, int value) {
+#if defined(__CUDA_ARCH__)
+  return atomicMax(address, value);
+#else
+  int old = __atomic_load_n(address, __ATOMIC_RELAXED);
+  while (old < value &&
+         !__atomic_compare_exchange_n(address, &old, value, true, __ATOMIC_ACQ_REL,
+                                      __ATOMIC_RELAXED)) {
+  }
+  return old;
+#endif
+}
+
+// Makes this thread's earlier writes visible to every other thread before it
+// signals them (the refit's counters need it: GPU L1 caches are not coherent).
+TRYON_INLINE void memory_fence() {
+#if defined(__CUDA_ARCH__)
+  __threadfence();
+#else
+  __atomic_thread_fence(__ATOMIC_SEQ_CST);
+#endif
+}
+
+TRYON_INLINE int count_leading_zeros(std::uint32_t x) {
+#if defined(__CUDA_ARCH__)
+  return __clz(static_cast<int>(x));
+#else
+  return x == 0 ? 32 : __builtin_clz(x);
+#endif
+}
+
+TRYON_INLINE int count_leading_zeros(std::uint64_t x) {
+#if defined(__CUDA_ARCH__)
+  return __clzll(static_cast<long long>(x));
+#else
+  return x == 0 ? 64 : __builtin_clzll(x);
+#endif
+}
+
+}  // namespace tryon

@@ -1,0 +1,444 @@
+// Simulator<Backend, Integrator, BVH>: a garment on a moving body, after
+// "GPU-based Real-time Cloth Simulation for Virtual Try-on" (Su et al.).
+//
+// The order of one frame, step(body at pose k), written down once:
+//   1. D-BVH    boxes swept by each body triangle from pose k-1 to pose k,
+//               inflated by the thickness; rebuilt or refitted.
+//   2. Feature  cloth vertices inside a swept prism are carried by the
+//      points   triangle that hits them (Eq. 1 and Eq. 2; FeaturePoints).
+//   3. S-BVH    normals and boxes of the body at pose k; rebuilt or refitted;
+//               then each cloth vertex's nearest triangle within the
+//               collision radius (ContactCandidates).
+//   4. Iterations, `iterations` times, each a substep of frame_dt/iterations:
+//               a. Integrate: Verlet prediction; pins and attachments placed.
+//               b. ProjectColour, once per constraint colour in turn: coloured
+//                  Gauss-Seidel over stretch, bend and seam constraints.
+//               c. Collide: per vertex, push out of its candidate triangle to
+//                  the thickness, with friction.
+#pragma once
+
+#include <Eigen/Core>
+#include <cfloat>
+#include <cmath>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "tryon/bvh/lbvh.hpp"
+#include "tryon/cloth/integrators.hpp"
+#include "tryon/cloth/kernels.hpp"
+#include "tryon/cloth/model.hpp"
+#include "tryon/cloth/params_impl.hpp"
+#include "tryon/error.hpp"
+
+namespace tryon {
+
+using MatrixX3f = Eigen::Matrix<float, Eigen::Dynamic, 3>;
+using MatrixX3i = Eigen::Matrix<int, Eigen::Dynamic, 3>;
+
+// What the caller gives: the garment's start shape and its options.
+struct Garment {
+  MatrixX3f positions;       // start shape, N x 3
+  MatrixX3i triangles;       // M x 3
+  MatrixX3f rest_positions;  // rest shape (rest lengths); empty: the start shape
+  std::vector<Stitch> stitches;
+  std::vector<int> pinned;                 // vertices held at their start positions
+  std::vector<Attachment> attachments;     // vertices bound to body triangles
+};
+
+struct Body {
+  MatrixX3f rest_vertices;  // the pose that the garment starts on
+  MatrixX3i triangles;      // fixed from then on; both empty: no body
+};
+
+// Vec3/Tri lists to Eigen.
+inline MatrixX3f to_matrix(const std::vector<Vec3>& v) {
+  MatrixX3f m(static_cast<Eigen::Index>(v.size()), 3);
+  for (std::size_t i = 0; i < v.size(); ++i) m.row(static_cast<Eigen::Index>(i)) << v[i].x, v[i].y, v[i].z;
+  return m;
+}
+inline MatrixX3i to_matrix(const std::vector<Tri>& t) {
+  MatrixX3i m(static_cast<Eigen::Index>(t.size()), 3);
+  for (std::size_t i = 0; i < t.size(); ++i) m.row(static_cast<Eigen::Index>(i)) << t[i].a, t[i].b, t[i].c;
+  return m;
+}
+
+struct FrameStats {
+  int frame = 0;
+  double dbvh_ms = 0, feature_points_ms = 0, sbvh_ms = 0, iterations_ms = 0, total_ms = 0;
+  int feature_points = 0;  // cloth vertices driven by the body this frame
+  int contacts = 0;        // cloth vertices in contact after the last iteration
+  int dbvh_depth = 0, sbvh_depth = 0;
+  int bvh_non_finite = 0;  // body triangles with NaN/Inf boxes (0 unless input was bad)
+};
+
+struct QualityMetrics {
+  int vertices = 0;
+  int inside = 0;             // cloth vertices inside the body
+  double max_depth = 0;       // deepest penetration (m)
+  double mean_depth = 0;      // mean over the inside vertices (m)
+  double max_strain = 0, mean_strain = 0;  // |l - l0| / l0 over the stretch edges
+  double max_seam_gap = 0;    // largest stitch distance (m)
+  bool finite = true;         // no NaN or Inf in the positions
+  double kinetic_energy = 0;  // from the last substep's motion (J)
+};
+
+// Eigen to Vec3/Tri, checking shapes.
+inline std::vector<Vec3> to_vec3(const MatrixX3f& m) {
+  std::vector<Vec3> out(static_cast<std::size_t>(m.rows()));
+  for (Eigen::Index i = 0; i < m.rows(); ++i) out[i] = {m(i, 0), m(i, 1), m(i, 2)};
+  return out;
+}
+inline std::vector<Tri> to_tris(const MatrixX3i& m) {
+  std::vector<Tri> out(static_cast<std::size_t>(m.rows()));
+  for (Eigen::Index i = 0; i < m.rows(); ++i) out[i] = {m(i, 0), m(i, 1), m(i, 2)};
+  return out;
+}
+
+namespace sim_detail {
+struct MarkNonNegative {
+  const int* in;
+  int* out;
+  TRYON_HD void operator()(int i) const { out[i] = in[i] >= 0 ? 1 : 0; }
+};
+struct SumInts {
+  TRYON_HD int operator()(int a, int b) const { return a + b; }
+};
+// Pushes vertices that start inside the body out to the thickness.
+template <class View>
+struct ResolveInside {
+  Vec3* x;
+  Vec3* x_prev;
+  BodyView body;
+  View sbvh;
+  float thickness;
+  int* moved;
+  TRYON_HD void operator()(int i) const {
+    const BodyContact c = body_contact(body, sbvh, x[i], FLT_MAX);
+    moved[i] = 0;
+    if (c.tri >= 0 && c.distance < 0.f) {
+      x[i] = c.point + c.normal * thickness;
+      x_prev[i] = x[i];
+      moved[i] = 1;
+    }
+  }
+};
+}  // namespace sim_detail
+
+template <class Backend, class Integrator = Verlet, template <class> class BVH = Lbvh>
+class Simulator {
+ public:
+  template <class T>
+  using Buffer = typename Backend::template Buffer<T>;
+  using BvhType = BVH<Backend>;
+
+  Simulator(const Garment& garment, const Body& body, const SimParams& params)
+      : params_(params), dbvh_(backend_), sbvh_(backend_) {
+    params_.validate();
+    const std::vector<Vec3> start = to_vec3(garment.positions);
+    const std::vector<Tri> tris = to_tris(garment.triangles);
+    validate_mesh(start, tris, "garment");
+    std::vector<Vec3> rest = start;
+    if (garment.rest_positions.rows() > 0) {
+      if (garment.rest_positions.rows() != garment.positions.rows())
+        throw InputError("garment: the rest shape has " + std::to_string(garment.rest_positions.rows()) +
+                         " vertices, the start shape " + std::to_string(garment.positions.rows()));
+      rest = to_vec3(garment.rest_positions);
+      validate_mesh(rest, tris, "garment rest shape");
+    }
+    body_vertices_host_ = to_vec3(body.rest_vertices);
+    const std::vector<Tri> body_tris = to_tris(body.triangles);
+    // An empty body (no vertices, no triangles) is allowed: the cloth then only falls.
+    if (!body_vertices_host_.empty() || !body_tris.empty()) validate_mesh(body_vertices_host_, body_tris, "body");
+    num_vertices_ = static_cast<int>(start.size());
+    num_body_vertices_ = static_cast<int>(body_vertices_host_.size());
+    num_body_tris_ = static_cast<int>(body_tris.size());
+
+    // Fixed vertices: pins keep their start position, attachments follow the body.
+    std::vector<char> fixed(num_vertices_, 0);
+    std::vector<Attachment> attach(num_vertices_, Attachment{-1, -1, 0.f, 0.f, 0.f, 0.f});
+    for (int v : garment.pinned) {
+      if (v < 0 || v >= num_vertices_) throw InputError("garment: pinned vertex " + std::to_string(v) + " out of range");
+      fixed[v] = 1;
+    }
+    for (const Attachment& a : garment.attachments) {
+      if (a.vertex < 0 || a.vertex >= num_vertices_)
+        throw InputError("garment: attached vertex " + std::to_string(a.vertex) + " out of range");
+      if (a.triangle < 0 || a.triangle >= num_body_tris_)
+        throw InputError("garment: attachment of vertex " + std::to_string(a.vertex) + " names body triangle " +
+                         std::to_string(a.triangle) + " out of range");
+      fixed[a.vertex] = 1;
+      attach[a.vertex] = a;
+    }
+    topology_ = build_cloth_topology(rest, tris, garment.stitches, params_.material.density, fixed);
+    const BodyTopology bt = build_body_topology(num_body_vertices_, body_tris);
+
+    x_.upload(start);
+    x_prev_.upload(start);
+    pin_target_.upload(start);
+    attach_.upload(attach);
+    inv_mass_.upload(topology_.inv_mass);
+    constraints_.upload(topology_.constraints);
+    const Material& m = params_.material;
+    type_stiffness_.upload(std::vector<float>{m.stretch_stiffness, m.bend_stiffness, m.seam_stiffness});
+    type_compliance_.upload(std::vector<float>{m.stretch_compliance, m.bend_compliance, m.seam_compliance});
+    body_tris_.upload(bt.tris);
+    edge_neighbor_.upload(bt.edge_neighbor);
+    vertex_offsets_.upload(bt.vertex_offsets);
+    vertex_corners_.upload(bt.vertex_corners);
+    body_prev_.upload(body_vertices_host_);
+    body_cur_.upload(body_vertices_host_);
+    face_normals_.resize(num_body_tris_);
+    vertex_normals_.resize(num_body_vertices_);
+    edge_normals_.resize(3 * static_cast<std::size_t>(num_body_tris_));
+    tri_boxes_.resize(num_body_tris_);
+    swept_boxes_.resize(num_body_tris_);
+    hit_.resize(num_vertices_);
+    contact_.resize(num_vertices_);
+    candidate_.resize(num_vertices_);
+    flags_.resize(num_vertices_);
+    counters_.resize(4);
+    scratch_.resize(std::max<std::size_t>(num_vertices_, topology_.constraints.size()));
+
+    update_body_pose(true);
+    check_initial_penetration();
+    backend_.synchronize();
+  }
+
+  // Advances one body frame; `body_k` are the body's vertices at pose k.
+  void step(const MatrixX3f& body_k) {
+    if (body_k.rows() != num_body_vertices_)
+      throw InputError("step: the body has " + std::to_string(body_k.rows()) + " vertices, expected " +
+                       std::to_string(num_body_vertices_) + " (its topology is fixed)");
+    for (Eigen::Index i = 0; i < body_k.rows(); ++i) {
+      body_vertices_host_[i] = {body_k(i, 0), body_k(i, 1), body_k(i, 2)};
+      if (!is_finite(body_vertices_host_[i]))
+        throw InputError("step: body vertex " + std::to_string(i) + " is NaN or Inf");
+    }
+    std::swap(body_prev_, body_cur_);
+    body_cur_.upload(body_vertices_host_);
+    ++frame_;
+    const bool rebuild_dbvh = (frame_ - 1) % params_.dbvh_rebuild_interval == 0;
+    const bool rebuild_sbvh = frame_ % params_.sbvh_rebuild_interval == 0;
+
+    events_[0] = backend_.record();
+    if (params_.feature_points) {
+      backend_.for_each(num_body_tris_, SweptBoxes{body_prev_.data(), body_cur_.data(), body_tris_.data(),
+                                                   params_.thickness, swept_boxes_.data()});
+      if (rebuild_dbvh || !dbvh_built_)
+        dbvh_.build(swept_boxes_.data(), num_body_tris_, false);
+      else
+        dbvh_.refit(swept_boxes_.data(), num_body_tris_, false);
+      dbvh_built_ = true;
+    }
+    events_[1] = backend_.record();
+    if (params_.feature_points) {
+      backend_.for_each(num_vertices_, FeaturePoints<typename BvhType::View>{
+                                           x_.data(), x_prev_.data(), inv_mass_.data(), body_prev_.data(),
+                                           body_cur_.data(), body_tris_.data(), dbvh_.view(), params_.thickness,
+                                           hit_.data()});
+    } else {
+      backend_.fill(hit_.data(), hit_.size(), -1);
+    }
+    events_[2] = backend_.record();
+    update_body_pose(rebuild_sbvh);
+    backend_.for_each(num_vertices_, ContactCandidates<typename BvhType::View>{
+                                         x_.data(), x_prev_.data(), inv_mass_.data(), body_view(), sbvh_.view(),
+                                         params_.collision_radius, static_cast<float>(params_.iterations),
+                                         candidate_.data()});
+    events_[3] = backend_.record();
+    run_iterations();
+    events_[4] = backend_.record();
+    count_into(hit_.data(), &counters_.data()[0]);
+    count_into(contact_.data(), &counters_.data()[1]);
+    stats_valid_ = false;
+  }
+
+  // Per-stage times and counts of the last frame (synchronizes with the backend).
+  const FrameStats& stats() {
+    if (!stats_valid_ && frame_ > 0) {
+      FrameStats s;
+      s.frame = frame_;
+      s.dbvh_ms = backend_.elapsed_ms(events_[0], events_[1]);
+      s.feature_points_ms = backend_.elapsed_ms(events_[1], events_[2]);
+      s.sbvh_ms = backend_.elapsed_ms(events_[2], events_[3]);
+      s.iterations_ms = backend_.elapsed_ms(events_[3], events_[4]);
+      s.total_ms = backend_.elapsed_ms(events_[0], events_[4]);
+      const std::vector<int> c = counters_.to_host();
+      s.feature_points = c[0];
+      s.contacts = c[1];
+      const BvhStatus sb = sbvh_.status();
+      s.sbvh_depth = sb.depth;
+      s.bvh_non_finite = sb.non_finite_boxes;
+      if (params_.feature_points) {
+        const BvhStatus db = dbvh_.status();
+        s.dbvh_depth = db.depth;
+        s.bvh_non_finite += db.non_finite_boxes;
+      }
+      stats_ = s;
+      stats_valid_ = true;
+    }
+    return stats_;
+  }
+
+  // Cloth positions, copied to the host.
+  MatrixX3f positions() const { return to_matrix(x_.to_host()); }
+  // The positions in backend memory (device memory on a GPU backend): N
+  // packed xyz floats, valid until the next step().
+  const float* positions_view() const { return reinterpret_cast<const float*>(x_.data()); }
+  int num_vertices() const { return num_vertices_; }
+  int frame() const { return frame_; }
+  const ClothTopology& topology() const { return topology_; }
+  const SimParams& params() const { return params_; }
+  Backend& backend() { return backend_; }
+
+  // Per-vertex driving triangle of the last frame's feature points (-1: none),
+  // and per-vertex contact triangle after the last iteration.
+  std::vector<int> feature_point_triangles() const { return hit_.to_host(); }
+  std::vector<int> contact_triangles() const { return contact_.to_host(); }
+
+  // Signed distance of each cloth vertex to the body at the current pose.
+  std::vector<float> signed_distances() {
+    backend_.for_each(num_vertices_, SignedDistances<typename BvhType::View>{x_.data(), body_view(), sbvh_.view(),
+                                                                             scratch_.data()});
+    std::vector<float> d = scratch_.to_host();
+    d.resize(num_vertices_);
+    return d;
+  }
+
+  QualityMetrics measure() {
+    QualityMetrics q;
+    q.vertices = num_vertices_;
+    const std::vector<float> d = signed_distances();
+    double depth_sum = 0;
+    for (float v : d) {
+      if (!std::isfinite(v)) {
+        q.finite = false;
+        continue;
+      }
+      if (v < 0.f) {
+        ++q.inside;
+        depth_sum += -v;
+        q.max_depth = std::max(q.max_depth, static_cast<double>(-v));
+      }
+    }
+    q.mean_depth = q.inside ? depth_sum / q.inside : 0.0;
+    const std::size_t nc = topology_.constraints.size();
+    backend_.for_each(nc, ConstraintStrain{x_.data(), constraints_.data(), kStretch, scratch_.data()});
+    std::vector<float> strain = scratch_.to_host();
+    double sum = 0;
+    int count = 0;
+    for (std::size_t c = 0; c < nc; ++c)
+      if (strain[c] >= 0.f) {
+        if (!std::isfinite(strain[c])) q.finite = false;
+        q.max_strain = std::max(q.max_strain, static_cast<double>(strain[c]));
+        sum += strain[c];
+        ++count;
+      }
+    q.mean_strain = count ? sum / count : 0.0;
+    backend_.for_each(nc, ConstraintGap{x_.data(), constraints_.data(), scratch_.data()});
+    const std::vector<float> gap = scratch_.to_host();
+    for (std::size_t c = 0; c < nc; ++c)
+      if (topology_.constraints[c].type == kSeam) q.max_seam_gap = std::max(q.max_seam_gap, static_cast<double>(gap[c]));
+    const std::vector<Vec3> x = x_.to_host(), xp = x_prev_.to_host();
+    const double h = params_.frame_dt / params_.iterations;
+    for (int i = 0; i < num_vertices_; ++i) {
+      if (!is_finite(x[i])) q.finite = false;
+      if (topology_.inv_mass[i] > 0.f) {
+        const double v2 = length_squared(x[i] - xp[i]) / (h * h);
+        q.kinetic_energy += 0.5 * v2 / topology_.inv_mass[i];
+      }
+    }
+    return q;
+  }
+
+ private:
+  BodyView body_view() const {
+    return BodyView{body_cur_.data(), body_tris_.data(), face_normals_.data(), vertex_normals_.data(),
+                    edge_normals_.data(), num_body_tris_};
+  }
+
+  // Normals and the S-BVH of the body at the current pose.
+  void update_body_pose(bool rebuild) {
+    backend_.for_each(num_body_tris_, FaceNormals{body_cur_.data(), body_tris_.data(), face_normals_.data()});
+    backend_.for_each(num_body_vertices_, VertexNormals{body_cur_.data(), body_tris_.data(), face_normals_.data(),
+                                                        vertex_offsets_.data(), vertex_corners_.data(),
+                                                        vertex_normals_.data()});
+    backend_.for_each(num_body_tris_, EdgeNormals{face_normals_.data(), edge_neighbor_.data(), edge_normals_.data()});
+    backend_.for_each(num_body_tris_, TriangleBoxes{body_cur_.data(), body_tris_.data(), tri_boxes_.data()});
+    if (rebuild || !sbvh_built_)
+      sbvh_.build(tri_boxes_.data(), num_body_tris_, false);
+    else
+      sbvh_.refit(tri_boxes_.data(), num_body_tris_, false);
+    sbvh_built_ = true;
+  }
+
+  void run_iterations() {
+    const float h = params_.frame_dt / static_cast<float>(params_.iterations);
+    const float keep = fmaxf(0.f, 1.f - params_.material.damping * h);
+    const Integrate<Integrator> integrate{x_.data(), x_prev_.data(), inv_mass_.data(), pin_target_.data(),
+                                          attach_.data(), body_cur_.data(), body_tris_.data(),
+                                          face_normals_.data(), params_.gravity, h, keep};
+    ProjectColour<Integrator> project{x_.data(), inv_mass_.data(), constraints_.data(), 0,
+                                      type_stiffness_.data(), type_compliance_.data(), h, params_.relaxation};
+    const Collide collide{x_.data(), x_prev_.data(), inv_mass_.data(), body_view(), candidate_.data(),
+                          params_.thickness, params_.friction_static, params_.friction_kinetic, contact_.data()};
+    const std::vector<int>& colours = topology_.colour_offsets;
+    for (int it = 0; it < params_.iterations; ++it) {
+      backend_.for_each(num_vertices_, integrate);
+      for (std::size_t c = 0; c + 1 < colours.size(); ++c) {
+        project.begin = colours[c];
+        backend_.for_each(colours[c + 1] - colours[c], project);
+      }
+      backend_.for_each(num_vertices_, collide);
+    }
+  }
+
+  void count_into(const int* per_vertex, int* out) {
+    backend_.for_each(num_vertices_, sim_detail::MarkNonNegative{per_vertex, flags_.data()});
+    backend_.reduce(flags_.data(), num_vertices_, 0, sim_detail::SumInts{}, out);
+  }
+
+  void check_initial_penetration() {
+    if (params_.resolve_initial_penetration) {
+      backend_.for_each(num_vertices_, sim_detail::ResolveInside<typename BvhType::View>{
+                                           x_.data(), x_prev_.data(), body_view(), sbvh_.view(), params_.thickness,
+                                           flags_.data()});
+      return;
+    }
+    const std::vector<float> d = signed_distances();
+    int inside = 0, first = -1;
+    for (int i = 0; i < num_vertices_; ++i)
+      if (d[i] < 0.f && topology_.inv_mass[i] > 0.f) {
+        if (first < 0) first = i;
+        ++inside;
+      }
+    if (inside > 0)
+      throw InputError("garment: " + std::to_string(inside) + " vertices start inside the body (first: vertex " +
+                       std::to_string(first) + ", depth " + std::to_string(-d[first]) +
+                       " m); set SimParams::resolve_initial_penetration to push them out");
+  }
+
+  SimParams params_;
+  Backend backend_;
+  BvhType dbvh_, sbvh_;
+  bool dbvh_built_ = false, sbvh_built_ = false;
+  int num_vertices_ = 0, num_body_vertices_ = 0, num_body_tris_ = 0;
+  int frame_ = 0;
+  ClothTopology topology_;
+  std::vector<Vec3> body_vertices_host_;
+  Buffer<Vec3> x_, x_prev_, pin_target_;
+  Buffer<Attachment> attach_;
+  Buffer<float> inv_mass_, type_stiffness_, type_compliance_, scratch_;
+  Buffer<DistanceConstraint> constraints_;
+  Buffer<Tri> body_tris_;
+  Buffer<int> edge_neighbor_, vertex_offsets_, vertex_corners_;
+  Buffer<Vec3> body_prev_, body_cur_, face_normals_, vertex_normals_, edge_normals_;
+  Buffer<Aabb> tri_boxes_, swept_boxes_;
+  Buffer<int> hit_, candidate_, contact_, flags_, counters_;
+  typename Backend::Event events_[5]{};
+  FrameStats stats_;
+  bool stats_valid_ = false;
+};
+
+}  // namespace tryon

@@ -1,0 +1,29 @@
+find_package(Catch2 REQUIRED CONFIG)
+include(Catch)
+
+add_library(tryon_test_main OBJECT test_main.cpp)
+target_link_libraries(tryon_test_main PUBLIC Catch2::Catch2)
+
+function(tryon_add_test name label)
+  add_executable(${name} ${ARGN} $<TARGET_OBJECTS:tryon_test_main>)
+  target_link_libraries(${name} PRIVATE tryon::tryon Catch2::Catch2)
+  target_compile_options(${name} PRIVATE -Wall -Wextra)
+  catch_discover_tests(${name} PROPERTIES LABELS ${label})
+endfunction()
+
+tryon_add_test(test_geometry cpu test_geometry.cpp)
+tryon_add_test(test_lbvh_cpu cpu test_lbvh_cpu.cpp)
+tryon_add_test(test_simulator_cpu cpu test_simulator_cpu.cpp)
+
+if(TRYON_HAVE_CUDA)
+  # Built with the host C++ compiler against the prebuilt tryon::cuda, as a
+  # g++ user would; runs only where a GPU is present (label cuda).
+  tryon_add_test(test_cuda cuda test_cuda.cpp)
+  target_link_libraries(test_cuda PRIVATE tryon::cuda)
+endif()
+
+# A downstream project finds the installed package and builds with g++ alone.
+add_test(NAME downstream_package
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/downstream
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/downstream -P ${CMAKE_CURRENT_SOURCE_DIR}/downstream/run.cmake)
+set_tests_properties(downstream_package PROPERTIES LABELS cpu)

@@ -1,0 +1,233 @@
+// Simulator test cases written once and run on every backend: the CPU tests
+// instantiate them with tryon::Simulator<CpuBackend, ...>, the `cuda` tests
+// with tryon::cuda::Simulator<...>.
+#pragma once
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <functional>
+
+#include "tryon/procedural.hpp"
+#include "tryon/simulator.hpp"
+
+namespace scenarios {
+using namespace tryon;
+
+inline Garment garment_of(const TriMesh& m) {
+  Garment g;
+  g.positions = to_matrix(m.vertices);
+  g.triangles = to_matrix(m.triangles);
+  return g;
+}
+inline Body body_of(const TriMesh& m) {
+  Body b;
+  b.rest_vertices = to_matrix(m.vertices);
+  b.triangles = to_matrix(m.triangles);
+  return b;
+}
+inline MatrixX3f moved(const TriMesh& m, Vec3 d) {
+  TriMesh c = m;
+  translate(c, d);
+  return to_matrix(c.vertices);
+}
+
+// Free fall with no body: positions follow y0 - g t^2 / 2, up to Verlet's
+// start-up offset of g h t / 2.
+template <class Sim>
+void free_fall() {
+  const TriMesh cloth = make_grid(10, 10, 0.5f, 0.5f, 1.0f);
+  SimParams p;
+  p.material.damping = 0.f;
+  Sim sim(garment_of(cloth), Body{}, p);
+  const int frames = 25;
+  for (int f = 0; f < frames; ++f) sim.step(MatrixX3f(0, 3));
+  const double t = frames * p.frame_dt, h = p.frame_dt / p.iterations, g = 9.81;
+  const MatrixX3f x = sim.positions();
+  for (Eigen::Index i = 0; i < x.rows(); ++i) {
+    const double expected = 1.0 - 0.5 * g * t * t;
+    REQUIRE(std::abs(x(i, 1) - expected) <= 0.5 * g * h * t + 1e-3);
+    REQUIRE(x(i, 0) == Approx(cloth.vertices[i].x).margin(1e-5));
+  }
+  const QualityMetrics q = sim.measure();
+  REQUIRE(q.finite);
+  REQUIRE(q.max_strain < 1e-3);
+}
+
+// A cloth pinned at two corners: pins stay exactly, strain stays bounded and
+// the motion settles.
+template <class Sim>
+void hanging_cloth() {
+  const int n = 20;
+  const TriMesh cloth = make_grid(n, n, 0.5f, 0.5f, 1.0f);
+  Garment g = garment_of(cloth);
+  g.pinned = {0, n};  // the two corners of the first row
+  SimParams p;
+  Sim sim(g, Body{}, p);
+  double early_energy = 0;
+  for (int f = 0; f < 150; ++f) {
+    sim.step(MatrixX3f(0, 3));
+    if (f == 10) early_energy = sim.measure().kinetic_energy;
+  }
+  const MatrixX3f x = sim.positions();
+  for (int v : g.pinned)
+    for (int k = 0; k < 3; ++k) REQUIRE(x(v, k) == g.positions(v, k));
+  const QualityMetrics q = sim.measure();
+  REQUIRE(q.finite);
+  // The corners next to the pins carry the whole weight: strain peaks there.
+  REQUIRE(q.max_strain < 0.35);
+  REQUIRE(q.mean_strain < 0.03);
+  REQUIRE(q.kinetic_energy < 0.2 * early_energy);
+  // It hangs: the free corner fell well below the pins.
+  REQUIRE(x(n * (n + 1) + n, 1) < 0.7f);
+}
+
+template <class Sim>
+void drape_on(const TriMesh& body_mesh, float cloth_height, double max_depth_allowed) {
+  const TriMesh cloth = make_grid(40, 40, 1.0f, 1.0f, cloth_height);
+  SimParams p;
+  Sim sim(garment_of(cloth), body_of(body_mesh), p);
+  const Body b = body_of(body_mesh);
+  for (int f = 0; f < 60; ++f) sim.step(b.rest_vertices);
+  const QualityMetrics q = sim.measure();
+  REQUIRE(q.finite);
+  REQUIRE(q.inside == 0);
+  REQUIRE(q.max_depth <= max_depth_allowed);
+  REQUIRE(sim.stats().contacts > 100);  // it lies on the body
+  REQUIRE(q.mean_strain < 0.03);
+}
+
+template <class Sim>
+void drape_sphere() {
+  drape_on<Sim>(make_sphere({0.f, 0.f, 0.f}, 0.3f, 48, 24), 0.35f, 0.0);
+}
+template <class Sim>
+void drape_box() {
+  drape_on<Sim>(make_box({-0.25f, -0.3f, -0.25f}, {0.25f, 0.3f, 0.25f}, 8), 0.35f, 0.0);
+}
+
+// A thin plate rises through a cloth lying on it at 2.5 cm a frame (over 5x
+// the thickness, and most of the plate's 3 cm). Returns the lowest height of
+// the cloth vertices over the plate, relative to the plate's top, and the
+// largest count of inside vertices over the frames.
+struct FastMotionResult {
+  float lowest_over_plate;
+  int max_inside;
+  int feature_points;
+  int below_plate;  // cloth vertices that ended under the plate's top
+};
+template <class Sim>
+FastMotionResult fast_motion(bool feature_points) {
+  const float half = 0.125f, thick = 0.03f;
+  const TriMesh plate = make_box({-half, -thick, -half}, {half, 0.f, half}, 6);
+  const TriMesh cloth = make_grid(24, 24, 0.3f, 0.3f, 0.006f);
+  SimParams p;
+  p.feature_points = feature_points;
+  Sim sim(garment_of(cloth), body_of(plate), p);
+  FastMotionResult r{1e9f, 0, 0, 0};
+  const float speed = 0.025f;
+  REQUIRE(speed >= 5 * p.thickness);
+  float top = 0.f;
+  for (int f = 1; f <= 6; ++f) {
+    top = speed * f;
+    sim.step(moved(plate, {0.f, top, 0.f}));
+    r.max_inside = std::max(r.max_inside, sim.measure().inside);
+    r.feature_points += sim.stats().feature_points;
+  }
+  const MatrixX3f x = sim.positions();
+  for (Eigen::Index i = 0; i < x.rows(); ++i) {
+    if (std::abs(x(i, 0)) < half - 0.01f && std::abs(x(i, 2)) < half - 0.01f)
+      r.lowest_over_plate = std::min(r.lowest_over_plate, x(i, 1) - top);
+    if (x(i, 1) < top - thick) ++r.below_plate;
+  }
+  return r;
+}
+
+// Attached vertices follow a translating and rotating box exactly.
+template <class Sim>
+void attachment() {
+  const TriMesh box = make_box({-0.1f, -0.1f, -0.1f}, {0.1f, 0.1f, 0.1f}, 2);
+  TriMesh cloth = make_grid(8, 8, 0.3f, 0.3f, 0.15f);
+  Garment g = garment_of(cloth);
+  // Bind the first row of the cloth to box triangle 0 at fixed weights.
+  for (int i = 0; i <= 8; ++i) {
+    const float u = 0.2f + 0.05f * (i % 3), v = 0.3f, w = 1.f - u - v;
+    g.attachments.push_back({i, static_cast<int>(i % 4), u, v, w, 0.01f});
+  }
+  SimParams p;
+  Sim sim(g, body_of(box), p);
+  for (int f = 1; f <= 10; ++f) {
+    const float angle = 0.1f * f;
+    MatrixX3f bv(box.vertices.size(), 3);
+    for (std::size_t k = 0; k < box.vertices.size(); ++k) {
+      const Vec3 v = box.vertices[k];
+      const Vec3 r{std::cos(angle) * v.x - std::sin(angle) * v.z, v.y, std::sin(angle) * v.x + std::cos(angle) * v.z};
+      bv.row(k) << r.x + 0.02f * f, r.y, r.z;
+    }
+    sim.step(bv);
+    const MatrixX3f x = sim.positions();
+    for (const Attachment& a : g.attachments) {
+      const Tri t = box.triangles[a.triangle];
+      auto V = [&](int k) { return Vec3{bv(k, 0), bv(k, 1), bv(k, 2)}; };
+      const Vec3 n = triangle_normal(V(t.a), V(t.b), V(t.c));
+      const Vec3 e = V(t.a) * a.u + V(t.b) * a.v + V(t.c) * a.w + n * a.offset;
+      REQUIRE(x(a.vertex, 0) == Approx(e.x).margin(1e-5));
+      REQUIRE(x(a.vertex, 1) == Approx(e.y).margin(1e-5));
+      REQUIRE(x(a.vertex, 2) == Approx(e.z).margin(1e-5));
+    }
+  }
+}
+
+// The same input twice gives bitwise-identical output.
+template <class Sim>
+void determinism() {
+  const TriMesh sphere = make_sphere({0.f, 0.f, 0.f}, 0.3f, 32, 16);
+  const TriMesh cloth = make_grid(30, 30, 1.0f, 1.0f, 0.32f);
+  auto run = [&] {
+    Sim sim(garment_of(cloth), body_of(sphere), SimParams{});
+    for (int f = 0; f < 8; ++f) sim.step(moved(sphere, {0.f, 0.004f * f, 0.f}));
+    return sim.positions();
+  };
+  const MatrixX3f a = run(), b = run();
+  REQUIRE(a.rows() == b.rows());
+  REQUIRE(std::memcmp(a.data(), b.data(), sizeof(float) * a.size()) == 0);
+}
+
+template <class Sim>
+void bad_input() {
+  const TriMesh sphere = make_sphere({0.f, 0.f, 0.f}, 0.3f, 16, 8);
+  const TriMesh cloth = make_grid(6, 6, 1.0f, 1.0f, 0.4f);
+  SimParams p;
+  Sim sim(garment_of(cloth), body_of(sphere), p);
+  // A body whose vertex count changes.
+  MatrixX3f fewer = body_of(sphere).rest_vertices.topRows(10);
+  REQUIRE_THROWS_WITH(sim.step(fewer), Catch::Contains("vertices, expected"));
+  // NaN in the body.
+  MatrixX3f nan_body = body_of(sphere).rest_vertices;
+  nan_body(3, 1) = std::nanf("");
+  REQUIRE_THROWS_WITH(sim.step(nan_body), Catch::Contains("body vertex 3 is NaN"));
+  // An empty garment.
+  REQUIRE_THROWS_AS(Sim(Garment{}, body_of(sphere), p), InputError);
+  // Out-of-range triangle indices.
+  Garment broken = garment_of(cloth);
+  broken.triangles(2, 1) = 999;
+  REQUIRE_THROWS_WITH(Sim(broken, body_of(sphere), p), Catch::Contains("triangle 2 has index 999 out of range"));
+  // Bad parameters.
+  SimParams bad = p;
+  bad.frame_dt = 0.f;
+  REQUIRE_THROWS_WITH(Sim(garment_of(cloth), body_of(sphere), bad), Catch::Contains("frame_dt"));
+  bad = p;
+  bad.iterations = 0;
+  REQUIRE_THROWS_WITH(Sim(garment_of(cloth), body_of(sphere), bad), Catch::Contains("iterations"));
+  bad = p;
+  bad.thickness = -1.f;
+  REQUIRE_THROWS_WITH(Sim(garment_of(cloth), body_of(sphere), bad), Catch::Contains("thickness"));
+  // A garment that starts inside the body: an error, unless asked to resolve.
+  const TriMesh inside = make_grid(6, 6, 0.2f, 0.2f, 0.0f);
+  REQUIRE_THROWS_WITH(Sim(garment_of(inside), body_of(sphere), p), Catch::Contains("start inside the body"));
+  SimParams resolve = p;
+  resolve.resolve_initial_penetration = true;
+  Sim fixed(garment_of(inside), body_of(sphere), resolve);
+  REQUIRE(fixed.measure().inside == 0);
+}
+
+}  // namespace scenarios

@@ -1,0 +1,161 @@
+// GPU tests (label `cuda`). Built with the host compiler against tryon::cuda.
+// They fail, not skip, when no device is present: CI leaves the label out
+// only on machines without a GPU.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <string>
+
+#include "tree_checks.hpp"
+#include "scenarios.hpp"
+#include "tryon/backends/cpu.hpp"
+#include "tryon/cuda.hpp"
+
+using namespace tryon;
+using namespace bvh_cases;
+
+namespace {
+void require_device() {
+  std::string why;
+  INFO("no CUDA device: " << why);
+  REQUIRE(cuda::available(&why));
+}
+}  // namespace
+
+TEST_CASE("cuda: same Morton keys, topology and boxes as the CPU backend", "[cuda]") {
+  require_device();
+  for (Layout layout : {Layout::random, Layout::clustered, Layout::duplicates})
+    for (int n : {1, 2, 3, 1000, 50000}) {
+      INFO("layout " << static_cast<int>(layout) << " n " << n);
+      const Soup s = make_soup(n, layout, 100 + n);
+      const std::vector<Aabb> boxes = s.boxes();
+      CpuBackend be;
+      Lbvh<CpuBackend> cpu(be);
+      cpu.build(boxes.data(), n);
+      cuda::Lbvh gpu;
+      gpu.build(boxes);
+      const cuda::LbvhSnapshot g = gpu.snapshot();
+      REQUIRE(g.codes == cpu.codes().to_host());
+      REQUIRE(g.leaf_prim == cpu.leaf_prim().to_host());
+      REQUIRE(g.parent == cpu.parent().to_host());
+      if (n > 1) {
+        REQUIRE(g.left == cpu.left().to_host());
+        REQUIRE(g.right == cpu.right().to_host());
+        check_tree(n, g.leaf_prim, g.left, g.right, g.parent, g.boxes, boxes);
+      }
+      const auto cb = cpu.boxes().to_host();
+      REQUIRE(std::memcmp(cb.data(), g.boxes.data(), cb.size() * sizeof(Aabb)) == 0);
+      REQUIRE(g.status.depth == cpu.status().depth);
+    }
+}
+
+TEST_CASE("cuda: queries equal brute force exactly, after build and refit", "[cuda]") {
+  require_device();
+  for (Layout layout : {Layout::random, Layout::clustered, Layout::duplicates}) {
+    const int n = 20000;
+    Soup s = make_soup(n, layout, 7);
+    cuda::Lbvh gpu;
+    gpu.build(s.boxes());
+    const auto pts = random_points(5000, 8);
+    for (int pass = 0; pass < 2; ++pass) {
+      for (float radius : {0.05f, 0.3f, 1e9f}) {
+        const auto got = gpu.nearest_triangles(s.verts, s.tris, pts, radius);
+        const auto want = brute_nearest(s, pts, radius);
+        for (std::size_t i = 0; i < pts.size(); ++i) {
+          REQUIRE(got[i].prim == want[i].prim);
+          REQUIRE(got[i].distance2 == want[i].distance2);
+        }
+      }
+      const auto queries = random_queries(1000, 9, 0.05f);
+      std::vector<int> counts, hits;
+      gpu.overlaps(queries, 256, counts, hits);
+      const auto want = brute_overlaps(s.boxes(), queries);
+      const auto got = sorted_hits(counts, hits, 256);
+      for (std::size_t q = 0; q < queries.size(); ++q) {
+        REQUIRE(counts[q] == static_cast<int>(want[q].size()));
+        if (counts[q] <= 256) REQUIRE(got[q] == want[q]);
+      }
+      // Second pass: after a refit of moved triangles.
+      for (Vec3& v : s.verts) v += Vec3{0.01f, -0.02f, 0.005f} * std::sin(v.x * 40.f);
+      gpu.refit(s.boxes());
+    }
+  }
+}
+
+TEST_CASE("cuda: overflow is reported and NaN is a clear error", "[cuda]") {
+  require_device();
+  const Soup s = make_soup(2000, Layout::clustered, 9);
+  cuda::Lbvh gpu;
+  gpu.build(s.boxes());
+  std::vector<int> counts, hits;
+  gpu.overlaps({Aabb{{0.f, 0.f, 0.f}, {1.f, 1.f, 1.f}}}, 16, counts, hits);
+  REQUIRE(counts[0] == 2000);
+  std::vector<Aabb> boxes = s.boxes();
+  boxes[5].lo.x = std::nanf("");
+  REQUIRE_THROWS_WITH(gpu.build(boxes), Catch::Contains("NaN or Inf"));
+  std::vector<Aabb> same(100000, Aabb{{0.5f, 0.5f, 0.5f}, {0.6f, 0.6f, 0.6f}});
+  gpu.build(same);
+  REQUIRE(gpu.snapshot().status.depth <= 18);
+}
+
+using GpuVerlet = cuda::Simulator<Verlet, Lbvh>;
+using GpuXpbd = cuda::Simulator<Xpbd, Lbvh>;
+
+TEST_CASE("cuda: free fall", "[cuda]") {
+  require_device();
+  scenarios::free_fall<GpuVerlet>();
+  scenarios::free_fall<GpuXpbd>();
+}
+TEST_CASE("cuda: hanging cloth", "[cuda]") {
+  require_device();
+  scenarios::hanging_cloth<GpuVerlet>();
+  scenarios::hanging_cloth<GpuXpbd>();
+}
+TEST_CASE("cuda: drape on a sphere and a box", "[cuda]") {
+  require_device();
+  scenarios::drape_sphere<GpuVerlet>();
+  scenarios::drape_box<GpuVerlet>();
+}
+TEST_CASE("cuda: feature points stop tunnelling", "[cuda]") {
+  require_device();
+  const auto with = scenarios::fast_motion<GpuVerlet>(true);
+  const auto without = scenarios::fast_motion<GpuVerlet>(false);
+  REQUIRE(with.max_inside == 0);
+  REQUIRE(with.lowest_over_plate > 0.f);
+  REQUIRE(without.below_plate > 200);  // of 625: the plate went through the cloth
+}
+TEST_CASE("cuda: attachment", "[cuda]") {
+  require_device();
+  scenarios::attachment<GpuVerlet>();
+}
+TEST_CASE("cuda: determinism", "[cuda]") {
+  require_device();
+  scenarios::determinism<GpuVerlet>();
+}
+TEST_CASE("cuda: bad input", "[cuda]") {
+  require_device();
+  scenarios::bad_input<GpuVerlet>();
+}
+
+// CPU and GPU agree per stage (feature-point and contact sets, every frame)
+// and on the positions after 10 frames within 1e-5 of the garment's size.
+TEST_CASE("cuda: the GPU agrees with the CPU backend", "[cuda]") {
+  require_device();
+  using namespace scenarios;
+  const TriMesh sphere = make_sphere({0.f, 0.f, 0.f}, 0.3f, 32, 16);
+  const TriMesh cloth = make_grid(40, 40, 1.0f, 1.0f, 0.305f);
+  Simulator<CpuBackend, Verlet, Lbvh> cpu(garment_of(cloth), body_of(sphere), SimParams{});
+  GpuVerlet gpu(garment_of(cloth), body_of(sphere), SimParams{});
+  int feature_points = 0;
+  for (int f = 1; f <= 10; ++f) {
+    const MatrixX3f body = moved(sphere, {0.f, 0.006f * f, 0.f});
+    cpu.step(body);
+    gpu.step(body);
+    REQUIRE(cpu.feature_point_triangles() == gpu.feature_point_triangles());
+    REQUIRE(cpu.contact_triangles() == gpu.contact_triangles());
+    feature_points += gpu.stats().feature_points;
+  }
+  REQUIRE(feature_points > 0);  // the stage was exercised
+  const MatrixX3f a = cpu.positions(), b = gpu.positions();
+  const double scale = 1.0;  // the garment is 1 m across
+  REQUIRE((a - b).cwiseAbs().maxCoeff() <= 1e-5 * scale);
+}
