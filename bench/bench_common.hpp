@@ -22,7 +22,8 @@ inline Scene make_scene(int body_tris, int garment_verts) {
   // Torso: a vertical capsule built from the x-capsule, rotated.
   const int slices = std::max(8, static_cast<int>(std::sqrt(body_tris / 2.0)));
   TriMesh torso = make_capsule(-0.3f, 0.3f, 0.15f, {0.f, 0.f, 0.f}, slices, slices / 2);
-  for (Vec3& v : torso.vertices) v = {v.y, v.x + 1.1f, v.z};  // along y, centred at 1.1 m
+  // Along y, centred at 1.1 m; (x, y, z) -> (y, x, -z) is a rotation, so the faces stay outward.
+  for (Vec3& v : torso.vertices) v = {v.y, v.x + 1.1f, -v.z};
   s.body_mesh = torso;
   s.body = Body{to_matrix(torso.vertices), to_matrix(torso.triangles)};
   // Garment: a tube of radius 0.17 m around the torso, 0.5 m long.

@@ -12,6 +12,11 @@ nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv | tee "$OUT
 cmake -S . -B build-gpu -DTRYON_CUDA=ON -DTRYON_CUDA_ARCHITECTURES=90 -DTRYON_BENCH_EMBREE=OFF \
   -DTRYON_BUILD_EXAMPLES=OFF > "$OUT/configure.log" 2>&1 || { tail -30 "$OUT/configure.log"; exit 1; }
 cmake --build build-gpu -j16 > "$OUT/build.log" 2>&1 || { grep -E "error" -A3 "$OUT/build.log" | head -40; exit 1; }
+if [ "${BENCH_ONLY:-0}" = 1 ]; then
+  build-gpu/bench/bench_cuda --benchmark_repetitions=5 --benchmark_report_aggregates_only=true > "$OUT/bench_cuda.txt" 2>&1
+  grep -E "median|device|what" "$OUT/bench_cuda.txt"
+  exit 0
+fi
 (cd build-gpu && ctest -j4 --output-on-failure > "$OUT/ctest.log" 2>&1)
 grep -E "tests passed|Failed|\*\*\*" "$OUT/ctest.log" | head -20
 T=build-gpu/tests/test_cuda
@@ -22,4 +27,4 @@ for tool in memcheck racecheck synccheck; do
 done
 timeout 240 build-gpu/bench/bench_cuda --benchmark_repetitions=5 --benchmark_report_aggregates_only=true \
   --benchmark_out="$OUT/bench_cuda.json" --benchmark_out_format=json > "$OUT/bench_cuda.txt" 2>&1
-grep -E "median|device" "$OUT/bench_cuda.txt"
+grep -E "median|device|what" "$OUT/bench_cuda.txt"

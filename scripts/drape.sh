@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# Installs what is missing, builds, and drapes the shipped dress on the shipped
+# Rumba dance: results go to out/ (an OBJ sequence and summary.txt). Uses the
+# CUDA backend where a GPU is present, the CPU backend elsewhere.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/setup.sh
+build=${TRYON_BUILD_DIR:-build}
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release
+cmake --build "$build" -j2 --target tryon-drape
+backend=cpu
+nvidia-smi -L >/dev/null 2>&1 && [ -x "$build/examples/tryon-drape" ] && backend=auto
+"$build/examples/tryon-drape" --body-sequence data/rumba --garment data/dress_knife_drape.obj \
+  --garment-offset 0,0.75,0 --backend "$backend" --out out "$@"

@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# Installs what is missing, builds everything (the CUDA backend too, where
+# nvcc is found) and runs the whole test suite. The `cuda` tests run only
+# where a GPU is present; elsewhere they are excluded by label, and said so.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/setup.sh
+build=${TRYON_BUILD_DIR:-build}
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release
+cmake --build "$build" -j2
+exclude=()
+if ! nvidia-smi -L >/dev/null 2>&1; then
+  echo "test: no GPU here, so the tests labelled cuda are excluded (they were compiled)"
+  exclude=(-LE cuda)
+fi
+cd "$build" && ctest --output-on-failure -j2 "${exclude[@]}"
