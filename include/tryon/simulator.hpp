@@ -381,8 +381,10 @@ class Simulator {
                                           face_normals_.data(), params_.gravity, h, keep};
     ProjectColour<Integrator> project{x_.data(), inv_mass_.data(), constraints_.data(), 0,
                                       type_stiffness_.data(), type_compliance_.data(), h, params_.relaxation};
-    const Collide collide{x_.data(), x_prev_.data(), inv_mass_.data(), body_view(), candidate_.data(),
-                          params_.thickness, params_.friction_static, params_.friction_kinetic, contact_.data()};
+    const Collide collide{x_.data(),         x_prev_.data(),          inv_mass_.data(),
+                          body_view(),       edge_neighbor_.data(),   candidate_.data(),
+                          params_.thickness, params_.friction_static, params_.friction_kinetic,
+                          contact_.data()};
     const std::vector<int>& colours = topology_.colour_offsets;
     for (int it = 0; it < params_.iterations; ++it) {
       backend_.for_each(num_vertices_, integrate);

@@ -280,37 +280,64 @@ struct ContactCandidates {
   }
 };
 
-// Per vertex, after the constraints: collide with the vertex's candidate
-// triangle. Push out to the thickness along the pseudo-normal, and apply
-// static and kinetic friction to the substep's tangential motion.
+// Per vertex, after the constraints: collide with the body near the vertex's
+// candidate triangle.
+// - The candidate walks to an edge neighbour while that one is closer, so it
+//   follows the vertex as it slides (a one-sided distance to a triangle that
+//   is no longer the nearest could give the wrong side).
+// - Push out to the thickness along the pseudo-normal. The push is not turned
+//   into velocity: x_prev moves with it, the inward normal motion is dropped.
+// - Static and kinetic friction on the tangential motion of the substep.
 struct Collide {
   Vec3* x;
-  const Vec3* x_prev;
+  Vec3* x_prev;
   const float* inv_mass;
   BodyView body;
-  const int* candidate;
+  const int* edge_neighbor;
+  int* candidate;
   float thickness;
   float mu_static;
   float mu_kinetic;
   int* contact;  // per vertex: the body triangle in contact, or -1
   TRYON_HD void operator()(int i) const {
     contact[i] = -1;
-    const int t = candidate[i];
+    int t = candidate[i];
     if (t < 0 || inv_mass[i] == 0.f) return;
     Vec3 p = x[i];
+    float best = point_triangle_distance2(body, t, p);
+    for (int step = 0; step < 8; ++step) {
+      int next = t;
+      for (int k = 0; k < 3; ++k) {
+        const int nb = edge_neighbor[3 * t + k];
+        if (nb < 0) continue;
+        const float d2 = point_triangle_distance2(body, nb, p);
+        if (d2 < best || (d2 == best && nb < next)) {
+          best = d2;
+          next = nb;
+        }
+      }
+      if (next == t) break;
+      t = next;
+    }
+    candidate[i] = t;
     const BodyContact c = triangle_contact(body, t, p);
     if (!(c.distance < thickness)) return;
     const Vec3 n = c.normal;
     const float depth = thickness - c.distance;
-    p = p + n * depth;
-    const Vec3 motion = p - x_prev[i];
-    const Vec3 tangent = motion - n * dot(motion, n);
+    Vec3 v = p - x_prev[i];
+    p += n * depth;
+    v -= n * fminf(dot(v, n), 0.f);
+    const Vec3 tangent = v - n * dot(v, n);
     const float t_len = length(tangent);
+    Vec3 slip{0.f, 0.f, 0.f};
     if (t_len < mu_static * depth)
-      p -= tangent;
+      slip = -tangent;
     else if (t_len > 0.f)
-      p -= tangent * fminf(mu_kinetic * depth / t_len, 1.f);
+      slip = tangent * -fminf(mu_kinetic * depth / t_len, 1.f);
+    p += slip;
+    v += slip;
     x[i] = p;
+    x_prev[i] = p - v;
     contact[i] = t;
   }
 };

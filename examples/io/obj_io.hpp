@@ -1,0 +1,139 @@
+// OBJ reading (through tinyobjloader) and writing for the drape command.
+#pragma once
+
+#include <tiny_obj_loader.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include "tryon/error.hpp"
+#include "tryon/procedural.hpp"
+
+namespace tryon::io {
+
+// Reads the triangles of an OBJ file (polygons are triangulated). Errors name
+// the file and what is wrong.
+inline TriMesh read_obj(const std::string& path) {
+  if (!std::filesystem::exists(path)) throw InputError(path + ": no such file");
+  tinyobj::ObjReaderConfig config;
+  config.triangulate = true;
+  config.vertex_color = false;
+  tinyobj::ObjReader reader;
+  if (!reader.ParseFromFile(path, config))
+    throw InputError(path + ": not a readable OBJ file: " + reader.Error());
+  const tinyobj::attrib_t& attrib = reader.GetAttrib();
+  TriMesh m;
+  const std::size_t nv = attrib.vertices.size() / 3;
+  m.vertices.resize(nv);
+  for (std::size_t i = 0; i < nv; ++i)
+    m.vertices[i] = {attrib.vertices[3 * i], attrib.vertices[3 * i + 1], attrib.vertices[3 * i + 2]};
+  for (const auto& shape : reader.GetShapes()) {
+    const auto& idx = shape.mesh.indices;
+    for (std::size_t f = 0; f + 2 < idx.size(); f += 3) {
+      const int a = idx[f].vertex_index, b = idx[f + 1].vertex_index, c = idx[f + 2].vertex_index;
+      for (int k : {a, b, c})
+        if (k < 0 || static_cast<std::size_t>(k) >= nv)
+          throw InputError(path + ": face " + std::to_string(f / 3) + " refers to vertex " + std::to_string(k + 1) +
+                           " but the file has " + std::to_string(nv));
+      m.triangles.push_back({a, b, c});
+    }
+  }
+  if (m.vertices.empty()) throw InputError(path + ": the OBJ has no vertices");
+  if (m.triangles.empty()) throw InputError(path + ": the OBJ has no faces");
+  for (std::size_t i = 0; i < nv; ++i)
+    if (!is_finite(m.vertices[i])) throw InputError(path + ": vertex " + std::to_string(i + 1) + " is NaN or Inf");
+  return m;
+}
+
+// Keeps the first `count` vertices and the triangles that use only them.
+inline TriMesh take_vertices(const TriMesh& m, int count) {
+  TriMesh out;
+  out.vertices.assign(m.vertices.begin(), m.vertices.begin() + std::min<std::size_t>(count, m.vertices.size()));
+  for (const Tri& t : m.triangles)
+    if (t.a < count && t.b < count && t.c < count) out.triangles.push_back(t);
+  return out;
+}
+
+// Merges vertices closer than `tolerance` (the seams of unwelded panels) and
+// drops triangles that collapse. Returns the number of vertices merged away.
+inline int weld(TriMesh& m, float tolerance) {
+  if (!(tolerance > 0.f)) return 0;
+  const float cell = tolerance;
+  std::map<std::tuple<long, long, long>, std::vector<int>> grid;
+  std::vector<int> rep(m.vertices.size());
+  auto key = [&](Vec3 p, int dx, int dy, int dz) {
+    return std::make_tuple(static_cast<long>(std::floor(p.x / cell)) + dx, static_cast<long>(std::floor(p.y / cell)) + dy,
+                           static_cast<long>(std::floor(p.z / cell)) + dz);
+  };
+  for (std::size_t i = 0; i < m.vertices.size(); ++i) {
+    const Vec3 p = m.vertices[i];
+    int found = -1;
+    for (int dx = -1; dx <= 1 && found < 0; ++dx)
+      for (int dy = -1; dy <= 1 && found < 0; ++dy)
+        for (int dz = -1; dz <= 1 && found < 0; ++dz) {
+          auto it = grid.find(key(p, dx, dy, dz));
+          if (it == grid.end()) continue;
+          for (int j : it->second)
+            if (length(m.vertices[j] - p) <= tolerance) {
+              found = j;
+              break;
+            }
+        }
+    rep[i] = found >= 0 ? found : static_cast<int>(i);
+    if (found < 0) grid[key(p, 0, 0, 0)].push_back(static_cast<int>(i));
+  }
+  std::vector<int> new_index(m.vertices.size(), -1);
+  std::vector<Vec3> verts;
+  for (std::size_t i = 0; i < m.vertices.size(); ++i)
+    if (rep[i] == static_cast<int>(i)) {
+      new_index[i] = static_cast<int>(verts.size());
+      verts.push_back(m.vertices[i]);
+    }
+  std::vector<Tri> tris;
+  for (const Tri& t : m.triangles) {
+    const Tri r{new_index[rep[t.a]], new_index[rep[t.b]], new_index[rep[t.c]]};
+    if (r.a != r.b && r.b != r.c && r.a != r.c) tris.push_back(r);
+  }
+  const int merged = static_cast<int>(m.vertices.size() - verts.size());
+  m.vertices.swap(verts);
+  m.triangles.swap(tris);
+  return merged;
+}
+
+inline void write_obj(const std::string& path, const std::vector<Vec3>& v, const std::vector<Tri>& t) {
+  std::ofstream f(path);
+  if (!f) throw Error(path + ": cannot write");
+  f.setf(std::ios::fixed);
+  f.precision(6);
+  for (const Vec3& p : v) f << "v " << p.x << ' ' << p.y << ' ' << p.z << '\n';
+  for (const Tri& tri : t) f << "f " << tri.a + 1 << ' ' << tri.b + 1 << ' ' << tri.c + 1 << '\n';
+  if (!f) throw Error(path + ": write failed");
+}
+
+// The frames of a body sequence: NAME<k>.obj files of one folder in numeric
+// order of k (shell0.obj, shell1.obj, ...), or the sorted .obj files.
+inline std::vector<std::string> sequence_files(const std::string& folder) {
+  if (!std::filesystem::is_directory(folder)) throw InputError(folder + ": not a folder");
+  std::vector<std::pair<long, std::string>> files;
+  for (const auto& e : std::filesystem::directory_iterator(folder)) {
+    if (e.path().extension() != ".obj") continue;
+    const std::string stem = e.path().stem().string();
+    std::size_t d = stem.size();
+    while (d > 0 && std::isdigit(static_cast<unsigned char>(stem[d - 1]))) --d;
+    const long k = d < stem.size() ? std::stol(stem.substr(d)) : -1;
+    files.push_back({k, e.path().string()});
+  }
+  std::sort(files.begin(), files.end());
+  std::vector<std::string> out;
+  for (const auto& f : files) out.push_back(f.second);
+  if (out.empty()) throw InputError(folder + ": no .obj frames in the folder");
+  return out;
+}
+
+}  // namespace tryon::io

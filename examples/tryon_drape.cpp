@@ -1,0 +1,225 @@
+// tryon-drape: drape a garment (OBJ) on a body sequence (a folder of OBJ
+// frames with fixed topology), write the cloth per frame as OBJ and report
+// per-stage times and quality.
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+
+#include "io/obj_io.hpp"
+#include "tryon/backends/cpu.hpp"
+#include "tryon/simulator.hpp"
+#ifdef TRYON_HAVE_CUDA
+#include "tryon/cuda.hpp"
+#endif
+
+using namespace tryon;
+
+namespace {
+
+struct Options {
+  std::string body_sequence, garment, out = "out", backend = "auto", integrator = "verlet", material = "cotton";
+  std::string metrics_csv;
+  std::vector<float> garment_offset{0.f, 0.f, 0.f};
+  int garment_vertices = 0, frames = 0, iterations = 25;
+  float fps = 25.f, thickness = 0.004f, weld = 0.0002f;
+  bool write_body = false, require_quality = false, resolve_initial = false, no_feature_points = false;
+};
+
+struct Totals {
+  int frames = 0, worst_inside = 0;
+  double dbvh = 0, fp = 0, sbvh = 0, iter = 0, total = 0, wall = 0;
+  double max_depth = 0, mean_depth_max = 0, max_strain = 0, mean_strain_max = 0, seam_gap = 0;
+  long feature_points = 0;
+  bool finite = true, in_bounds = true;
+};
+
+template <class Sim>
+Totals run(Sim& sim, const Options& o, const std::vector<std::string>& frames, const TriMesh& garment,
+           const TriMesh& body0) {
+  Totals t;
+  std::ofstream csv;
+  if (!o.metrics_csv.empty()) {
+    csv.open(o.metrics_csv);
+    if (!csv) throw Error(o.metrics_csv + ": cannot write");
+    csv << "frame,total_ms,dbvh_ms,feature_points_ms,sbvh_ms,iterations_ms,feature_points,contacts,inside,max_depth_m,"
+           "mean_depth_m,max_strain,mean_strain,max_seam_gap_m,finite\n";
+  }
+  Aabb bounds = empty_aabb();
+  const int count = static_cast<int>(frames.size());
+  for (int k = 1; k < count; ++k) {
+    const TriMesh body = io::read_obj(frames[k]);
+    if (body.vertices.size() != body0.vertices.size() || body.triangles.size() != body0.triangles.size())
+      throw InputError(frames[k] + ": the body has " + std::to_string(body.vertices.size()) + " vertices and " +
+                       std::to_string(body.triangles.size()) + " triangles, frame 0 has " +
+                       std::to_string(body0.vertices.size()) + " and " + std::to_string(body0.triangles.size()));
+    bounds = empty_aabb();
+    for (const Vec3& v : body.vertices) bounds = merge(bounds, v);
+    const auto w0 = std::chrono::steady_clock::now();
+    sim.step(to_matrix(body.vertices));
+    const FrameStats s = sim.stats();  // synchronizes
+    t.wall += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - w0).count();
+    const QualityMetrics q = sim.measure();
+    ++t.frames;
+    t.dbvh += s.dbvh_ms;
+    t.fp += s.feature_points_ms;
+    t.sbvh += s.sbvh_ms;
+    t.iter += s.iterations_ms;
+    t.total += s.total_ms;
+    t.feature_points += s.feature_points;
+    t.worst_inside = std::max(t.worst_inside, q.inside);
+    t.max_depth = std::max(t.max_depth, q.max_depth);
+    t.mean_depth_max = std::max(t.mean_depth_max, q.mean_depth);
+    t.max_strain = std::max(t.max_strain, q.max_strain);
+    t.mean_strain_max = std::max(t.mean_strain_max, q.mean_strain);
+    t.seam_gap = std::max(t.seam_gap, q.max_seam_gap);
+    t.finite = t.finite && q.finite;
+    const MatrixX3f x = sim.positions();
+    const Aabb grown = inflate(bounds, 0.5f);
+    for (Eigen::Index i = 0; i < x.rows(); ++i)
+      if (!contains(grown, Aabb{{x(i, 0), x(i, 1), x(i, 2)}, {x(i, 0), x(i, 1), x(i, 2)}})) t.in_bounds = false;
+    if (csv)
+      csv << k << ',' << s.total_ms << ',' << s.dbvh_ms << ',' << s.feature_points_ms << ',' << s.sbvh_ms << ','
+          << s.iterations_ms << ',' << s.feature_points << ',' << s.contacts << ',' << q.inside << ',' << q.max_depth
+          << ',' << q.mean_depth << ',' << q.max_strain << ',' << q.mean_strain << ',' << q.max_seam_gap << ','
+          << q.finite << '\n';
+    char name[64];
+    std::snprintf(name, sizeof name, "/cloth_%04d.obj", k);
+    std::vector<Vec3> xv(x.rows());
+    for (Eigen::Index i = 0; i < x.rows(); ++i) xv[i] = {x(i, 0), x(i, 1), x(i, 2)};
+    io::write_obj(o.out + name, xv, garment.triangles);
+    if (o.write_body) {
+      std::snprintf(name, sizeof name, "/body_%04d.obj", k);
+      io::write_obj(o.out + name, body.vertices, body.triangles);
+    }
+    const int bar = 30, filled = bar * k / (count - 1);
+    std::fprintf(stderr, "\r[%.*s%*s] frame %d/%d  %.1f simulated frames/s  inside %d ", filled,
+                 "##############################", bar - filled, "", k, count - 1, 1000.0 * t.frames / t.wall, q.inside);
+  }
+  std::fprintf(stderr, "\n");
+  return t;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  CLI::App app{"Drape a garment on an animated body with tryon"};
+  app.add_option("--body-sequence", o.body_sequence, "Folder of body frames NAME<k>.obj (fixed topology)")->required();
+  app.add_option("--garment", o.garment, "Garment OBJ, draped on frame 0")->required();
+  app.add_option("--garment-vertices", o.garment_vertices,
+                 "Keep only the first N vertices of the garment file (the rest is another mesh)");
+  app.add_option("--garment-offset", o.garment_offset, "Translation x,y,z applied to the garment")->delimiter(',')->expected(3);
+  app.add_option("--weld", o.weld, "Merge garment vertices closer than this (m); 0 keeps panels apart");
+  app.add_option("--frames", o.frames, "Number of body frames to use (0: all)");
+  app.add_option("--fps", o.fps, "Body frame rate");
+  app.add_option("--iterations", o.iterations, "Iterations per frame");
+  app.add_option("--thickness", o.thickness, "Cloth-body distance kept (m)");
+  app.add_option("--material", o.material, "cotton, silk or denim");
+  app.add_option("--integrator", o.integrator, "verlet or xpbd")->check(CLI::IsMember({"verlet", "xpbd"}));
+  app.add_option("--backend", o.backend, "cpu, cuda or auto (cuda where a GPU is usable)")
+      ->check(CLI::IsMember({"cpu", "cuda", "auto"}));
+  app.add_option("--out", o.out, "Output folder");
+  app.add_option("--metrics-csv", o.metrics_csv, "Write per-frame times and quality to this CSV file");
+  app.add_flag("--write-body", o.write_body, "Also write the body per frame");
+  app.add_flag("--resolve-initial", o.resolve_initial, "Push garment vertices that start inside the body out");
+  app.add_flag("--no-feature-points", o.no_feature_points, "Switch the feature points off (to measure their effect)");
+  app.add_flag("--require-quality", o.require_quality,
+               "Exit with 1 unless: 0 vertices inside at every frame, max depth <= thickness/2, mean strain <= 2 %, "
+               "max strain <= 10 %, no NaN, cloth within the body's box grown by 0.5 m");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    std::vector<std::string> frames = io::sequence_files(o.body_sequence);
+    if (o.frames > 0 && o.frames < static_cast<int>(frames.size())) frames.resize(o.frames);
+    if (frames.size() < 2) throw InputError(o.body_sequence + ": need at least two frames");
+    const TriMesh body0 = io::read_obj(frames[0]);
+    TriMesh garment = io::read_obj(o.garment);
+    if (o.garment_vertices > 0) garment = io::take_vertices(garment, o.garment_vertices);
+    const int merged = io::weld(garment, o.weld);
+    translate(garment, {o.garment_offset[0], o.garment_offset[1], o.garment_offset[2]});
+    std::filesystem::create_directories(o.out);
+
+    SimParams p;
+    p.frame_dt = 1.f / o.fps;
+    p.iterations = o.iterations;
+    p.thickness = o.thickness;
+    p.collision_radius = std::max(p.collision_radius, o.thickness);
+    p.material = Material::by_name(o.material);
+    p.resolve_initial_penetration = o.resolve_initial;
+    p.feature_points = !o.no_feature_points;
+    const Garment g{to_matrix(garment.vertices), to_matrix(garment.triangles), {}, {}, {}, {}};
+    const Body b{to_matrix(body0.vertices), to_matrix(body0.triangles)};
+
+    std::string backend = o.backend;
+#ifdef TRYON_HAVE_CUDA
+    std::string why;
+    if (backend == "auto") backend = cuda::available(&why) ? "cuda" : "cpu";
+#else
+    if (backend == "cuda") throw BackendError("tryon-drape was built without the CUDA backend");
+    if (backend == "auto") backend = "cpu";
+#endif
+    std::string device = "CPU (OpenMP)";
+    std::printf("tryon-drape: garment %zu vertices, %zu triangles (%d welded); body %zu vertices, %zu triangles; "
+                "%zu frames; backend %s, %s, %d iterations\n",
+                garment.vertices.size(), garment.triangles.size(), merged, body0.vertices.size(),
+                body0.triangles.size(), frames.size(), backend.c_str(), o.integrator.c_str(), o.iterations);
+    Totals t;
+    auto go = [&](auto& sim) { t = run(sim, o, frames, garment, body0); };
+    if (backend == "cpu") {
+      if (o.integrator == "xpbd") {
+        Simulator<CpuBackend, Xpbd, Lbvh> sim(g, b, p);
+        go(sim);
+      } else {
+        Simulator<CpuBackend, Verlet, Lbvh> sim(g, b, p);
+        go(sim);
+      }
+    } else {
+#ifdef TRYON_HAVE_CUDA
+      device = cuda::device_name();
+      if (o.integrator == "xpbd") {
+        cuda::Simulator<Xpbd, Lbvh> sim(g, b, p);
+        go(sim);
+      } else {
+        cuda::Simulator<Verlet, Lbvh> sim(g, b, p);
+        go(sim);
+      }
+#endif
+    }
+    const double n = std::max(1, t.frames);
+    char summary[2048];
+    std::snprintf(summary, sizeof summary,
+                  "device                      %s\n"
+                  "frames simulated            %d\n"
+                  "time per frame (ms)         %.3f  (wall, step + stats: %.3f)\n"
+                  "  D-BVH                     %.3f\n"
+                  "  feature points            %.3f  (%.1f vertices a frame)\n"
+                  "  S-BVH + contacts          %.3f\n"
+                  "  iterations                %.3f\n"
+                  "vertices inside (worst)     %d\n"
+                  "max penetration (mm)        %.3f\n"
+                  "mean penetration (mm, worst frame) %.3f\n"
+                  "edge strain max (%%)         %.2f\n"
+                  "edge strain mean (%%, worst frame) %.3f\n"
+                  "NaN/Inf                     %s\n"
+                  "within body box + 0.5 m     %s\n",
+                  device.c_str(), t.frames, t.total / n, t.wall / n, t.dbvh / n, t.fp / n, t.feature_points / n,
+                  t.sbvh / n, t.iter / n, t.worst_inside, 1e3 * t.max_depth, 1e3 * t.mean_depth_max,
+                  100 * t.max_strain, 100 * t.mean_strain_max, t.finite ? "none" : "FOUND",
+                  t.in_bounds ? "yes" : "NO");
+    std::printf("%s", summary);
+    std::ofstream(o.out + "/summary.txt") << summary;
+    if (o.require_quality) {
+      const bool ok = t.worst_inside == 0 && t.max_depth <= 0.5 * o.thickness && t.mean_strain_max <= 0.02 &&
+                      t.max_strain <= 0.10 && t.finite && t.in_bounds;
+      std::printf("quality bar: %s\n", ok ? "met" : "MISSED");
+      return ok ? 0 : 1;
+    }
+    return t.finite ? 0 : 1;
+  } catch (const tryon::Error& e) {
+    std::fprintf(stderr, "tryon-drape: error: %s\n", e.what());
+    return 2;
+  }
+}
