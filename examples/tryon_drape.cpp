@@ -22,7 +22,7 @@ namespace {
 
 struct Options {
   std::string body_sequence, garment, out = "out", backend = "auto", integrator = "verlet", material = "cotton";
-  std::string metrics_csv;
+  std::string metrics_csv, stitches;
   std::vector<float> garment_offset{0.f, 0.f, 0.f};
   int garment_vertices = 0, frames = 0, iterations = 25;
   float fps = 25.f, thickness = 0.004f, weld = 0.0002f;
@@ -113,6 +113,7 @@ int main(int argc, char** argv) {
   app.add_option("--garment-vertices", o.garment_vertices,
                  "Keep only the first N vertices of the garment file (the rest is another mesh)");
   app.add_option("--garment-offset", o.garment_offset, "Translation x,y,z applied to the garment")->delimiter(',')->expected(3);
+  app.add_option("--stitches", o.stitches, "OBJ with `stitch a b c ratio` lines (0-based) that sew the panels");
   app.add_option("--weld", o.weld, "Merge garment vertices closer than this (m); 0 keeps panels apart");
   app.add_option("--frames", o.frames, "Number of body frames to use (0: all)");
   app.add_option("--fps", o.fps, "Body frame rate");
@@ -138,6 +139,11 @@ int main(int argc, char** argv) {
     const TriMesh body0 = io::read_obj(frames[0]);
     TriMesh garment = io::read_obj(o.garment);
     if (o.garment_vertices > 0) garment = io::take_vertices(garment, o.garment_vertices);
+    std::vector<Stitch> stitches;
+    if (!o.stitches.empty()) {
+      if (o.weld > 0.f) throw InputError("--stitches and --weld renumber differently: give --weld 0 with --stitches");
+      stitches = io::read_stitches(o.stitches, static_cast<int>(garment.vertices.size()));
+    }
     const int merged = io::weld(garment, o.weld);
     translate(garment, {o.garment_offset[0], o.garment_offset[1], o.garment_offset[2]});
     std::filesystem::create_directories(o.out);
@@ -150,7 +156,7 @@ int main(int argc, char** argv) {
     p.material = Material::by_name(o.material);
     p.resolve_initial_penetration = o.resolve_initial;
     p.feature_points = !o.no_feature_points;
-    const Garment g{to_matrix(garment.vertices), to_matrix(garment.triangles), {}, {}, {}, {}};
+    const Garment g{to_matrix(garment.vertices), to_matrix(garment.triangles), {}, stitches, {}, {}};
     const Body b{to_matrix(body0.vertices), to_matrix(body0.triangles)};
 
     std::string backend = o.backend;
@@ -163,9 +169,9 @@ int main(int argc, char** argv) {
 #endif
     std::string device = "CPU (OpenMP)";
     std::printf("tryon-drape: garment %zu vertices, %zu triangles (%d welded); body %zu vertices, %zu triangles; "
-                "%zu frames; backend %s, %s, %d iterations\n",
+                "%zu stitches; %zu frames; backend %s, %s, %d iterations\n",
                 garment.vertices.size(), garment.triangles.size(), merged, body0.vertices.size(),
-                body0.triangles.size(), frames.size(), backend.c_str(), o.integrator.c_str(), o.iterations);
+                body0.triangles.size(), stitches.size(), frames.size(), backend.c_str(), o.integrator.c_str(), o.iterations);
     Totals t;
     auto go = [&](auto& sim) { t = run(sim, o, frames, garment, body0); };
     if (backend == "cpu") {
@@ -203,11 +209,12 @@ int main(int argc, char** argv) {
                   "mean penetration (mm, worst frame) %.3f\n"
                   "edge strain max (%%)         %.2f\n"
                   "edge strain mean (%%, worst frame) %.3f\n"
+                  "max stitch gap (mm)         %.3f\n"
                   "NaN/Inf                     %s\n"
                   "within body box + 0.5 m     %s\n",
                   device.c_str(), t.frames, t.total / n, t.wall / n, t.dbvh / n, t.fp / n, t.feature_points / n,
                   t.sbvh / n, t.iter / n, t.worst_inside, 1e3 * t.max_depth, 1e3 * t.mean_depth_max,
-                  100 * t.max_strain, 100 * t.mean_strain_max, t.finite ? "none" : "FOUND",
+                  100 * t.max_strain, 100 * t.mean_strain_max, 1e3 * t.seam_gap, t.finite ? "none" : "FOUND",
                   t.in_bounds ? "yes" : "NO");
     std::printf("%s", summary);
     std::ofstream(o.out + "/summary.txt") << summary;

@@ -11,4 +11,5 @@ cmake --build "$build" -j2 --target tryon-drape
 backend=cpu
 nvidia-smi -L >/dev/null 2>&1 && [ -x "$build/examples/tryon-drape" ] && backend=auto
 "$build/examples/tryon-drape" --body-sequence "$build/data/rumba" --garment "$build/data/dress_knife_drape.obj" \
-  --garment-vertices 15656 --garment-offset 0,0.75,0 --backend "$backend" --out out "$@"
+  --garment-vertices 15656 --garment-offset 0,0.75,0 --stitches "$build/data/dress_knife_stage.obj" --weld 0 \
+  --backend "$backend" --out out --metrics-csv out/metrics.csv "$@"

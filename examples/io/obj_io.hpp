@@ -8,10 +8,12 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <sstream>
 #include <string>
 #include <tuple>
 #include <vector>
 
+#include "tryon/cloth/model.hpp"
 #include "tryon/error.hpp"
 #include "tryon/procedural.hpp"
 
@@ -104,6 +106,32 @@ inline int weld(TriMesh& m, float tolerance) {
   m.vertices.swap(verts);
   m.triangles.swap(tris);
   return merged;
+}
+
+// Reads the sewing lines `stitch a b c ratio` of an OBJ file (Codim-IPC's
+// convention: 0-based vertex indices): vertex a is sewn to the point
+// (1-ratio)*b + ratio*c. Other lines are ignored.
+inline std::vector<Stitch> read_stitches(const std::string& path, int num_vertices) {
+  std::ifstream f(path);
+  if (!f) throw InputError(path + ": no such file");
+  std::vector<Stitch> out;
+  std::string line;
+  for (int number = 1; std::getline(f, line); ++number) {
+    if (line.rfind("stitch", 0) != 0) continue;
+    std::istringstream in(line.substr(6));
+    Stitch s{};
+    if (!(in >> s.a >> s.b >> s.c >> s.ratio))
+      throw InputError(path + ":" + std::to_string(number) + ": malformed stitch line (want: stitch a b c ratio)");
+    for (int k : {s.a, s.b, s.c})
+      if (k < 0 || k >= num_vertices)
+        throw InputError(path + ":" + std::to_string(number) + ": stitch vertex " + std::to_string(k) +
+                         " out of range [0, " + std::to_string(num_vertices) + ")");
+    if (!(s.ratio >= 0.f && s.ratio <= 1.f))
+      throw InputError(path + ":" + std::to_string(number) + ": stitch ratio outside [0, 1]");
+    out.push_back(s);
+  }
+  if (out.empty()) throw InputError(path + ": no stitch lines");
+  return out;
 }
 
 inline void write_obj(const std::string& path, const std::vector<Vec3>& v, const std::vector<Tri>& t) {
