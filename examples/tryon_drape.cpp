@@ -10,6 +10,7 @@
 #include <memory>
 
 #include "io/obj_io.hpp"
+#include "tryon/attach.hpp"
 #include "tryon/backends/cpu.hpp"
 #include "tryon/simulator.hpp"
 #ifdef TRYON_HAVE_CUDA
@@ -25,7 +26,7 @@ struct Options {
   std::string metrics_csv, stitches;
   std::vector<float> garment_offset{0.f, 0.f, 0.f};
   int garment_vertices = 0, frames = 0, iterations = 25;
-  float fps = 25.f, thickness = 0.004f, weld = 0.0002f;
+  float fps = 25.f, thickness = 0.004f, weld = 0.0002f, attach_within = 0.f, attach_above = -1e30f;
   bool write_body = false, require_quality = false, resolve_initial = false, no_feature_points = false;
 };
 
@@ -114,6 +115,9 @@ int main(int argc, char** argv) {
                  "Keep only the first N vertices of the garment file (the rest is another mesh)");
   app.add_option("--garment-offset", o.garment_offset, "Translation x,y,z applied to the garment")->delimiter(',')->expected(3);
   app.add_option("--stitches", o.stitches, "OBJ with `stitch a b c ratio` lines (0-based) that sew the panels");
+  app.add_option("--attach-within", o.attach_within,
+                 "Attach garment vertices closer than this (m) to the body at frame 0 (0: none)");
+  app.add_option("--attach-above", o.attach_above, "Only attach vertices at least this high (y, m)");
   app.add_option("--weld", o.weld, "Merge garment vertices closer than this (m); 0 keeps panels apart");
   app.add_option("--frames", o.frames, "Number of body frames to use (0: all)");
   app.add_option("--fps", o.fps, "Body frame rate");
@@ -156,8 +160,10 @@ int main(int argc, char** argv) {
     p.material = Material::by_name(o.material);
     p.resolve_initial_penetration = o.resolve_initial;
     p.feature_points = !o.no_feature_points;
-    const Garment g{to_matrix(garment.vertices), to_matrix(garment.triangles), {}, stitches, {}, {}};
+    Garment g{to_matrix(garment.vertices), to_matrix(garment.triangles), {}, stitches, {}, {}};
     const Body b{to_matrix(body0.vertices), to_matrix(body0.triangles)};
+    if (o.attach_within > 0.f)
+      g.attachments = bind_to_body(g.positions, vertices_near_body(g.positions, b, o.attach_within, o.attach_above), b);
 
     std::string backend = o.backend;
 #ifdef TRYON_HAVE_CUDA
@@ -169,9 +175,9 @@ int main(int argc, char** argv) {
 #endif
     std::string device = "CPU (OpenMP)";
     std::printf("tryon-drape: garment %zu vertices, %zu triangles (%d welded); body %zu vertices, %zu triangles; "
-                "%zu stitches; %zu frames; backend %s, %s, %d iterations\n",
+                "%zu stitches, %zu attached; %zu frames; backend %s, %s, %d iterations\n",
                 garment.vertices.size(), garment.triangles.size(), merged, body0.vertices.size(),
-                body0.triangles.size(), stitches.size(), frames.size(), backend.c_str(), o.integrator.c_str(), o.iterations);
+                body0.triangles.size(), stitches.size(), g.attachments.size(), frames.size(), backend.c_str(), o.integrator.c_str(), o.iterations);
     Totals t;
     auto go = [&](auto& sim) { t = run(sim, o, frames, garment, body0); };
     if (backend == "cpu") {

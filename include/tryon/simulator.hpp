@@ -12,13 +12,16 @@
 //   4. Iterations, `iterations` times, each a substep of frame_dt/iterations:
 //               a. Integrate: Verlet prediction; pins and attachments placed.
 //               b. ProjectColour, once per constraint colour in turn: coloured
-//                  Gauss-Seidel over stretch, bend and seam constraints.
+//                  Gauss-Seidel over stretch, bend and seam constraints;
+//                  then ApplyTethers (long-range attachments), where the
+//                  garment has pinned or attached vertices.
 //               c. Collide: per vertex, push out of its candidate triangle to
 //                  the thickness, with friction.
 #pragma once
 
 #include <Eigen/Core>
 #include <cfloat>
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <utility>
@@ -172,6 +175,9 @@ class Simulator {
     }
     topology_ = build_cloth_topology(rest, tris, garment.stitches, params_.material.density, fixed);
     const BodyTopology bt = build_body_topology(num_body_vertices_, body_tris);
+    has_tethers_ = params_.long_range_attachments &&
+                   std::find(fixed.begin(), fixed.end(), 1) != fixed.end();
+    if (has_tethers_) tethers_.upload(build_tethers(rest, tris, garment.stitches, fixed));
 
     x_.upload(start);
     x_prev_.upload(start);
@@ -392,6 +398,7 @@ class Simulator {
         project.begin = colours[c];
         backend_.for_each(colours[c + 1] - colours[c], project);
       }
+      if (has_tethers_) backend_.for_each(num_vertices_, ApplyTethers{x_.data(), tethers_.data()});
       backend_.for_each(num_vertices_, collide);
     }
   }
@@ -433,6 +440,8 @@ class Simulator {
   Buffer<Attachment> attach_;
   Buffer<float> inv_mass_, type_stiffness_, type_compliance_, scratch_;
   Buffer<DistanceConstraint> constraints_;
+  Buffer<Tether> tethers_;
+  bool has_tethers_ = false;
   Buffer<Tri> body_tris_;
   Buffer<int> edge_neighbor_, vertex_offsets_, vertex_corners_;
   Buffer<Vec3> body_prev_, body_cur_, face_normals_, vertex_normals_, edge_normals_;

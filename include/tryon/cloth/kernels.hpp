@@ -256,6 +256,24 @@ struct ProjectColour {
   }
 };
 
+// Per vertex, after the constraint colours: pull a free vertex back onto the
+// sphere around its anchor when it strays farther than the rest path length.
+// Only the free vertex moves (the anchor is fixed), so vertices do not
+// conflict, and the support of pins and attachments reaches the whole garment
+// in one pass instead of one edge per iteration.
+struct ApplyTethers {
+  Vec3* x;
+  const Tether* tethers;
+  TRYON_HD void operator()(int i) const {
+    const Tether t = tethers[i];
+    if (t.anchor < 0) return;
+    const Vec3 a = x[t.anchor];
+    const Vec3 d = x[i] - a;
+    const float len = length(d);
+    if (len > t.rest) x[i] = a + d * (t.rest / len);
+  }
+};
+
 // Once per frame, after the S-BVH: each cloth vertex's nearest body triangle
 // within reach, the candidate that the iterations collide with. The body is
 // static during the iterations, so one query a frame replaces one per

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <queue>
 #include <string>
 #include <utility>
 #include <vector>
@@ -160,6 +161,66 @@ inline ClothTopology build_cloth_topology(const std::vector<Vec3>& rest, const s
   }
   colour_constraints(topo, n);
   return topo;
+}
+
+// A long-range attachment (Kim, Chentanez and Mueller 2012): a free vertex
+// may be no farther from its anchor (the nearest pinned or attached vertex
+// along the fabric) than the rest path length between them.
+struct Tether {
+  int anchor;  // -1: none
+  float rest;
+};
+
+// For each free vertex, the nearest fixed vertex along the fabric and the
+// distance to it: a multi-source Dijkstra over the rest-shape edges and the
+// stitches. Path lengths over edges are never shorter than the geodesic, so a
+// tether never resists a deformation that keeps the fabric's lengths.
+inline std::vector<Tether> build_tethers(const std::vector<Vec3>& rest, const std::vector<Tri>& tris,
+                                         const std::vector<Stitch>& stitches, const std::vector<char>& fixed) {
+  const int n = static_cast<int>(rest.size());
+  std::vector<std::vector<std::pair<int, float>>> adj(n);
+  auto link = [&](int a, int b, float w) {
+    adj[a].push_back({b, w});
+    adj[b].push_back({a, w});
+  };
+  for (const Tri& t : tris) {
+    const int v[3] = {t.a, t.b, t.c};
+    for (int k = 0; k < 3; ++k) link(v[k], v[(k + 1) % 3], length(rest[v[k]] - rest[v[(k + 1) % 3]]));
+  }
+  for (const Stitch& st : stitches) {
+    const Vec3 q = rest[st.b] * (1.f - st.ratio) + rest[st.c] * st.ratio;
+    link(st.a, st.b, length(rest[st.a] - q) + length(q - rest[st.b]));
+    link(st.a, st.c, length(rest[st.a] - q) + length(q - rest[st.c]));
+  }
+  std::vector<Tether> out(n, Tether{-1, 0.f});
+  std::vector<double> dist(n, 1e300);
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
+  for (int i = 0; i < n; ++i)
+    if (i < static_cast<int>(fixed.size()) && fixed[i]) {
+      dist[i] = 0.0;
+      out[i].anchor = i;
+      queue.push({0.0, i});
+    }
+  while (!queue.empty()) {
+    const auto [d, v] = queue.top();
+    queue.pop();
+    if (d > dist[v]) continue;
+    for (const auto& [u, w] : adj[v]) {
+      const double nd = d + w;
+      // Ties go to the lower anchor index, so the result does not depend on the queue.
+      if (nd < dist[u] || (nd == dist[u] && out[v].anchor < out[u].anchor)) {
+        dist[u] = nd;
+        out[u].anchor = out[v].anchor;
+        queue.push({nd, u});
+      }
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    if (i < static_cast<int>(fixed.size()) && fixed[i]) out[i] = Tether{-1, 0.f};
+    else if (out[i].anchor >= 0) out[i].rest = static_cast<float>(dist[i]);
+  }
+  return out;
 }
 
 // The body's fixed topology: the triangle across each edge (for the edge

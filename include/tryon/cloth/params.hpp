@@ -52,6 +52,9 @@ struct SimParams {
   float friction_kinetic = 0.3f;
   float relaxation = 1.0f;  // over-relaxation of the Gauss-Seidel constraint projection
   bool feature_points = true;  // the method's local driving; off only to measure its effect
+  // Long-range attachments: each free vertex stays within its rest path
+  // length of the nearest pinned or attached vertex (no effect without any).
+  bool long_range_attachments = true;
   // 1: rebuild the D-BVH every frame; N: rebuild every N frames and refit between.
   int dbvh_rebuild_interval = 1;
   int sbvh_rebuild_interval = 1;
