@@ -20,3 +20,31 @@ add_custom_command(OUTPUT ${TRYON_SCENE_DIR}/rumba/shell0.obj ${TRYON_SCENE_DIR}
   COMMENT "Unpacking the Rumba scene")
 add_custom_target(tryon_scene_data ALL DEPENDS ${TRYON_SCENE_DIR}/rumba/shell0.obj)
 add_dependencies(tryon-drape tryon_scene_data)
+
+if(TRYON_BUILD_TESTS)
+  set(drape $<TARGET_FILE:tryon-drape>)
+  set(scene --body-sequence ${TRYON_SCENE_DIR}/rumba --garment ${TRYON_SCENE_DIR}/dress_knife_drape.obj
+            --garment-vertices 15656 --garment-offset 0,0.75,0 --stitches ${TRYON_SCENE_DIR}/dress_knife_stage.obj
+            --weld 0 --attach-within 0.003 --attach-above 1.1 --backend cpu)
+  # The shipped scene, first 11 frames: the parts of the quality bar that hold
+  # today (see README: the strain bar of 2 % mean and 10 % max is not met yet,
+  # so this guards the present 5 % mean against regressions).
+  add_test(NAME drape_rumba_first_frames
+    COMMAND ${drape} ${scene} --frames 11 --out ${CMAKE_CURRENT_BINARY_DIR}/test-out
+            --metrics-csv ${CMAKE_CURRENT_BINARY_DIR}/test-out/metrics.csv
+            --check-inside 0 --check-depth 0.002 --check-seam-gap 0.008 --check-mean-strain 0.05)
+  set_tests_properties(drape_rumba_first_frames PROPERTIES LABELS cpu PASS_REGULAR_EXPRESSION "checks: passed")
+  # Bad input: each gives a clear error naming the file and the problem.
+  set(data ${PROJECT_SOURCE_DIR}/tests/data)
+  add_test(NAME drape_missing_file COMMAND ${drape} --body-sequence ${TRYON_SCENE_DIR}/rumba --garment /nonexistent.obj)
+  set_tests_properties(drape_missing_file PROPERTIES LABELS cpu PASS_REGULAR_EXPRESSION "/nonexistent.obj: no such file")
+  add_test(NAME drape_bad_index COMMAND ${drape} --body-sequence ${TRYON_SCENE_DIR}/rumba --garment ${data}/bad_index.obj)
+  set_tests_properties(drape_bad_index PROPERTIES LABELS cpu PASS_REGULAR_EXPRESSION "bad_index.obj: .*vertex 99")
+  add_test(NAME drape_nan_vertex COMMAND ${drape} --body-sequence ${TRYON_SCENE_DIR}/rumba --garment ${data}/nan_vertex.obj)
+  set_tests_properties(drape_nan_vertex PROPERTIES LABELS cpu PASS_REGULAR_EXPRESSION "nan_vertex.obj: vertex 3 is NaN or Inf")
+  add_test(NAME drape_not_obj COMMAND ${drape} --body-sequence ${TRYON_SCENE_DIR}/rumba --garment ${data}/not_obj.obj)
+  set_tests_properties(drape_not_obj PROPERTIES LABELS cpu PASS_REGULAR_EXPRESSION "not_obj.obj: the OBJ has no vertices")
+  add_test(NAME drape_changing_body COMMAND ${drape} --body-sequence ${data}/changing --garment ${data}/small_garment.obj)
+  set_tests_properties(drape_changing_body PROPERTIES LABELS cpu
+                       PASS_REGULAR_EXPRESSION "body1.obj: the body has 3 vertices and 1 triangles, frame 0 has 4 and 4")
+endif()

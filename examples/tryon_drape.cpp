@@ -27,6 +27,9 @@ struct Options {
   std::vector<float> garment_offset{0.f, 0.f, 0.f};
   int garment_vertices = 0, frames = 0, iterations = 25;
   float fps = 25.f, thickness = 0.004f, weld = 0.0002f, attach_within = 0.f, attach_above = -1e30f;
+  // Quality checks (negative: not checked); --require-quality sets the bar.
+  int check_inside = -1;
+  float check_mean_strain = -1.f, check_max_strain = -1.f, check_seam_gap = -1.f, check_depth = -1.f;
   bool write_body = false, require_quality = false, resolve_initial = false, no_feature_points = false;
 };
 
@@ -135,7 +138,19 @@ int main(int argc, char** argv) {
   app.add_flag("--require-quality", o.require_quality,
                "Exit with 1 unless: 0 vertices inside at every frame, max depth <= thickness/2, mean strain <= 2 %, "
                "max strain <= 10 %, no NaN, cloth within the body's box grown by 0.5 m");
+  app.add_option("--check-inside", o.check_inside, "Fail if more vertices than this are inside at any frame");
+  app.add_option("--check-depth", o.check_depth, "Fail if the penetration exceeds this (m)");
+  app.add_option("--check-mean-strain", o.check_mean_strain, "Fail if a frame's mean edge strain exceeds this");
+  app.add_option("--check-max-strain", o.check_max_strain, "Fail if any edge strain exceeds this");
+  app.add_option("--check-seam-gap", o.check_seam_gap, "Fail if a stitch opens wider than this (m)");
   CLI11_PARSE(app, argc, argv);
+  if (o.require_quality) {
+    o.check_inside = 0;
+    o.check_depth = 0.5f * o.thickness;
+    o.check_mean_strain = 0.02f;
+    o.check_max_strain = 0.10f;
+    o.check_seam_gap = 2.f * o.thickness;
+  }
   try {
     std::vector<std::string> frames = io::sequence_files(o.body_sequence);
     if (o.frames > 0 && o.frames < static_cast<int>(frames.size())) frames.resize(o.frames);
@@ -224,13 +239,20 @@ int main(int argc, char** argv) {
                   t.in_bounds ? "yes" : "NO");
     std::printf("%s", summary);
     std::ofstream(o.out + "/summary.txt") << summary;
-    if (o.require_quality) {
-      const bool ok = t.worst_inside == 0 && t.max_depth <= 0.5 * o.thickness && t.mean_strain_max <= 0.02 &&
-                      t.max_strain <= 0.10 && t.finite && t.in_bounds;
-      std::printf("quality bar: %s\n", ok ? "met" : "MISSED");
-      return ok ? 0 : 1;
-    }
-    return t.finite ? 0 : 1;
+    bool ok = t.finite && t.in_bounds;
+    auto check = [&](bool failed, const char* what) {
+      if (failed) std::printf("check failed: %s\n", what);
+      ok = ok && !failed;
+    };
+    check(!t.finite, "NaN or Inf in the cloth");
+    check(!t.in_bounds, "cloth left the body's box grown by 0.5 m");
+    check(o.check_inside >= 0 && t.worst_inside > o.check_inside, "vertices inside the body");
+    check(o.check_depth >= 0 && t.max_depth > o.check_depth, "penetration depth");
+    check(o.check_mean_strain >= 0 && t.mean_strain_max > o.check_mean_strain, "mean edge strain");
+    check(o.check_max_strain >= 0 && t.max_strain > o.check_max_strain, "max edge strain");
+    check(o.check_seam_gap >= 0 && t.seam_gap > o.check_seam_gap, "stitch gap");
+    std::printf("checks: %s\n", ok ? "passed" : "FAILED");
+    return ok ? 0 : 1;
   } catch (const tryon::Error& e) {
     std::fprintf(stderr, "tryon-drape: error: %s\n", e.what());
     return 2;

@@ -81,6 +81,27 @@ void hanging_cloth() {
   REQUIRE(x(n * (n + 1) + n, 1) < 0.7f);
 }
 
+// Long-range attachments: the same hanging cloth stretches less with them.
+template <class Sim>
+void long_range_attachments() {
+  const int n = 30;
+  const TriMesh cloth = make_grid(n, n, 0.6f, 0.6f, 1.0f);
+  Garment g = garment_of(cloth);
+  for (int i = 0; i <= n; ++i) g.pinned.push_back(i);  // the whole first row
+  auto run = [&](bool lra) {
+    SimParams p;
+    p.long_range_attachments = lra;
+    Sim sim(g, Body{}, p);
+    for (int f = 0; f < 60; ++f) sim.step(MatrixX3f(0, 3));
+    return sim.measure();
+  };
+  const QualityMetrics with = run(true), without = run(false);
+  INFO("mean strain with LRA " << with.mean_strain << ", without " << without.mean_strain);
+  REQUIRE(with.finite);
+  REQUIRE(with.mean_strain < 0.75 * without.mean_strain);
+  REQUIRE(with.max_strain <= without.max_strain);
+}
+
 template <class Sim>
 void drape_on(const TriMesh& body_mesh, float cloth_height, double max_depth_allowed) {
   const TriMesh cloth = make_grid(40, 40, 1.0f, 1.0f, cloth_height);

@@ -110,6 +110,10 @@ TEST_CASE("cuda: hanging cloth", "[cuda]") {
   scenarios::hanging_cloth<GpuVerlet>();
   scenarios::hanging_cloth<GpuXpbd>();
 }
+TEST_CASE("cuda: long-range attachments", "[cuda]") {
+  require_device();
+  scenarios::long_range_attachments<GpuVerlet>();
+}
 TEST_CASE("cuda: drape on a sphere and a box", "[cuda]") {
   require_device();
   scenarios::drape_sphere<GpuVerlet>();

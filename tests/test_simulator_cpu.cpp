@@ -1,6 +1,7 @@
 #include <catch2/catch.hpp>
 
 #include "scenarios.hpp"
+#include "tryon/attach.hpp"
 #include "tryon/backends/cpu.hpp"
 
 using namespace tryon;
@@ -14,6 +15,48 @@ TEST_CASE("cpu: free fall matches g t^2 / 2", "[sim]") {
 }
 TEST_CASE("cpu: hanging cloth keeps its pins and settles", "[sim]") { scenarios::hanging_cloth<CpuVerlet>(); }
 TEST_CASE("cpu: hanging cloth with XPBD", "[sim]") { scenarios::hanging_cloth<CpuXpbd>(); }
+TEST_CASE("cpu: long-range attachments reduce the stretch of a hanging cloth", "[sim]") {
+  scenarios::long_range_attachments<CpuVerlet>();
+}
+TEST_CASE("cpu: tethers reach each vertex's nearest fixed vertex along the fabric", "[sim]") {
+  // A 1 m strip of 10 edges, fixed at vertex 0 and vertex 10: vertex 3 hangs
+  // from vertex 0 at 0.3 m, vertex 8 from vertex 10 at 0.2 m.
+  std::vector<Vec3> rest;
+  std::vector<Tri> tris;
+  for (int i = 0; i <= 10; ++i) {
+    rest.push_back({0.1f * i, 0.f, 0.f});
+    rest.push_back({0.1f * i, 0.f, 0.05f});
+  }
+  for (int i = 0; i < 10; ++i) {
+    tris.push_back({2 * i, 2 * i + 2, 2 * i + 1});
+    tris.push_back({2 * i + 1, 2 * i + 2, 2 * i + 3});
+  }
+  std::vector<char> fixed(rest.size(), 0);
+  fixed[0] = fixed[20] = 1;
+  const std::vector<Tether> t = build_tethers(rest, tris, {}, fixed);
+  REQUIRE(t[0].anchor == -1);
+  REQUIRE(t[6].anchor == 0);
+  REQUIRE(t[6].rest == Approx(0.3f));
+  REQUIRE(t[16].anchor == 20);
+  REQUIRE(t[16].rest == Approx(0.2f));
+  REQUIRE(t[7].rest >= length(rest[7] - rest[0]));  // never shorter than the straight line
+}
+TEST_CASE("cpu: bind_to_body reproduces the vertex at the rest pose", "[sim]") {
+  using namespace scenarios;
+  const TriMesh sphere = make_sphere({0.f, 0.f, 0.f}, 0.3f, 24, 12);
+  const TriMesh cloth = make_grid(10, 10, 0.4f, 0.4f, 0.302f);
+  const Garment g = garment_of(cloth);
+  const Body b = body_of(sphere);
+  const std::vector<int> near = vertices_near_body(g.positions, b, 0.005f);
+  REQUIRE(!near.empty());
+  REQUIRE(near.size() < cloth.vertices.size());
+  for (const Attachment& a : bind_to_body(g.positions, near, b)) {
+    const Tri t = sphere.triangles[a.triangle];
+    const Vec3 A = sphere.vertices[t.a], B = sphere.vertices[t.b], C = sphere.vertices[t.c];
+    const Vec3 p = A * a.u + B * a.v + C * a.w + triangle_normal(A, B, C) * a.offset;
+    REQUIRE(length(p - cloth.vertices[a.vertex]) < 1e-5f);
+  }
+}
 TEST_CASE("cpu: drape on a sphere leaves nothing inside", "[sim]") { scenarios::drape_sphere<CpuVerlet>(); }
 TEST_CASE("cpu: drape on a box leaves nothing inside", "[sim]") { scenarios::drape_box<CpuVerlet>(); }
 TEST_CASE("cpu: feature points stop tunnelling under fast motion", "[sim]") {
