@@ -172,9 +172,11 @@ struct Tether {
 };
 
 // For each free vertex, the nearest fixed vertex along the fabric and the
-// distance to it: a multi-source Dijkstra over the rest shape's edges, its
-// 2-ring chords and the stitches. On smooth fabric these paths are close to
-// the geodesic and not shorter, so a tether resists stretch and little else.
+// distance to it: a multi-source Dijkstra over the rest shape's edges and the
+// stitches. Paths over edges are never shorter than the geodesic, so a tether
+// never resists a deformation that keeps the fabric's lengths. (Straight 2-ring
+// chords, which shorten the zig-zag, were tried: on the Rumba scene the tighter
+// tethers pulled more cloth into the body, 116 vertices inside against 47.)
 inline std::vector<Tether> build_tethers(const std::vector<Vec3>& rest, const std::vector<Tri>& tris,
                                          const std::vector<Stitch>& stitches, const std::vector<char>& fixed) {
   const int n = static_cast<int>(rest.size());
@@ -183,31 +185,9 @@ inline std::vector<Tether> build_tethers(const std::vector<Vec3>& rest, const st
     adj[a].push_back({b, w});
     adj[b].push_back({a, w});
   };
-  // Edges, and straight links to the 2-ring: a path over edges alone zig-zags
-  // and overestimates the geodesic by several per cent, which a tether would
-  // allow as stretch.
-  std::vector<std::vector<int>> ring(n);
   for (const Tri& t : tris) {
     const int v[3] = {t.a, t.b, t.c};
-    for (int k = 0; k < 3; ++k) {
-      ring[v[k]].push_back(v[(k + 1) % 3]);
-      ring[v[k]].push_back(v[(k + 2) % 3]);
-    }
-  }
-  for (auto& r : ring) {
-    std::sort(r.begin(), r.end());
-    r.erase(std::unique(r.begin(), r.end()), r.end());
-  }
-  for (int v = 0; v < n; ++v) {
-    std::vector<int> two;
-    for (int u : ring[v])
-      for (int w : ring[u])
-        if (w != v) two.push_back(w);
-    for (int u : ring[v]) two.push_back(u);
-    std::sort(two.begin(), two.end());
-    two.erase(std::unique(two.begin(), two.end()), two.end());
-    for (int w : two)
-      if (w > v) link(v, w, length(rest[v] - rest[w]));
+    for (int k = 0; k < 3; ++k) link(v[k], v[(k + 1) % 3], length(rest[v[k]] - rest[v[(k + 1) % 3]]));
   }
   for (const Stitch& st : stitches) {
     const Vec3 q = rest[st.b] * (1.f - st.ratio) + rest[st.c] * st.ratio;
