@@ -221,7 +221,9 @@ class Simulator {
       if (!is_finite(body_vertices_host_[i]))
         throw InputError("step: body vertex " + std::to_string(i) + " is NaN or Inf");
     }
-    std::swap(body_prev_, body_cur_);
+    // Copy rather than swap: the buffers keep their addresses, which the
+    // captured iteration graph of a GPU backend refers to.
+    backend_.copy(body_prev_.data(), body_cur_.data(), body_cur_.size());
     body_cur_.upload(body_vertices_host_);
     ++frame_;
     const bool rebuild_dbvh = (frame_ - 1) % params_.dbvh_rebuild_interval == 0;
@@ -253,7 +255,7 @@ class Simulator {
                                          params_.collision_radius, static_cast<float>(params_.iterations),
                                          candidate_.data()});
     events_[3] = backend_.record();
-    run_iterations();
+    backend_.replay(iterations_graph_, [this] { run_iterations(); });
     events_[4] = backend_.record();
     count_into(hit_.data(), &counters_.data()[0]);
     count_into(contact_.data(), &counters_.data()[1]);
@@ -448,6 +450,7 @@ class Simulator {
   Buffer<Aabb> tri_boxes_, swept_boxes_;
   Buffer<int> hit_, candidate_, contact_, flags_, counters_;
   typename Backend::Event events_[5]{};
+  typename Backend::Graph iterations_graph_;
   FrameStats stats_;
   bool stats_valid_ = false;
 };

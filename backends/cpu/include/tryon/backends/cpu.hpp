@@ -152,6 +152,14 @@ class CpuBackend {
 
   void synchronize() {}
 
+  // The CPU runs a fixed sequence of work directly (the CUDA backend captures
+  // it into a graph).
+  struct Graph {};
+  template <class Enqueue>
+  void replay(Graph&, Enqueue&& enqueue) {
+    enqueue();
+  }
+
   // Stage timing: record() marks a point in the work queue.
   using Event = std::chrono::steady_clock::time_point;
   Event record() { return std::chrono::steady_clock::now(); }

@@ -193,6 +193,42 @@ class CudaBackend {
 
   void synchronize() { TRYON_CUDA_CHECK(cudaStreamSynchronize(stream_)); }
 
+  // A fixed sequence of launches, captured once into a CUDA graph and then
+  // replayed: one launch instead of hundreds. The launches must read and
+  // write the same buffers with the same arguments every time.
+  class Graph {
+   public:
+    Graph() = default;
+    Graph(const Graph&) = delete;
+    Graph& operator=(const Graph&) = delete;
+    ~Graph() {
+      if (exec_) cudaGraphExecDestroy(exec_);
+    }
+
+   private:
+    friend class CudaBackend;
+    cudaGraphExec_t exec_ = nullptr;
+  };
+  template <class Enqueue>
+  void replay(Graph& g, Enqueue&& enqueue) {
+    if (!g.exec_) {
+      cudaGraph_t graph = nullptr;
+      TRYON_CUDA_CHECK(cudaStreamBeginCapture(stream_, cudaStreamCaptureModeThreadLocal));
+      try {
+        enqueue();
+      } catch (...) {
+        cudaStreamEndCapture(stream_, &graph);
+        if (graph) cudaGraphDestroy(graph);
+        throw;
+      }
+      TRYON_CUDA_CHECK(cudaStreamEndCapture(stream_, &graph));
+      const cudaError_t status = cudaGraphInstantiate(&g.exec_, graph, 0);
+      cudaGraphDestroy(graph);
+      TRYON_CUDA_CHECK(status);
+    }
+    TRYON_CUDA_CHECK(cudaGraphLaunch(g.exec_, stream_));
+  }
+
   // Stage timing with CUDA events from a fixed ring (no allocation per frame).
   // A recorded event stays valid until kEvents more have been recorded.
   using Event = int;
