@@ -30,10 +30,14 @@ TRYON_INLINE bool contains(const Aabb& outer, const Aabb& inner) {
          outer.hi.x >= inner.hi.x && outer.hi.y >= inner.hi.y && outer.hi.z >= inner.hi.z;
 }
 // Squared distance from a point to a box (0 inside).
+// (Plain comparisons: on the host fmaxf is a library call, and this is the
+// inner loop of every traversal.)
 TRYON_INLINE float distance_squared(const Aabb& b, Vec3 p) {
-  const float dx = fmaxf(fmaxf(b.lo.x - p.x, 0.f), p.x - b.hi.x);
-  const float dy = fmaxf(fmaxf(b.lo.y - p.y, 0.f), p.y - b.hi.y);
-  const float dz = fmaxf(fmaxf(b.lo.z - p.z, 0.f), p.z - b.hi.z);
+  auto gap = [](float lo, float hi, float v) {
+    const float below = lo - v, above = v - hi;
+    return below > 0.f ? below : (above > 0.f ? above : 0.f);
+  };
+  const float dx = gap(b.lo.x, b.hi.x, p.x), dy = gap(b.lo.y, b.hi.y, p.y), dz = gap(b.lo.z, b.hi.z, p.z);
   return dx * dx + dy * dy + dz * dz;
 }
 TRYON_INLINE Aabb triangle_aabb(Vec3 a, Vec3 b, Vec3 c) { return merge(merge(Aabb{a, a}, b), c); }

@@ -387,19 +387,15 @@ class Simulator {
     const Integrate<Integrator> integrate{x_.data(), x_prev_.data(), inv_mass_.data(), pin_target_.data(),
                                           attach_.data(), body_cur_.data(), body_tris_.data(),
                                           face_normals_.data(), params_.gravity, h, keep};
-    ProjectColour<Integrator> project{x_.data(), inv_mass_.data(), constraints_.data(), 0,
-                                      type_stiffness_.data(), type_compliance_.data(), h, params_.relaxation};
+    const ProjectColour<Integrator> project{x_.data(), inv_mass_.data(), constraints_.data(),
+                                            type_stiffness_.data(), type_compliance_.data(), h, params_.relaxation};
     const Collide collide{x_.data(),         x_prev_.data(),          inv_mass_.data(),
                           body_view(),       edge_neighbor_.data(),   candidate_.data(),
                           params_.thickness, params_.friction_static, params_.friction_kinetic,
                           contact_.data()};
-    const std::vector<int>& colours = topology_.colour_offsets;
     for (int it = 0; it < params_.iterations; ++it) {
       backend_.for_each(num_vertices_, integrate);
-      for (std::size_t c = 0; c + 1 < colours.size(); ++c) {
-        project.begin = colours[c];
-        backend_.for_each(colours[c + 1] - colours[c], project);
-      }
+      backend_.for_each_group(topology_.colour_offsets, project);
       if (has_tethers_) backend_.for_each(num_vertices_, ApplyTethers{x_.data(), tethers_.data()});
       backend_.for_each(num_vertices_, collide);
     }

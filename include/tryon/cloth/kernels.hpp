@@ -92,6 +92,7 @@ struct BodyContact {
   float distance;   // signed: negative inside the body
   Vec3 point;       // closest point on the body
   Vec3 normal;      // pseudo-normal at that point (outward)
+  TriangleFeature feature;  // the part of the triangle that point lies on
 };
 
 TRYON_INLINE Vec3 pseudo_normal(const BodyView& body, int t, TriangleFeature f) {
@@ -118,7 +119,7 @@ TRYON_INLINE BodyContact triangle_contact(const BodyView& body, int t, Vec3 p) {
   const ClosestPoint cp = closest_point_on_triangle(p, body.verts[f.a], body.verts[f.b], body.verts[f.c]);
   const Vec3 n = pseudo_normal(body, t, cp.feature);
   const float d = length(p - cp.point);
-  return BodyContact{t, dot(p - cp.point, n) < 0.f ? -d : d, cp.point, n};
+  return BodyContact{t, dot(p - cp.point, n) < 0.f ? -d : d, cp.point, n, cp.feature};
 }
 
 // Nearest body triangle within `radius`, and p's signed distance to the body.
@@ -128,7 +129,7 @@ template <class View>
 TRYON_HD BodyContact body_contact(const BodyView& body, const View& bvh, Vec3 p, float radius) {
   const float r2 = radius < FLT_MAX ? radius * radius : FLT_MAX;
   const Nearest hit = query_nearest(bvh, p, r2, [&](int t) { return point_triangle_distance2(body, t, p); });
-  if (hit.prim < 0) return BodyContact{-1, FLT_MAX, p, Vec3{0.f, 0.f, 0.f}};
+  if (hit.prim < 0) return BodyContact{-1, FLT_MAX, p, Vec3{0.f, 0.f, 0.f}, TriangleFeature::face};
   return triangle_contact(body, hit.prim, p);
 }
 
@@ -218,21 +219,37 @@ struct Integrate {
   }
 };
 
-// Projects the constraints [begin, begin + n) of one colour: no two of them
-// share a vertex, so each writes its vertices' positions directly, without
-// atomics, and the result does not depend on the order of the threads.
+// Projects constraint c. The caller runs one colour at a time: no two
+// constraints of a colour share a vertex, so each writes its vertices'
+// positions directly, without atomics, and the result does not depend on the
+// order of the threads.
 template <class Integrator>
 struct ProjectColour {
   Vec3* x;
   const float* inv_mass;
   const DistanceConstraint* constraints;
-  int begin;
   const float* type_stiffness;   // per type
   const float* type_compliance;  // per type
   float h;
   float relaxation;
   TRYON_HD void operator()(int i) const {
-    const DistanceConstraint k = constraints[begin + i];
+    const DistanceConstraint k = constraints[i];
+    if (k.v[1] < 0 && k.v[3] < 0) {
+      // Edges and bends: one vertex at each end, weight 1 (the general path
+      // below gives the same numbers, with more work).
+      const int a = k.v[0], b = k.v[2];
+      const float wa = inv_mass[a], wb = inv_mass[b];
+      const Vec3 pa = x[a], pb = x[b];
+      const Vec3 d = pa - pb;
+      const float len = length(d), w_sum = wa + wb;
+      if (!(w_sum > 0.f) || !(len > 1e-12f)) return;
+      const Vec3 dir = d * (1.f / len);
+      const float lambda =
+          relaxation * Integrator::correction(len - k.rest, w_sum, type_stiffness[k.type], type_compliance[k.type], h);
+      x[a] = pa + dir * (lambda * wa);
+      x[b] = pb + dir * (-lambda * wb);
+      return;
+    }
     Vec3 p[4] = {};
     Vec3 end0{0.f, 0.f, 0.f}, end1{0.f, 0.f, 0.f};
     float w_sum = 0.f;
@@ -300,9 +317,10 @@ struct ContactCandidates {
 
 // Per vertex, after the constraints: collide with the body near the vertex's
 // candidate triangle.
-// - The candidate walks to an edge neighbour while that one is closer, so it
-//   follows the vertex as it slides (a one-sided distance to a triangle that
-//   is no longer the nearest could give the wrong side).
+// - While the closest point lies on an edge or a vertex of the candidate, the
+//   candidate walks to a triangle across it that is closer, so it follows the
+//   vertex as it slides (a signed distance to a triangle that is no longer the
+//   nearest can give the wrong side).
 // - Push out to the thickness along the pseudo-normal. The push is not turned
 //   into velocity: x_prev moves with it, the inward normal motion is dropped.
 // - Static and kinetic friction on the tangential motion of the substep.
@@ -322,23 +340,35 @@ struct Collide {
     int t = candidate[i];
     if (t < 0 || inv_mass[i] == 0.f) return;
     Vec3 p = x[i];
-    float best = point_triangle_distance2(body, t, p);
+    BodyContact c = triangle_contact(body, t, p);
     for (int step = 0; step < 8; ++step) {
+      // Closest to the face interior: this triangle is the local nearest. On
+      // an edge or a vertex, the triangles across those edges may be nearer.
+      const TriangleFeature f = c.feature;
+      if (f == TriangleFeature::face) break;
+      const bool across[3] = {f == TriangleFeature::edge_ab || f == TriangleFeature::vertex_a || f == TriangleFeature::vertex_b,
+                              f == TriangleFeature::edge_bc || f == TriangleFeature::vertex_b || f == TriangleFeature::vertex_c,
+                              f == TriangleFeature::edge_ca || f == TriangleFeature::vertex_c || f == TriangleFeature::vertex_a};
+      const float d2 = length_squared(p - c.point);
       int next = t;
+      BodyContact next_c = c;
+      float next_d2 = d2;
       for (int k = 0; k < 3; ++k) {
         const int nb = edge_neighbor[3 * t + k];
-        if (nb < 0) continue;
-        const float d2 = point_triangle_distance2(body, nb, p);
-        if (d2 < best || (d2 == best && nb < next)) {
-          best = d2;
+        if (!across[k] || nb < 0) continue;
+        const BodyContact cn = triangle_contact(body, nb, p);
+        const float dn = length_squared(p - cn.point);
+        if (dn < next_d2 || (dn == next_d2 && nb < next)) {
           next = nb;
+          next_c = cn;
+          next_d2 = dn;
         }
       }
       if (next == t) break;
       t = next;
+      c = next_c;
     }
     candidate[i] = t;
-    const BodyContact c = triangle_contact(body, t, p);
     if (!(c.distance < thickness)) return;
     const Vec3 n = c.normal;
     const float depth = thickness - c.distance;

@@ -55,9 +55,12 @@ struct SimParams {
   // Long-range attachments: each free vertex stays within its rest path
   // length of the nearest pinned or attached vertex (no effect without any).
   bool long_range_attachments = true;
-  // 1: rebuild the D-BVH every frame; N: rebuild every N frames and refit between.
-  int dbvh_rebuild_interval = 1;
-  int sbvh_rebuild_interval = 1;
+  // 1: rebuild the BVH every frame; N: rebuild every N frames and refit in
+  // between (the body's topology is fixed, so a refit is always valid; it only
+  // loosens the tree as the body moves). On the CPU a refit of 10K triangles
+  // took a quarter of a build (bench/README.md).
+  int dbvh_rebuild_interval = 10;
+  int sbvh_rebuild_interval = 10;
   // A garment that starts inside the body is an error unless this is set; then
   // its inside vertices are pushed out at construction.
   bool resolve_initial_penetration = false;

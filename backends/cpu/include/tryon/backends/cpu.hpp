@@ -51,6 +51,21 @@ class CpuBackend {
     for (std::int64_t i = 0; i < count; ++i) f(static_cast<int>(i));
   }
 
+  // Runs f(i) for the groups [offsets[g], offsets[g+1]) one after the other,
+  // each group in parallel (the constraint colours). One parallel region for
+  // all groups: a fork and join per group would cost more than small groups.
+  template <class F>
+  void for_each_group(const std::vector<int>& offsets, const F& f) {
+    const int groups = static_cast<int>(offsets.size()) - 1;
+    if (groups <= 0) return;
+    const bool parallel = offsets.back() - offsets.front() > 2048 * groups / 4;
+#pragma omp parallel if (parallel)
+    for (int g = 0; g < groups; ++g) {
+#pragma omp for schedule(static)
+      for (int i = offsets[g]; i < offsets[g + 1]; ++i) f(i);
+    }
+  }
+
   template <class T>
   void fill(T* dst, std::size_t n, T value) {
     for_each(n, [=](int i) { dst[i] = value; });

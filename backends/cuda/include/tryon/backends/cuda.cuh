@@ -33,6 +33,11 @@ __global__ void for_each_kernel(int n, F f) {
   const int i = blockIdx.x * blockDim.x + threadIdx.x;
   if (i < n) f(i);
 }
+template <class F>
+__global__ void for_each_offset_kernel(int begin, int n, F f) {
+  const int i = blockIdx.x * blockDim.x + threadIdx.x;
+  if (i < n) f(begin + i);
+}
 template <class T>
 struct FillOp {
   T* dst;
@@ -131,6 +136,19 @@ class CudaBackend {
     const int grid = static_cast<int>((n + block - 1) / block);
     cuda_detail::for_each_kernel<<<grid, block, 0, stream_>>>(static_cast<int>(n), f);
     TRYON_CUDA_CHECK(cudaGetLastError());
+  }
+
+  // Runs f(i) for the groups [offsets[g], offsets[g+1]) one after the other,
+  // each group in parallel: a launch per group.
+  template <class F>
+  void for_each_group(const std::vector<int>& offsets, const F& f) {
+    for (std::size_t g = 0; g + 1 < offsets.size(); ++g) {
+      const int n = offsets[g + 1] - offsets[g];
+      if (n == 0) continue;
+      const int block = 256;
+      cuda_detail::for_each_offset_kernel<<<(n + block - 1) / block, block, 0, stream_>>>(offsets[g], n, f);
+      TRYON_CUDA_CHECK(cudaGetLastError());
+    }
   }
 
   template <class T>
