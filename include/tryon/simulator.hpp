@@ -206,6 +206,7 @@ class Simulator {
     counters_.resize(4);
     scratch_.resize(std::max<std::size_t>(num_vertices_, topology_.constraints.size()));
 
+    backend_.fill(candidate_.data(), candidate_.size(), -1);
     update_body_pose(true);
     check_initial_penetration();
     backend_.synchronize();

@@ -305,13 +305,18 @@ struct ContactCandidates {
   View sbvh;
   float radius;
   float substeps;  // iterations per frame: substep motion times this is the frame's motion
-  int* candidate;
+  int* candidate;  // in: last frame's candidate or -1; out: this frame's
   TRYON_HD void operator()(int i) const {
+    const int previous = candidate[i];
     candidate[i] = -1;
     if (inv_mass[i] == 0.f) return;
     const Vec3 p = x[i];
     const float reach = radius + 1.5f * substeps * length(p - x_prev[i]);
-    candidate[i] = query_nearest(sbvh, p, reach * reach, [&](int t) { return point_triangle_distance2(body, t, p); }).prim;
+    // Last frame's candidate bounds the search: the nearest triangle is no
+    // farther than it, so the answer is the same and the traversal shorter.
+    float r2 = reach * reach;
+    if (previous >= 0) r2 = fminf(r2, point_triangle_distance2(body, previous, p));
+    candidate[i] = query_nearest(sbvh, p, r2, [&](int t) { return point_triangle_distance2(body, t, p); }).prim;
   }
 };
 
