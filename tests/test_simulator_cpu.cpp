@@ -91,3 +91,26 @@ TEST_CASE("cpu: the LBVH and brute-force policies give the same simulation", "[s
   const MatrixX3f xa = a.positions(), xb = b.positions();
   REQUIRE(std::memcmp(xa.data(), xb.data(), sizeof(float) * xa.size()) == 0);
 }
+
+TEST_CASE("cpu: constraints from the topology - stretch shear bend seam", "[sim]") {
+  // A 2 x 1 quad strip, each quad split along a diagonal: 7 quad sides
+  // (stretch) and 2 diagonals (shear); 3 interior edges give 3 bends.
+  const TriMesh m = make_grid(2, 1, 2.f, 1.f, 0.f);
+  const ClothTopology t = build_cloth_topology(m.vertices, m.triangles, {{0, 4, 5, 0.5f}}, 1.f, {});
+  REQUIRE(t.count(kStretch) == 7);
+  REQUIRE(t.count(kShear) == 2);
+  REQUIRE(t.count(kBend) == 3);
+  REQUIRE(t.count(kSeam) == 1);
+  // Masses: a third of the adjacent triangles' area, density 1; 2 m^2 in all.
+  double total = 0;
+  for (float w : t.inv_mass) total += 1.0 / w;
+  REQUIRE(total == Approx(2.0));
+  // Colours: no two constraints of a colour share a vertex.
+  for (std::size_t c = 0; c + 1 < t.colour_offsets.size(); ++c) {
+    std::vector<int> used(m.vertices.size(), 0);
+    for (int k = t.colour_offsets[c]; k < t.colour_offsets[c + 1]; ++k)
+      for (int v : t.constraints[k].v)
+        if (v >= 0) REQUIRE(used[v]++ == 0);
+  }
+  REQUIRE(t.colour_offsets.back() == static_cast<int>(t.constraints.size()));
+}

@@ -80,7 +80,7 @@ struct QualityMetrics {
   int inside = 0;             // cloth vertices inside the body
   double max_depth = 0;       // deepest penetration (m)
   double mean_depth = 0;      // mean over the inside vertices (m)
-  double max_strain = 0, mean_strain = 0;  // |l - l0| / l0 over the stretch edges
+  double max_strain = 0, mean_strain = 0;  // |l - l0| / l0 over the mesh edges (stretch and shear)
   double max_seam_gap = 0;    // largest stitch distance (m)
   bool finite = true;         // no NaN or Inf in the positions
   double kinetic_energy = 0;  // from the last substep's motion (J)
@@ -186,8 +186,18 @@ class Simulator {
     inv_mass_.upload(topology_.inv_mass);
     constraints_.upload(topology_.constraints);
     const Material& m = params_.material;
-    type_stiffness_.upload(std::vector<float>{m.stretch_stiffness, m.bend_stiffness, m.seam_stiffness});
-    type_compliance_.upload(std::vector<float>{m.stretch_compliance, m.bend_compliance, m.seam_compliance});
+    // Indexed by ConstraintType.
+    std::vector<float> stiffness(kConstraintTypes), compliance(kConstraintTypes);
+    stiffness[kStretch] = m.stretch_stiffness;
+    stiffness[kShear] = m.shear_stiffness;
+    stiffness[kBend] = m.bend_stiffness;
+    stiffness[kSeam] = m.seam_stiffness;
+    compliance[kStretch] = m.stretch_compliance;
+    compliance[kShear] = m.shear_compliance;
+    compliance[kBend] = m.bend_compliance;
+    compliance[kSeam] = m.seam_compliance;
+    type_stiffness_.upload(stiffness);
+    type_compliance_.upload(compliance);
     body_tris_.upload(bt.tris);
     edge_neighbor_.upload(bt.edge_neighbor);
     vertex_offsets_.upload(bt.vertex_offsets);
@@ -333,7 +343,7 @@ class Simulator {
     }
     q.mean_depth = q.inside ? depth_sum / q.inside : 0.0;
     const std::size_t nc = topology_.constraints.size();
-    backend_.for_each(nc, ConstraintStrain{x_.data(), constraints_.data(), kStretch, scratch_.data()});
+    backend_.for_each(nc, ConstraintStrain{x_.data(), constraints_.data(), scratch_.data()});
     std::vector<float> strain = scratch_.to_host();
     double sum = 0;
     int count = 0;

@@ -405,15 +405,14 @@ struct SignedDistances {
   TRYON_HD void operator()(int i) const { out[i] = body_contact(body, sbvh, x[i], FLT_MAX).distance; }
 };
 
-// |l - l0| / l0 of each constraint of one type (others: -1).
+// |l - l0| / l0 of each mesh edge (stretch and shear constraints; others: -1).
 struct ConstraintStrain {
   const Vec3* x;
   const DistanceConstraint* constraints;
-  int type;
   float* out;
   TRYON_HD void operator()(int c) const {
     const DistanceConstraint k = constraints[c];
-    if (k.type != type || !(k.rest > 0.f)) {
+    if ((k.type != kStretch && k.type != kShear) || !(k.rest > 0.f)) {
       out[c] = -1.f;
       return;
     }

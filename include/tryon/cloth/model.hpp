@@ -15,7 +15,10 @@
 
 namespace tryon {
 
-enum ConstraintType : int { kStretch = 0, kBend = 1, kSeam = 2, kConstraintTypes = 3 };
+// Stretch: mesh edges. Shear: the mesh edges that are the diagonal of a quad
+// (its two triangles are right-angled opposite it, as in a triangulated quad
+// mesh). Bend: the two vertices opposite each interior edge. Seam: stitches.
+enum ConstraintType : int { kStretch = 0, kBend = 1, kSeam = 2, kShear = 3, kConstraintTypes = 4 };
 
 // A distance constraint between two ends; each end is a weighted sum of up to
 // two vertices (-1 unused). Edges and bends use one vertex an end; a stitch
@@ -147,7 +150,16 @@ inline ClothTopology build_cloth_topology(const std::vector<Vec3>& rest, const s
       opposite[{std::min(a, b), std::max(a, b)}].push_back(o);
     }
   }
-  for (const auto& e : opposite) add(e.first.first, e.first.second, kStretch);
+  // The angle at vertex o of triangle (a, b, o), in the rest shape.
+  auto angle_at = [&](int o, int a, int b) { return corner_angle(rest[o], rest[a], rest[b]); };
+  const float right = 1.5707963f, tolerance = 0.35f;  // 20 degrees
+  for (const auto& e : opposite) {
+    const int a = e.first.first, b = e.first.second;
+    bool diagonal = e.second.size() == 2 && e.second[0] != e.second[1];
+    for (std::size_t k = 0; diagonal && k < e.second.size(); ++k)
+      diagonal = std::fabs(angle_at(e.second[k], a, b) - right) < tolerance;
+    add(a, b, diagonal ? kShear : kStretch);
+  }
   for (const auto& e : opposite)
     if (e.second.size() == 2 && e.second[0] != e.second[1]) add(e.second[0], e.second[1], kBend);
   for (std::size_t s = 0; s < stitches.size(); ++s) {

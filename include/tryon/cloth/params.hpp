@@ -7,16 +7,19 @@
 
 namespace tryon {
 
-// Stiffness per constraint type: stretch (mesh edges), bend (the two vertices
-// opposite each interior edge) and seam (stitches, zero rest length). `*_stiffness` (0..1, per iteration) is used
+// Stiffness per constraint type: stretch (mesh edges), shear (the edges that
+// are quad diagonals), bend (the two vertices opposite each interior edge) and
+// seam (stitches, zero rest length). `*_stiffness` (0..1, per iteration) is used
 // by the position-Verlet integrator; `*_compliance` (m/N, the inverse
 // stiffness) by XPBD, whose stiffness does not depend on the iteration count.
 struct Material {
   std::string name = "cotton";
   float density = 0.15f;  // kg per m^2 of cloth
   float stretch_stiffness = 1.0f;
+  float shear_stiffness = 0.8f;
   float bend_stiffness = 0.05f;
   float stretch_compliance = 1e-8f;
+  float shear_compliance = 1e-7f;
   float bend_compliance = 1e-4f;
   float seam_stiffness = 1.0f;
   float seam_compliance = 0.f;
@@ -27,6 +30,8 @@ struct Material {
     Material m;
     m.name = "silk";
     m.density = 0.08f;
+    m.shear_stiffness = 0.5f;
+    m.shear_compliance = 1e-6f;
     m.bend_stiffness = 0.01f;
     m.bend_compliance = 1e-3f;
     return m;
@@ -35,6 +40,8 @@ struct Material {
     Material m;
     m.name = "denim";
     m.density = 0.4f;
+    m.shear_stiffness = 1.0f;
+    m.shear_compliance = 1e-8f;
     m.bend_stiffness = 0.3f;
     m.bend_compliance = 1e-5f;
     return m;

@@ -29,9 +29,9 @@ inline void SimParams::validate() const {
   if (dbvh_rebuild_interval < 1 || sbvh_rebuild_interval < 1) fail("BVH rebuild intervals must be at least 1");
   const Material& m = material;
   if (!(m.density > 0.f)) fail("material density must be positive");
-  for (float s : {m.stretch_stiffness, m.bend_stiffness, m.seam_stiffness})
+  for (float s : {m.stretch_stiffness, m.shear_stiffness, m.bend_stiffness, m.seam_stiffness})
     if (!(s >= 0.f && s <= 1.f)) fail("material stiffness values must be in [0, 1]");
-  for (float c : {m.stretch_compliance, m.bend_compliance, m.seam_compliance})
+  for (float c : {m.stretch_compliance, m.shear_compliance, m.bend_compliance, m.seam_compliance})
     if (!(c >= 0.f) || !std::isfinite(c)) fail("material compliance values must be non-negative and finite");
   if (!(m.damping >= 0.f) || !std::isfinite(m.damping)) fail("material damping must be non-negative");
 }
