@@ -13,6 +13,16 @@
 
 #define TRYON_INLINE TRYON_HD inline
 
+// For the per-element operator() of hot functions: the CPU backend's loops
+// call them through a template, and inlining lets iterations overlap.
+#if defined(__CUDA_ARCH__)
+#define TRYON_HOT __forceinline__
+#elif defined(__GNUC__)
+#define TRYON_HOT __attribute__((always_inline))
+#else
+#define TRYON_HOT
+#endif
+
 namespace tryon {
 
 // Atomics used by per-element functions. On the host they are GCC builtins,

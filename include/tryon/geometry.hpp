@@ -115,7 +115,7 @@ TRYON_INLINE ClosestPoint closest_point_on_triangle(Vec3 p, Vec3 a, Vec3 b, Vec3
   using F = TriangleFeature;
   const Vec3 ab = b - a, ac = c - a, ap = p - a;
   const Vec3 n = cross(ab, ac);
-  const float scale = fmaxf(length_squared(ab), length_squared(ac));
+  const float scale = max_f(length_squared(ab), length_squared(ac));
   if (!(length_squared(n) > 1e-12f * scale * scale)) {
     // Degenerate: the best of the three edges, weights mapped back to a, b, c.
     ClosestPoint best = closest_on_segment(p, a, b, F::edge_ab, F::vertex_a, F::vertex_b);

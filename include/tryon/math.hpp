@@ -43,7 +43,11 @@ TRYON_INLINE Vec3 normalize_or_zero(Vec3 a) {
 }
 TRYON_INLINE Vec3 min3(Vec3 a, Vec3 b) { return {fminf(a.x, b.x), fminf(a.y, b.y), fminf(a.z, b.z)}; }
 TRYON_INLINE Vec3 max3(Vec3 a, Vec3 b) { return {fmaxf(a.x, b.x), fmaxf(a.y, b.y), fmaxf(a.z, b.z)}; }
-TRYON_INLINE float clamp01(float v) { return fminf(fmaxf(v, 0.f), 1.f); }
+// Minimum and maximum by comparison, for hot paths on finite values (the
+// host's fminf/fmaxf are library calls because of their NaN rules).
+TRYON_INLINE float min_f(float a, float b) { return b < a ? b : a; }
+TRYON_INLINE float max_f(float a, float b) { return b > a ? b : a; }
+TRYON_INLINE float clamp01(float v) { return min_f(max_f(v, 0.f), 1.f); }
 TRYON_INLINE bool is_finite(float v) { return v - v == 0.f; }
 TRYON_INLINE bool is_finite(Vec3 a) { return is_finite(a.x) && is_finite(a.y) && is_finite(a.z); }
 

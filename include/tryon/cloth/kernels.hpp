@@ -200,7 +200,7 @@ struct Integrate {
   Vec3 gravity;
   float h;
   float velocity_keep;  // 1 - damping over this substep
-  TRYON_HD void operator()(int i) const {
+  TRYON_HOT TRYON_HD void operator()(int i) const {
     if (inv_mass[i] == 0.f) {
       const Attachment a = attach[i];
       Vec3 target = pin_target[i];
@@ -232,7 +232,7 @@ struct ProjectColour {
   const float* type_compliance;  // per type
   float h;
   float relaxation;
-  TRYON_HD void operator()(int i) const {
+  TRYON_HOT TRYON_HD void operator()(int i) const {
     const DistanceConstraint k = constraints[i];
     if (k.v[1] < 0 && k.v[3] < 0) {
       // Edges and bends: one vertex at each end, weight 1 (the general path
@@ -281,7 +281,7 @@ struct ProjectColour {
 struct ApplyTethers {
   Vec3* x;
   const Tether* tethers;
-  TRYON_HD void operator()(int i) const {
+  TRYON_HOT TRYON_HD void operator()(int i) const {
     const Tether t = tethers[i];
     if (t.anchor < 0) return;
     const Vec3 a = x[t.anchor];
@@ -306,7 +306,7 @@ struct ContactCandidates {
   float radius;
   float substeps;  // iterations per frame: substep motion times this is the frame's motion
   int* candidate;  // in: last frame's candidate or -1; out: this frame's
-  TRYON_HD void operator()(int i) const {
+  TRYON_HOT TRYON_HD void operator()(int i) const {
     const int previous = candidate[i];
     candidate[i] = -1;
     if (inv_mass[i] == 0.f) return;
@@ -315,7 +315,7 @@ struct ContactCandidates {
     // Last frame's candidate bounds the search: the nearest triangle is no
     // farther than it, so the answer is the same and the traversal shorter.
     float r2 = reach * reach;
-    if (previous >= 0) r2 = fminf(r2, point_triangle_distance2(body, previous, p));
+    if (previous >= 0) r2 = min_f(r2, point_triangle_distance2(body, previous, p));
     candidate[i] = query_nearest(sbvh, p, r2, [&](int t) { return point_triangle_distance2(body, t, p); }).prim;
   }
 };
@@ -340,7 +340,7 @@ struct Collide {
   float mu_static;
   float mu_kinetic;
   int* contact;  // per vertex: the body triangle in contact, or -1
-  TRYON_HD void operator()(int i) const {
+  TRYON_HOT TRYON_HD void operator()(int i) const {
     contact[i] = -1;
     int t = candidate[i];
     if (t < 0 || inv_mass[i] == 0.f) return;
@@ -379,14 +379,14 @@ struct Collide {
     const float depth = thickness - c.distance;
     Vec3 v = p - x_prev[i];
     p += n * depth;
-    v -= n * fminf(dot(v, n), 0.f);
+    v -= n * min_f(dot(v, n), 0.f);
     const Vec3 tangent = v - n * dot(v, n);
     const float t_len = length(tangent);
     Vec3 slip{0.f, 0.f, 0.f};
     if (t_len < mu_static * depth)
       slip = -tangent;
     else if (t_len > 0.f)
-      slip = tangent * -fminf(mu_kinetic * depth / t_len, 1.f);
+      slip = tangent * -min_f(mu_kinetic * depth / t_len, 1.f);
     p += slip;
     v += slip;
     x[i] = p;
