@@ -58,11 +58,13 @@ TRYON_INLINE int atomic_max(int* address, int value) {
 
 // Makes this thread's earlier writes visible to every other thread before it
 // signals them (the refit's counters need it: GPU L1 caches are not coherent).
+// On the host the atomics above already order memory (acquire-release), so
+// the fence only keeps the compiler from moving accesses across it.
 TRYON_INLINE void memory_fence() {
 #if defined(__CUDA_ARCH__)
   __threadfence();
 #else
-  __atomic_thread_fence(__ATOMIC_SEQ_CST);
+  __atomic_thread_fence(__ATOMIC_ACQ_REL);
 #endif
 }
 

@@ -41,13 +41,15 @@ TRYON_INLINE Vec3 normalize_or_zero(Vec3 a) {
   const float l = length(a);
   return l > 0.f ? a * (1.f / l) : Vec3{0.f, 0.f, 0.f};
 }
-TRYON_INLINE Vec3 min3(Vec3 a, Vec3 b) { return {fminf(a.x, b.x), fminf(a.y, b.y), fminf(a.z, b.z)}; }
-TRYON_INLINE Vec3 max3(Vec3 a, Vec3 b) { return {fmaxf(a.x, b.x), fmaxf(a.y, b.y), fmaxf(a.z, b.z)}; }
 // Minimum and maximum by comparison, for hot paths on finite values (the
 // host's fminf/fmaxf are library calls because of their NaN rules).
 TRYON_INLINE float min_f(float a, float b) { return b < a ? b : a; }
 TRYON_INLINE float max_f(float a, float b) { return b > a ? b : a; }
 TRYON_INLINE float clamp01(float v) { return min_f(max_f(v, 0.f), 1.f); }
+// Per-axis minimum and maximum (boxes). NaN is not propagated reliably: the
+// LBVH checks its leaf boxes for NaN and Inf itself.
+TRYON_INLINE Vec3 min3(Vec3 a, Vec3 b) { return {min_f(a.x, b.x), min_f(a.y, b.y), min_f(a.z, b.z)}; }
+TRYON_INLINE Vec3 max3(Vec3 a, Vec3 b) { return {max_f(a.x, b.x), max_f(a.y, b.y), max_f(a.z, b.z)}; }
 TRYON_INLINE bool is_finite(float v) { return v - v == 0.f; }
 TRYON_INLINE bool is_finite(Vec3 a) { return is_finite(a.x) && is_finite(a.y) && is_finite(a.z); }
 
