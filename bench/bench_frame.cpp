@@ -1,5 +1,7 @@
 // A full simulator frame and its stages on the CPU backend: a tube garment on
-// a capsule body of about 10K triangles, 25 iterations.
+// a capsule body of about 10K triangles, 25 iterations. range(0): garment
+// vertices; range(1): BVH rebuild interval in frames (1: rebuild every frame,
+// 10: the default, refit in between).
 #include <benchmark/benchmark.h>
 
 #include "bench_common.hpp"
@@ -9,7 +11,9 @@ using namespace tryon;
 
 static void BM_CpuFrame(benchmark::State& state) {
   const bench::Scene scene = bench::make_scene(10000, static_cast<int>(state.range(0)));
-  Simulator<CpuBackend, Verlet, Lbvh> sim(scene.garment, scene.body, SimParams{});
+  SimParams params;
+  params.dbvh_rebuild_interval = params.sbvh_rebuild_interval = static_cast<int>(state.range(1));
+  Simulator<CpuBackend, Verlet, Lbvh> sim(scene.garment, scene.body, params);
   int f = 0;
   double dbvh = 0, fp = 0, sbvh = 0, it = 0;
   for (auto _ : state) {
@@ -27,6 +31,6 @@ static void BM_CpuFrame(benchmark::State& state) {
   state.counters["sbvh_ms"] = sbvh / n;
   state.counters["iter_ms"] = it / n;
 }
-BENCHMARK(BM_CpuFrame)->Arg(7000)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+BENCHMARK(BM_CpuFrame)->Args({7000, 10})->Args({7000, 1})->Args({100000, 10})->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 
 BENCHMARK_MAIN();
