@@ -13,4 +13,15 @@ if ! nvidia-smi -L >/dev/null 2>&1; then
   echo "test: no GPU here, so the tests labelled cuda are excluded (they were compiled)"
   exclude=(-LE cuda)
 fi
-cd "$build" && ctest --output-on-failure -j2 "${exclude[@]}"
+(cd "$build" && ctest --output-on-failure -j2 "${exclude[@]}")
+
+# The CPU tests again, built with AddressSanitizer and UndefinedBehaviorSanitizer:
+# any report fails the run. TRYON_SANITIZE=0 leaves this out.
+if [ "${TRYON_SANITIZE:-1}" = 1 ]; then
+  san=${build}-sanitize
+  cmake -S . -B "$san" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTRYON_CUDA=OFF -DTRYON_BUILD_BENCH=OFF \
+    -DCMAKE_CXX_FLAGS="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined"
+  cmake --build "$san" -j2
+  (cd "$san" && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
+     ctest --output-on-failure -j2 -E downstream_package)
+fi
