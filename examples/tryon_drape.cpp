@@ -36,7 +36,7 @@ struct Options {
 struct Totals {
   int frames = 0, worst_inside = 0;
   double dbvh = 0, fp = 0, sbvh = 0, iter = 0, total = 0, wall = 0;
-  double max_depth = 0, mean_depth_max = 0, max_strain = 0, mean_strain_max = 0, seam_gap = 0;
+  double max_depth = 0, mean_depth_max = 0, max_strain = 0, mean_strain_max = 0, seam_gap = 0, max_speed = 0;
   long feature_points = 0;
   bool finite = true, in_bounds = true;
 };
@@ -81,6 +81,7 @@ Totals run(Sim& sim, const Options& o, const std::vector<std::string>& frames, c
     t.mean_strain_max = std::max(t.mean_strain_max, q.mean_strain);
     t.seam_gap = std::max(t.seam_gap, q.max_seam_gap);
     t.finite = t.finite && q.finite;
+    t.max_speed = std::max(t.max_speed, q.max_speed);
     const MatrixX3f x = sim.positions();
     const Aabb grown = inflate(bounds, 0.5f);
     for (Eigen::Index i = 0; i < x.rows(); ++i)
@@ -137,7 +138,8 @@ int main(int argc, char** argv) {
   app.add_flag("--no-feature-points", o.no_feature_points, "Switch the feature points off (to measure their effect)");
   app.add_flag("--require-quality", o.require_quality,
                "Exit with 1 unless: 0 vertices inside at every frame, max depth <= thickness/2, mean strain <= 2 %, "
-               "max strain <= 10 %, no NaN, cloth within the body's box grown by 0.5 m");
+               "max strain <= 10 %, stitch gap <= 2 x thickness; always checked: no NaN, no vertex faster than "
+               "20 m/s, cloth within the body's box grown by 0.5 m");
   app.add_option("--check-inside", o.check_inside, "Fail if more vertices than this are inside at any frame");
   app.add_option("--check-depth", o.check_depth, "Fail if the penetration exceeds this (m)");
   app.add_option("--check-mean-strain", o.check_mean_strain, "Fail if a frame's mean edge strain exceeds this");
@@ -231,11 +233,12 @@ int main(int argc, char** argv) {
                   "edge strain max (%%)         %.2f\n"
                   "edge strain mean (%%, worst frame) %.3f\n"
                   "max stitch gap (mm)         %.3f\n"
+                  "fastest vertex (m/s)        %.2f\n"
                   "NaN/Inf                     %s\n"
                   "within body box + 0.5 m     %s\n",
                   device.c_str(), t.frames, t.total / n, t.wall / n, t.dbvh / n, t.fp / n, t.feature_points / n,
                   t.sbvh / n, t.iter / n, t.worst_inside, 1e3 * t.max_depth, 1e3 * t.mean_depth_max,
-                  100 * t.max_strain, 100 * t.mean_strain_max, 1e3 * t.seam_gap, t.finite ? "none" : "FOUND",
+                  100 * t.max_strain, 100 * t.mean_strain_max, 1e3 * t.seam_gap, t.max_speed, t.finite ? "none" : "FOUND",
                   t.in_bounds ? "yes" : "NO");
     std::printf("%s", summary);
     std::ofstream(o.out + "/summary.txt") << summary;
@@ -246,6 +249,8 @@ int main(int argc, char** argv) {
     };
     check(!t.finite, "NaN or Inf in the cloth");
     check(!t.in_bounds, "cloth left the body's box grown by 0.5 m");
+    // A vertex faster than this has exploded: the dancer's fastest point moves about 2 m/s.
+    check(t.max_speed > 20.0, "a vertex moved faster than 20 m/s");
     check(o.check_inside >= 0 && t.worst_inside > o.check_inside, "vertices inside the body");
     check(o.check_depth >= 0 && t.max_depth > o.check_depth, "penetration depth");
     check(o.check_mean_strain >= 0 && t.mean_strain_max > o.check_mean_strain, "mean edge strain");

@@ -77,6 +77,7 @@ void hanging_cloth() {
   REQUIRE(q.max_strain < 0.35);
   REQUIRE(q.mean_strain < 0.03);
   REQUIRE(q.kinetic_energy < 0.2 * early_energy);
+  REQUIRE(q.max_speed < 2.0);  // still swinging a little, but nothing exploded
   // It hangs: the free corner fell well below the pins.
   REQUIRE(x(n * (n + 1) + n, 1) < 0.7f);
 }

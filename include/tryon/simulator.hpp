@@ -84,6 +84,7 @@ struct QualityMetrics {
   double max_seam_gap = 0;    // largest stitch distance (m)
   bool finite = true;         // no NaN or Inf in the positions
   double kinetic_energy = 0;  // from the last substep's motion (J)
+  double max_speed = 0;       // fastest cloth vertex in the last substep (m/s): the explosion check
 };
 
 // Eigen to Vec3/Tri, checking shapes.
@@ -366,6 +367,7 @@ class Simulator {
       if (topology_.inv_mass[i] > 0.f) {
         const double v2 = length_squared(x[i] - xp[i]) / (h * h);
         q.kinetic_energy += 0.5 * v2 / topology_.inv_mass[i];
+        q.max_speed = std::max(q.max_speed, std::sqrt(v2));
       }
     }
     return q;
