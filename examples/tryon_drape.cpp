@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <type_traits>
 
 #include "io/obj_io.hpp"
 #include "tryon/attach.hpp"
@@ -196,25 +197,21 @@ int main(int argc, char** argv) {
                 garment.vertices.size(), garment.triangles.size(), merged, body0.vertices.size(),
                 body0.triangles.size(), stitches.size(), g.attachments.size(), frames.size(), backend.c_str(), o.integrator.c_str(), o.iterations);
     Totals t;
-    auto go = [&](auto& sim) { t = run(sim, o, frames, garment, body0); };
+    // Builds the simulator of the chosen policies and runs the sequence.
+    auto simulate = [&](auto* policies) {
+      using Sim = std::remove_pointer_t<decltype(policies)>;
+      Sim sim(g, b, p);
+      t = run(sim, o, frames, garment, body0);
+    };
+    const bool xpbd = o.integrator == "xpbd";
     if (backend == "cpu") {
-      if (o.integrator == "xpbd") {
-        Simulator<CpuBackend, Xpbd, Lbvh> sim(g, b, p);
-        go(sim);
-      } else {
-        Simulator<CpuBackend, Verlet, Lbvh> sim(g, b, p);
-        go(sim);
-      }
+      if (xpbd) simulate(static_cast<Simulator<CpuBackend, Xpbd, Lbvh>*>(nullptr));
+      else simulate(static_cast<Simulator<CpuBackend, Verlet, Lbvh>*>(nullptr));
     } else {
 #ifdef TRYON_HAVE_CUDA
       device = cuda::device_name();
-      if (o.integrator == "xpbd") {
-        cuda::Simulator<Xpbd, Lbvh> sim(g, b, p);
-        go(sim);
-      } else {
-        cuda::Simulator<Verlet, Lbvh> sim(g, b, p);
-        go(sim);
-      }
+      if (xpbd) simulate(static_cast<cuda::Simulator<Xpbd, Lbvh>*>(nullptr));
+      else simulate(static_cast<cuda::Simulator<Verlet, Lbvh>*>(nullptr));
 #endif
     }
     const double n = std::max(1, t.frames);

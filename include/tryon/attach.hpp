@@ -9,26 +9,43 @@
 
 namespace tryon {
 
+// The body at its rest pose with a CPU LBVH, for nearest-triangle questions.
+class RestBody {
+ public:
+  explicit RestBody(const Body& body) : verts_(to_vec3(body.rest_vertices)), tris_(to_tris(body.triangles)) {
+    validate_mesh(verts_, tris_, "body");
+    boxes_.resize(tris_.size());
+    for (std::size_t t = 0; t < tris_.size(); ++t)
+      boxes_[t] = triangle_aabb(verts_[tris_[t].a], verts_[tris_[t].b], verts_[tris_[t].c]);
+    tree_.build(boxes_.data(), static_cast<int>(boxes_.size()));
+  }
+  // The nearest triangle to p closer than sqrt(max_distance2), or prim -1.
+  Nearest nearest(Vec3 p, float max_distance2) const {
+    return query_nearest(tree_.view(), p, max_distance2, [&](int t) {
+      return length_squared(p - closest_point_on_triangle(p, verts_[tris_[t].a], verts_[tris_[t].b],
+                                                          verts_[tris_[t].c]).point);
+    });
+  }
+  const std::vector<Vec3>& vertices() const { return verts_; }
+  const std::vector<Tri>& triangles() const { return tris_; }
+
+ private:
+  std::vector<Vec3> verts_;
+  std::vector<Tri> tris_;
+  std::vector<Aabb> boxes_;
+  CpuBackend backend_;
+  Lbvh<CpuBackend> tree_{backend_};
+};
+
 // The garment vertices closer than `distance` to the body at its rest pose,
 // whose height (y) is at least `min_y`.
 inline std::vector<int> vertices_near_body(const MatrixX3f& garment, const Body& body, float distance,
                                            float min_y = -FLT_MAX) {
-  const std::vector<Vec3> bv = to_vec3(body.rest_vertices), gv = to_vec3(garment);
-  const std::vector<Tri> bt = to_tris(body.triangles);
-  validate_mesh(bv, bt, "body");
-  std::vector<Aabb> boxes(bt.size());
-  for (std::size_t t = 0; t < bt.size(); ++t) boxes[t] = triangle_aabb(bv[bt[t].a], bv[bt[t].b], bv[bt[t].c]);
-  CpuBackend be;
-  Lbvh<CpuBackend> tree(be);
-  tree.build(boxes.data(), static_cast<int>(boxes.size()));
+  const RestBody rest(body);
+  const std::vector<Vec3> gv = to_vec3(garment);
   std::vector<int> out;
-  for (std::size_t i = 0; i < gv.size(); ++i) {
-    if (gv[i].y < min_y) continue;
-    const Nearest hit = query_nearest(tree.view(), gv[i], distance * distance, [&](int t) {
-      return length_squared(gv[i] - closest_point_on_triangle(gv[i], bv[bt[t].a], bv[bt[t].b], bv[bt[t].c]).point);
-    });
-    if (hit.prim >= 0) out.push_back(static_cast<int>(i));
-  }
+  for (std::size_t i = 0; i < gv.size(); ++i)
+    if (gv[i].y >= min_y && rest.nearest(gv[i], distance * distance).prim >= 0) out.push_back(static_cast<int>(i));
   return out;
 }
 
@@ -38,23 +55,16 @@ inline std::vector<int> vertices_near_body(const MatrixX3f& garment, const Body&
 // the rest pose and carries it along at every other pose.
 inline std::vector<Attachment> bind_to_body(const MatrixX3f& garment, const std::vector<int>& vertices,
                                             const Body& body) {
-  const std::vector<Vec3> bv = to_vec3(body.rest_vertices), gv = to_vec3(garment);
-  const std::vector<Tri> bt = to_tris(body.triangles);
-  validate_mesh(bv, bt, "body");
-  std::vector<Aabb> boxes(bt.size());
-  for (std::size_t t = 0; t < bt.size(); ++t) boxes[t] = triangle_aabb(bv[bt[t].a], bv[bt[t].b], bv[bt[t].c]);
-  CpuBackend be;
-  Lbvh<CpuBackend> tree(be);
-  tree.build(boxes.data(), static_cast<int>(boxes.size()));
+  const RestBody rest(body);
+  const std::vector<Vec3>& bv = rest.vertices();
+  const std::vector<Vec3> gv = to_vec3(garment);
   std::vector<Attachment> out;
   for (int v : vertices) {
     if (v < 0 || v >= static_cast<int>(gv.size()))
       throw InputError("bind_to_body: garment vertex " + std::to_string(v) + " out of range");
     const Vec3 p = gv[v];
-    const Nearest hit = query_nearest(tree.view(), p, FLT_MAX, [&](int t) {
-      return length_squared(p - closest_point_on_triangle(p, bv[bt[t].a], bv[bt[t].b], bv[bt[t].c]).point);
-    });
-    const Tri f = bt[hit.prim];
+    const Nearest hit = rest.nearest(p, FLT_MAX);
+    const Tri f = rest.triangles()[hit.prim];
     float a, b, c;
     if (!project_barycentric(p, bv[f.a], bv[f.b], bv[f.c], a, b, c))
       throw InputError("bind_to_body: vertex " + std::to_string(v) + " is nearest to a degenerate body triangle");
