@@ -3,9 +3,10 @@ target_link_libraries(example_drape_sphere PRIVATE tryon::tryon)
 
 find_package(tinyobjloader CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
+find_package(TinyGLTF CONFIG REQUIRED)
 add_executable(tryon-drape tryon_drape.cpp)
 target_include_directories(tryon-drape PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(tryon-drape PRIVATE tryon::tryon tinyobjloader::tinyobjloader CLI11::CLI11)
+target_link_libraries(tryon-drape PRIVATE tryon::tryon tinyobjloader::tinyobjloader CLI11::CLI11 TinyGLTF::TinyGLTF)
 if(TRYON_HAVE_CUDA)
   target_compile_definitions(tryon-drape PRIVATE TRYON_HAVE_CUDA)
   target_link_libraries(tryon-drape PRIVATE tryon::cuda)
@@ -34,6 +35,14 @@ if(TRYON_BUILD_TESTS)
             --metrics-csv ${CMAKE_CURRENT_BINARY_DIR}/test-out/metrics.csv
             --check-inside 0 --check-depth 0.002 --check-seam-gap 0.008 --check-mean-strain 0.05)
   set_tests_properties(drape_rumba_first_frames PROPERTIES LABELS cpu PASS_REGULAR_EXPRESSION "checks: passed")
+  # The glTF of a short run loads back with the right meshes, frames and animation.
+  add_test(NAME drape_gltf COMMAND ${drape} ${scene} --frames 4 --out ${CMAKE_CURRENT_BINARY_DIR}/gltf-out
+           --gltf ${CMAKE_CURRENT_BINARY_DIR}/gltf-out/drape.glb)
+  add_executable(check_gltf check_gltf.cpp)
+  target_link_libraries(check_gltf PRIVATE TinyGLTF::TinyGLTF)
+  add_test(NAME drape_gltf_loads COMMAND check_gltf ${CMAKE_CURRENT_BINARY_DIR}/gltf-out/drape.glb 4 15656 12811)
+  set_tests_properties(drape_gltf PROPERTIES LABELS cpu FIXTURES_SETUP drape_glb)
+  set_tests_properties(drape_gltf_loads PROPERTIES LABELS cpu FIXTURES_REQUIRED drape_glb)
   # Bad input: each gives a clear error naming the file and the problem.
   set(data ${PROJECT_SOURCE_DIR}/tests/data)
   add_test(NAME drape_missing_file COMMAND ${drape} --body-sequence ${TRYON_SCENE_DIR}/rumba --garment /nonexistent.obj)

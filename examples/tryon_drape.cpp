@@ -10,6 +10,7 @@
 #include <memory>
 #include <type_traits>
 
+#include "io/gltf_io.hpp"
 #include "io/obj_io.hpp"
 #include "tryon/attach.hpp"
 #include "tryon/backends/cpu.hpp"
@@ -24,7 +25,7 @@ namespace {
 
 struct Options {
   std::string body_sequence, garment, out = "out", backend = "auto", integrator = "verlet", material = "cotton";
-  std::string metrics_csv, stitches;
+  std::string metrics_csv, stitches, gltf;
   std::vector<float> garment_offset{0.f, 0.f, 0.f};
   int garment_vertices = 0, frames = 0, iterations = 25;
   float fps = 25.f, thickness = 0.004f, weld = 0.0002f, attach_within = 0.f, attach_above = -1e30f;
@@ -46,6 +47,10 @@ template <class Sim>
 Totals run(Sim& sim, const Options& o, const std::vector<std::string>& frames, const TriMesh& garment,
            const TriMesh& body0) {
   Totals t;
+  // The animation for --gltf: frame 0 is the start, as given.
+  std::vector<io::AnimatedMesh> animation;
+  if (!o.gltf.empty())
+    animation = {{"cloth", garment.triangles, {garment.vertices}}, {"body", body0.triangles, {body0.vertices}}};
   std::ofstream csv;
   if (!o.metrics_csv.empty()) {
     csv.open(o.metrics_csv);
@@ -97,6 +102,10 @@ Totals run(Sim& sim, const Options& o, const std::vector<std::string>& frames, c
     std::vector<Vec3> xv(x.rows());
     for (Eigen::Index i = 0; i < x.rows(); ++i) xv[i] = {x(i, 0), x(i, 1), x(i, 2)};
     io::write_obj(o.out + name, xv, garment.triangles);
+    if (!animation.empty()) {
+      animation[0].frames.push_back(xv);
+      animation[1].frames.push_back(body.vertices);
+    }
     if (o.write_body) {
       std::snprintf(name, sizeof name, "/body_%04d.obj", k);
       io::write_obj(o.out + name, body.vertices, body.triangles);
@@ -106,6 +115,7 @@ Totals run(Sim& sim, const Options& o, const std::vector<std::string>& frames, c
                  "##############################", bar - filled, "", k, count - 1, 1000.0 * t.frames / t.wall, q.inside);
   }
   std::fprintf(stderr, "\n");
+  if (!animation.empty()) io::write_gltf_animation(o.gltf, animation, o.fps);
   return t;
 }
 
@@ -133,6 +143,7 @@ int main(int argc, char** argv) {
   app.add_option("--backend", o.backend, "cpu, cuda or auto (cuda where a GPU is usable)")
       ->check(CLI::IsMember({"cpu", "cuda", "auto"}));
   app.add_option("--out", o.out, "Output folder");
+  app.add_option("--gltf", o.gltf, "Write the cloth and body animation to this binary glTF (.glb) file");
   app.add_option("--metrics-csv", o.metrics_csv, "Write per-frame times and quality to this CSV file");
   app.add_flag("--write-body", o.write_body, "Also write the body per frame");
   app.add_flag("--resolve-initial", o.resolve_initial, "Push garment vertices that start inside the body out");

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# One GPU session's work in one call (see docs on the device tool): unpack the
+# One GPU session's work in one call (fill .deps/ first: scripts/fetch_gpu_deps.sh): unpack the
 # carried Debian packages, build for sm_90, run every test (cpu and cuda),
 # compute-sanitizer on the cuda tests, and the GPU benchmarks. Logs go to $OUT.
 set -uo pipefail
