@@ -13,4 +13,4 @@ nvidia-smi -L >/dev/null 2>&1 && [ -x "$build/examples/tryon-drape" ] && backend
 "$build/examples/tryon-drape" --body-sequence "$build/data/rumba" --garment "$build/data/dress_knife_drape.obj" \
   --garment-vertices 15656 --garment-offset 0,0.75,0 --stitches "$build/data/dress_knife_stage.obj" --weld 0 \
   --attach-within 0.003 --attach-above 1.1 \
-  --backend "$backend" --out out --metrics-csv out/metrics.csv --gltf out/drape.glb "$@"
+  --backend "$backend" --out out --metrics-csv out/metrics.csv --gltf out/drape.glb --png-frames 1,60,120 "$@"
