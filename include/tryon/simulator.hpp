@@ -9,19 +9,20 @@
 //   3. S-BVH    normals and boxes of the body at pose k; rebuilt or refitted;
 //               then each cloth vertex's nearest triangle within the
 //               collision radius (ContactCandidates).
-//   4. Iterations, `iterations` times, each a substep of frame_dt/iterations:
+//   4. Iterations, `iterations` times, each a substep of frame_dt/iterations
+//      (on a GPU backend, captured once into a CUDA graph and replayed):
 //               a. Integrate: Verlet prediction; pins and attachments placed.
-//               b. ProjectColour, once per constraint colour in turn: coloured
-//                  Gauss-Seidel over stretch, bend and seam constraints;
-//                  then ApplyTethers (long-range attachments), where the
-//                  garment has pinned or attached vertices.
-//               c. Collide: per vertex, push out of its candidate triangle to
-//                  the thickness, with friction.
+//               b. ProjectColour, one constraint colour after the other:
+//                  coloured Gauss-Seidel over stretch, shear, bend and seam
+//                  constraints; then ApplyTethers (long-range attachments)
+//                  where the garment has pinned or attached vertices.
+//               c. Collide: per vertex, walk the candidate to the nearest
+//                  triangle around it, push out to the thickness, friction.
 #pragma once
 
 #include <Eigen/Core>
-#include <cfloat>
 #include <algorithm>
+#include <cfloat>
 #include <cmath>
 #include <string>
 #include <utility>
