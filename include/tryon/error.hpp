@@ -24,10 +24,5 @@ class BackendError : public Error {
   using Error::Error;
 };
 
-// A fixed-size buffer was too small; nothing was dropped silently.
-class OverflowError : public Error {
- public:
-  using Error::Error;
-};
 
 }  // namespace tryon
