@@ -24,5 +24,4 @@ class BackendError : public Error {
   using Error::Error;
 };
 
-
 }  // namespace tryon
