@@ -30,6 +30,24 @@ target_include_directories(tryon INTERFACE
 target_link_libraries(tryon INTERFACE Eigen3::Eigen OpenMP::OpenMP_CXX)
 target_compile_features(tryon INTERFACE cxx_std_17)
 
+# --- tryon::io: mesh and scene files (OBJ, PLY, glTF, JSON scenes), headers in
+# include/tryon/io. Optional: built where tinyobjloader, TinyGLTF and
+# nlohmann_json are found (Debian: libtinyobjloader-dev, libtinygltf-dev,
+# nlohmann-json3-dev).
+find_package(tinyobjloader CONFIG QUIET)
+find_package(TinyGLTF CONFIG QUIET)
+find_package(nlohmann_json 3 CONFIG QUIET)
+set(TRYON_HAVE_IO OFF)
+if(tinyobjloader_FOUND AND TinyGLTF_FOUND AND nlohmann_json_FOUND)
+  set(TRYON_HAVE_IO ON)
+  add_library(tryon_io INTERFACE)
+  add_library(tryon::io ALIAS tryon_io)
+  set_target_properties(tryon_io PROPERTIES EXPORT_NAME io)
+  target_link_libraries(tryon_io INTERFACE tryon::tryon tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF
+                        nlohmann_json::nlohmann_json)
+endif()
+message(STATUS "tryon: file I/O (tryon::io) ${TRYON_HAVE_IO}")
+
 # --- tryon::cuda: the CUDA backend, compiled, for any C++ compiler
 set(TRYON_HAVE_CUDA OFF)
 if(NOT TRYON_CUDA STREQUAL "OFF")
@@ -57,6 +75,10 @@ if(TRYON_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
 if(TRYON_BUILD_EXAMPLES)
+  if(NOT TRYON_HAVE_IO)
+    message(FATAL_ERROR "The examples need tryon::io: install libtinyobjloader-dev libtinygltf-dev nlohmann-json3-dev "
+                        "(scripts/setup.sh), or configure with -DTRYON_BUILD_EXAMPLES=OFF")
+  endif()
   add_subdirectory(examples)
 endif()
 
@@ -64,6 +86,10 @@ endif()
 include(CMakePackageConfigHelpers)
 install(DIRECTORY include/ backends/cpu/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS tryon EXPORT tryonTargets)
+if(TRYON_HAVE_IO)
+  install(TARGETS tryon_io EXPORT tryonIoTargets)
+  install(EXPORT tryonIoTargets NAMESPACE tryon:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tryon)
+endif()
 install(EXPORT tryonTargets NAMESPACE tryon:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tryon)
 configure_package_config_file(cmake/tryonConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/tryonConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tryon)

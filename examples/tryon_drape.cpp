@@ -1,6 +1,6 @@
-// tryon-drape: drape a garment (OBJ) on a body sequence (a folder of OBJ
-// frames with fixed topology), write the cloth per frame as OBJ and report
-// per-stage times and quality.
+// tryon-drape: drape garments on an animated body, from a scene file
+// (--scene) or from flags, and write the cloth per frame (OBJ or PLY), a glTF
+// of the animation, PNG previews, per-frame metrics and a summary.
 #include <CLI/CLI.hpp>
 
 #include <chrono>
@@ -10,16 +10,22 @@
 #include <memory>
 #include <type_traits>
 
-#include "io/gltf_io.hpp"
-#include "io/obj_io.hpp"
-#ifdef TRYON_HAVE_OSMESA
-#include "io/render.hpp"
-#endif
 #include "tryon/attach.hpp"
 #include "tryon/backends/cpu.hpp"
+#include "tryon/fit.hpp"
+#include "tryon/io/gltf.hpp"
+#include "tryon/io/mesh.hpp"
+#include "tryon/io/scene.hpp"
+#ifdef TRYON_HAVE_OSMESA
+#include "tryon/io/render.hpp"
+#endif
 #include "tryon/simulator.hpp"
 #ifdef TRYON_HAVE_CUDA
 #include "tryon/cuda.hpp"
+#endif
+
+#ifndef TRYON_DATA_DIR
+#define TRYON_DATA_DIR "data"
 #endif
 
 using namespace tryon;
@@ -27,54 +33,188 @@ using namespace tryon;
 namespace {
 
 struct Options {
-  std::string body_sequence, garment, out = "out", backend = "auto", integrator = "verlet", material = "cotton";
-  std::string metrics_csv, stitches, gltf;
+  std::string scene, data_dir = TRYON_DATA_DIR, out = "out", backend = "auto", cloth_format = "obj";
+  std::string metrics_csv, gltf;
   std::vector<int> png_frames;
-  int png_width = 640, png_height = 800;
-  std::vector<float> garment_offset{0.f, 0.f, 0.f};
-  int garment_vertices = 0, frames = 0, iterations = 25;
-  float fps = 25.f, thickness = 0.004f, weld = 0.0002f, attach_within = 0.f, attach_above = -1e30f;
+  int png_width = 640, loop = 0;
   // Quality checks (negative: not checked); --require-quality sets the bar.
   int check_inside = -1;
   float check_mean_strain = -1.f, check_max_strain = -1.f, check_seam_gap = -1.f, check_depth = -1.f;
-  bool write_body = false, require_quality = false, resolve_initial = false, no_feature_points = false;
+  bool write_body = false, require_quality = false, write_frames = true;
 };
+
+// The body, frame by frame: a mesh sequence or a skinned glTF.
+class BodyFrames {
+ public:
+  BodyFrames(const io::Scene& s, int loop) : transform_(s.body_transform) {
+    if (!s.body_gltf.empty()) {
+      gltf_ = std::make_unique<io::GltfBody>(io::GltfBody::read(s.body_gltf, s.body_transform));
+      triangles_ = gltf_->triangles;
+      fps_ = s.fps > 0.f ? s.fps : static_cast<float>(gltf_->frame_rate);
+      if (!(fps_ > 0.f)) throw InputError(s.body_gltf + ": the animation has one keyframe; give body.fps");
+      if (std::fabs(fps_ - std::round(fps_)) < 0.01f) fps_ = std::round(fps_);  // keyframe times are rounded
+      available_ = static_cast<int>(std::floor(gltf_->duration * fps_ + 1e-3)) + 1;
+    } else {
+      files_ = io::sequence_files(s.body_sequence);
+      first_mesh_ = io::read_mesh(files_[0]);
+      triangles_ = first_mesh_.triangles;
+      fps_ = s.fps > 0.f ? s.fps : 25.f;
+      available_ = static_cast<int>(files_.size());
+    }
+    first_ = s.first_frame;
+    if (first_ >= available_)
+      throw InputError(s.path + ": frames.first is " + std::to_string(first_) + " but the body has " +
+                       std::to_string(available_) + " frames");
+    count_ = available_ - first_;
+    if (s.frame_count > 0) count_ = std::min(count_, s.frame_count);
+    if (loop > 0) count_ = loop;  // looped: the sequence back and forth, the glTF cycle over and over
+    if (count_ < 2) throw InputError(s.path + ": need at least two body frames");
+  }
+
+  int count() const { return count_; }
+  float fps() const { return fps_; }
+  bool skinned() const { return gltf_ != nullptr; }
+  const std::vector<Tri>& triangles() const { return triangles_; }
+  const io::GltfBody* gltf() const { return gltf_.get(); }
+
+  double time(int k) const {  // glTF: seconds into the animation
+    const double t = (first_ + k) / static_cast<double>(fps_);
+    return gltf_->duration > 0 ? std::fmod(t, gltf_->duration) : 0.0;
+  }
+  std::vector<JointTransform> joints(int k) const { return gltf_->joint_transforms(time(k)); }
+  std::vector<Vec3> vertices(int k) const {
+    if (gltf_) return gltf_->vertices_at(time(k));
+    const int n = available_ - first_, period = 2 * (n - 1);
+    int i = k;
+    if (i >= n && period > 0) {  // ping-pong, so that a loop has no jump
+      i %= period;
+      if (i >= n) i = period - i;
+    }
+    TriMesh m = i == 0 && first_ == 0 ? first_mesh_ : io::read_sequence_frame(files_[first_ + i], first_mesh_);
+    for (Vec3& p : m.vertices) p = transform_.apply(p);
+    return m.vertices;
+  }
+
+ private:
+  io::BodyTransform transform_;
+  std::unique_ptr<io::GltfBody> gltf_;
+  std::vector<std::string> files_;
+  TriMesh first_mesh_;
+  std::vector<Tri> triangles_;
+  float fps_ = 25.f;
+  int first_ = 0, count_ = 0, available_ = 0;
+};
+
+// The garments of the scene, joined into one cloth on the body's first pose.
+struct ClothSetup {
+  TriMesh start;
+  std::vector<Vec3> rest;  // empty: the start shape
+  Garment garment;
+  int welded = 0, triangulated = 0;
+};
+
+ClothSetup build_cloth(const io::Scene& s, const std::vector<Vec3>& pose0, const std::vector<Tri>& body_tris) {
+  ClothSetup c;
+  const Body body{to_matrix(pose0), to_matrix(body_tris), {}};
+  std::vector<Stitch> stitches;
+  std::vector<int> attach;
+  bool any_rest = false;
+  for (const io::GarmentSource& g : s.garments) {
+    TriMesh m;
+    int split = 0;
+    if (g.skirt) {
+      m = fit_skirt(pose0, g.skirt_spec);
+    } else {
+      m = io::read_mesh(g.mesh, &split);
+      c.triangulated += split;
+    }
+    if (g.vertices > 0) {
+      if (g.vertices > static_cast<int>(m.vertices.size()))
+        throw InputError(g.mesh + ": 'vertices' is " + std::to_string(g.vertices) + " but the mesh has " +
+                         std::to_string(m.vertices.size()));
+      m = io::take_vertices(m, g.vertices);
+    }
+    std::vector<Vec3> rest;
+    if (!g.rest_shape.empty()) {
+      TriMesh r = io::read_mesh(g.rest_shape);
+      if (g.vertices > 0) r = io::take_vertices(r, g.vertices);
+      if (r.vertices.size() != m.vertices.size() || r.triangles.size() != m.triangles.size())
+        throw InputError(g.rest_shape + ": the rest shape has " + std::to_string(r.vertices.size()) + " vertices and " +
+                         std::to_string(r.triangles.size()) + " triangles, the garment " +
+                         std::to_string(m.vertices.size()) + " and " + std::to_string(m.triangles.size()));
+      rest = r.vertices;
+      any_rest = true;
+    }
+    std::vector<Stitch> own;
+    if (!g.stitches.empty()) {
+      if (g.weld > 0.f) throw InputError(s.path + ": 'stitches' and 'weld' renumber differently: use one of them");
+      own = io::read_stitches(g.stitches, static_cast<int>(m.vertices.size()));
+    }
+    if (g.weld > 0.f) {
+      if (!rest.empty()) throw InputError(s.path + ": 'rest_shape' and 'weld' renumber differently: use one of them");
+      c.welded += io::weld(m, g.weld);
+    }
+    translate(m, g.offset);
+    const int base = static_cast<int>(c.start.vertices.size());
+    if (g.attach_within > 0.f) {
+      const MatrixX3f x = to_matrix(m.vertices);
+      for (int v : vertices_near_body(x, body, g.attach_within, g.attach_above)) attach.push_back(base + v);
+    }
+    if (g.attach_top_ring)
+      for (int v = 0; v < g.skirt_spec.segments; ++v) attach.push_back(base + v);
+    for (Stitch st : own) {
+      st.a += base;
+      st.b += base;
+      st.c += base;
+      stitches.push_back(st);
+    }
+    if (rest.empty()) rest = m.vertices;
+    c.rest.insert(c.rest.end(), rest.begin(), rest.end());
+    for (const Tri& t : m.triangles) c.start.triangles.push_back({t.a + base, t.b + base, t.c + base});
+    c.start.vertices.insert(c.start.vertices.end(), m.vertices.begin(), m.vertices.end());
+  }
+  if (!any_rest) c.rest.clear();
+  c.garment = Garment{to_matrix(c.start.vertices), to_matrix(c.start.triangles),
+                      c.rest.empty() ? MatrixX3f() : to_matrix(c.rest), stitches, {}, {}};
+  std::sort(attach.begin(), attach.end());
+  attach.erase(std::unique(attach.begin(), attach.end()), attach.end());
+  if (!attach.empty()) c.garment.attachments = bind_to_body(c.garment.positions, attach, body);
+  return c;
+}
 
 struct Totals {
   int frames = 0, worst_inside = 0;
   double dbvh = 0, fp = 0, sbvh = 0, iter = 0, total = 0, wall = 0;
-  double max_depth = 0, mean_depth_max = 0, max_strain = 0, mean_strain_max = 0, seam_gap = 0, max_speed = 0;
+  double max_depth = 0, mean_depth_max = 0, max_strain = 0, mean_strain_max = 0, p50_max = 0, p99_max = 0;
+  double seam_gap = 0, max_speed = 0;
   long feature_points = 0;
   bool finite = true, in_bounds = true;
 };
 
 template <class Sim>
-Totals run(Sim& sim, const Options& o, const std::vector<std::string>& frames, const TriMesh& garment,
-           const TriMesh& body0) {
+Totals run(Sim& sim, const Options& o, const BodyFrames& body, const TriMesh& cloth, const std::vector<Vec3>& pose0) {
   Totals t;
-  // The animation for --gltf: frame 0 is the start, as given.
-  std::vector<io::AnimatedMesh> animation;
-  if (!o.gltf.empty())
-    animation = {{"cloth", garment.triangles, {garment.vertices}}, {"body", body0.triangles, {body0.vertices}}};
+  std::vector<io::AnimatedMesh> animation;  // for --gltf; frame 0 is the start, as given
+  if (!o.gltf.empty()) animation = {{"cloth", cloth.triangles, {cloth.vertices}}, {"body", body.triangles(), {pose0}}};
   std::ofstream csv;
   if (!o.metrics_csv.empty()) {
     csv.open(o.metrics_csv);
     if (!csv) throw Error(o.metrics_csv + ": cannot write");
     csv << "frame,total_ms,dbvh_ms,feature_points_ms,sbvh_ms,iterations_ms,feature_points,contacts,inside,max_depth_m,"
-           "mean_depth_m,max_strain,mean_strain,max_seam_gap_m,max_speed_m_s,finite\n";
+           "mean_depth_m,max_strain,mean_strain,strain_p50,strain_p99,max_seam_gap_m,max_speed_m_s,finite\n";
   }
-  Aabb bounds = empty_aabb();
-  const int count = static_cast<int>(frames.size());
+  const int count = body.count();
   for (int k = 1; k < count; ++k) {
-    const TriMesh body = io::read_obj(frames[k]);
-    if (body.vertices.size() != body0.vertices.size() || body.triangles.size() != body0.triangles.size())
-      throw InputError(frames[k] + ": the body has " + std::to_string(body.vertices.size()) + " vertices and " +
-                       std::to_string(body.triangles.size()) + " triangles, frame 0 has " +
-                       std::to_string(body0.vertices.size()) + " and " + std::to_string(body0.triangles.size()));
-    bounds = empty_aabb();
-    for (const Vec3& v : body.vertices) bounds = merge(bounds, v);
+    // Host vertices of the body: for the bounds check and the outputs. A
+    // skinned body is posed on the backend from its joints alone.
+    const std::vector<Vec3> bv = body.vertices(k);
+    Aabb bounds = empty_aabb();
+    for (const Vec3& v : bv) bounds = merge(bounds, v);
     const auto w0 = std::chrono::steady_clock::now();
-    sim.step(to_matrix(body.vertices));
+    if (body.skinned())
+      sim.step_skinned(body.joints(k));
+    else
+      sim.step(to_matrix(bv));
     const FrameStats s = sim.stats();  // synchronizes
     t.wall += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - w0).count();
     const QualityMetrics q = sim.measure();
@@ -90,45 +230,49 @@ Totals run(Sim& sim, const Options& o, const std::vector<std::string>& frames, c
     t.mean_depth_max = std::max(t.mean_depth_max, q.mean_depth);
     t.max_strain = std::max(t.max_strain, q.max_strain);
     t.mean_strain_max = std::max(t.mean_strain_max, q.mean_strain);
+    t.p50_max = std::max(t.p50_max, q.strain_p50);
+    t.p99_max = std::max(t.p99_max, q.strain_p99);
     t.seam_gap = std::max(t.seam_gap, q.max_seam_gap);
     t.finite = t.finite && q.finite;
     t.max_speed = std::max(t.max_speed, q.max_speed);
     const MatrixX3f x = sim.positions();
     const Aabb grown = inflate(bounds, 0.5f);
-    for (Eigen::Index i = 0; i < x.rows(); ++i)
-      if (!contains(grown, Aabb{{x(i, 0), x(i, 1), x(i, 2)}, {x(i, 0), x(i, 1), x(i, 2)}})) t.in_bounds = false;
+    std::vector<Vec3> xv(x.rows());
+    for (Eigen::Index i = 0; i < x.rows(); ++i) {
+      xv[i] = {x(i, 0), x(i, 1), x(i, 2)};
+      if (!contains(grown, Aabb{xv[i], xv[i]})) t.in_bounds = false;
+    }
     if (csv)
       csv << k << ',' << s.total_ms << ',' << s.dbvh_ms << ',' << s.feature_points_ms << ',' << s.sbvh_ms << ','
           << s.iterations_ms << ',' << s.feature_points << ',' << s.contacts << ',' << q.inside << ',' << q.max_depth
-          << ',' << q.mean_depth << ',' << q.max_strain << ',' << q.mean_strain << ',' << q.max_seam_gap << ','
-          << q.max_speed << ',' << q.finite << '\n';
+          << ',' << q.mean_depth << ',' << q.max_strain << ',' << q.mean_strain << ',' << q.strain_p50 << ','
+          << q.strain_p99 << ',' << q.max_seam_gap << ',' << q.max_speed << ',' << q.finite << '\n';
     char name[64];
-    std::snprintf(name, sizeof name, "/cloth_%04d.obj", k);
-    std::vector<Vec3> xv(x.rows());
-    for (Eigen::Index i = 0; i < x.rows(); ++i) xv[i] = {x(i, 0), x(i, 1), x(i, 2)};
-    io::write_obj(o.out + name, xv, garment.triangles);
+    if (o.write_frames) {
+      std::snprintf(name, sizeof name, "/cloth_%04d.%s", k, o.cloth_format.c_str());
+      io::write_mesh(o.out + name, xv, cloth.triangles);
+      if (o.write_body) {
+        std::snprintf(name, sizeof name, "/body_%04d.%s", k, o.cloth_format.c_str());
+        io::write_mesh(o.out + name, bv, body.triangles());
+      }
+    }
 #ifdef TRYON_HAVE_OSMESA
     if (std::find(o.png_frames.begin(), o.png_frames.end(), k) != o.png_frames.end()) {
       std::snprintf(name, sizeof name, "/frame_%04d.png", k);
       io::render_png(o.out + name, o.png_width, o.png_width * 5 / 4,
-                     {{&body.vertices, &body.triangles, 0.55f, 0.65f, 0.85f},
-                      {&xv, &garment.triangles, 0.85f, 0.25f, 0.2f}});
+                     {{&bv, &body.triangles(), 0.55f, 0.65f, 0.85f}, {&xv, &cloth.triangles, 0.85f, 0.25f, 0.2f}});
     }
 #endif
     if (!animation.empty()) {
       animation[0].frames.push_back(xv);
-      animation[1].frames.push_back(body.vertices);
-    }
-    if (o.write_body) {
-      std::snprintf(name, sizeof name, "/body_%04d.obj", k);
-      io::write_obj(o.out + name, body.vertices, body.triangles);
+      animation[1].frames.push_back(bv);
     }
     const int bar = 30, filled = bar * k / (count - 1);
-    std::fprintf(stderr, "\r[%.*s%*s] frame %d/%d  %.1f simulated frames/s  inside %d ", filled,
+    std::fprintf(stderr, "\r[%.*s%*s] frame %d/%d  %.1f frames/s  inside %d ", filled,
                  "##############################", bar - filled, "", k, count - 1, 1000.0 * t.frames / t.wall, q.inside);
   }
   std::fprintf(stderr, "\n");
-  if (!animation.empty()) io::write_gltf_animation(o.gltf, animation, o.fps);
+  if (!animation.empty()) io::write_gltf_animation(o.gltf, animation, body.fps());
   return t;
 }
 
@@ -136,34 +280,49 @@ Totals run(Sim& sim, const Options& o, const std::vector<std::string>& frames, c
 
 int main(int argc, char** argv) {
   Options o;
-  CLI::App app{"Drape a garment on an animated body with tryon"};
-  app.add_option("--body-sequence", o.body_sequence, "Folder of body frames NAME<k>.obj (fixed topology)")->required();
-  app.add_option("--garment", o.garment, "Garment OBJ, draped on frame 0")->required();
-  app.add_option("--garment-vertices", o.garment_vertices,
+  io::Scene scene;
+  io::GarmentSource flag_garment;
+  int frames = 0, iterations = 0;
+  float fps = 0.f, thickness = 0.f;
+  std::string material, integrator;
+  std::vector<float> garment_offset;
+  bool resolve_initial = false, no_feature_points = false;
+  CLI::App app{"Drape garments on an animated body with tryon"};
+  app.add_option("--scene", o.scene, "Scene file (JSON; see docs/scenes.md); the flags below override it");
+  app.add_option("--data-dir", o.data_dir, "Folder that ${data} in scene paths stands for");
+  app.add_option("--body-sequence", scene.body_sequence,
+                 "Folder of body frames NAME<k>.obj or .ply, or a pattern with one * (fixed topology)");
+  app.add_option("--body-gltf", scene.body_gltf, "Skinned, animated glTF body (.gltf or .glb)");
+  app.add_option("--garment", flag_garment.mesh, "Garment OBJ or PLY, draped on the body's first frame");
+  app.add_option("--garment-vertices", flag_garment.vertices,
                  "Keep only the first N vertices of the garment file (the rest is another mesh)");
-  app.add_option("--garment-offset", o.garment_offset, "Translation x,y,z applied to the garment")->delimiter(',')->expected(3);
-  app.add_option("--stitches", o.stitches, "OBJ with `stitch a b c ratio` lines (0-based) that sew the panels");
-  app.add_option("--attach-within", o.attach_within,
+  app.add_option("--garment-offset", garment_offset, "Translation x,y,z applied to the garment")->delimiter(',')->expected(3);
+  app.add_option("--stitches", flag_garment.stitches, "OBJ with `stitch a b c ratio` lines (0-based) that sew the panels");
+  app.add_option("--rest-shape", flag_garment.rest_shape, "Mesh with the garment's rest (pattern) shape");
+  app.add_option("--attach-within", flag_garment.attach_within,
                  "Attach garment vertices closer than this (m) to the body at frame 0 (0: none)");
-  app.add_option("--attach-above", o.attach_above, "Only attach vertices at least this high (y, m)");
-  app.add_option("--weld", o.weld, "Merge garment vertices closer than this (m); 0 keeps panels apart");
-  app.add_option("--frames", o.frames, "Number of body frames to use (0: all)");
-  app.add_option("--fps", o.fps, "Body frame rate");
-  app.add_option("--iterations", o.iterations, "Iterations per frame");
-  app.add_option("--thickness", o.thickness, "Cloth-body distance kept (m)");
-  app.add_option("--material", o.material, "cotton, silk or denim");
-  app.add_option("--integrator", o.integrator, "verlet or xpbd")->check(CLI::IsMember({"verlet", "xpbd"}));
+  app.add_option("--attach-above", flag_garment.attach_above, "Only attach vertices at least this high (y, m)");
+  app.add_option("--weld", flag_garment.weld, "Merge garment vertices closer than this (m); 0 keeps panels apart");
+  app.add_option("--frames", frames, "Number of body frames to use (0: all)");
+  app.add_option("--loop", o.loop, "Run this many frames, looping the body (a sequence back and forth)");
+  app.add_option("--fps", fps, "Body frame rate");
+  app.add_option("--iterations", iterations, "Iterations per frame");
+  app.add_option("--thickness", thickness, "Cloth-body distance kept (m)");
+  app.add_option("--material", material, "cotton, silk or denim");
+  app.add_option("--integrator", integrator, "verlet or xpbd")->check(CLI::IsMember({"verlet", "xpbd"}));
   app.add_option("--backend", o.backend, "cpu, cuda or auto (cuda where a GPU is usable)")
       ->check(CLI::IsMember({"cpu", "cuda", "auto"}));
   app.add_option("--out", o.out, "Output folder");
+  app.add_option("--cloth-format", o.cloth_format, "Per-frame mesh files: obj or ply")->check(CLI::IsMember({"obj", "ply"}));
+  app.add_flag("--no-frames", [&](std::int64_t) { o.write_frames = false; }, "Do not write a mesh file per frame");
   app.add_option("--gltf", o.gltf, "Write the cloth and body animation to this binary glTF (.glb) file");
   app.add_option("--png-frames", o.png_frames, "Render these frames to OUT/frame_NNNN.png (comma-separated)")
       ->delimiter(',');
   app.add_option("--png-size", o.png_width, "Width of the PNG previews (the height is 1.25 times it)");
   app.add_option("--metrics-csv", o.metrics_csv, "Write per-frame times and quality to this CSV file");
   app.add_flag("--write-body", o.write_body, "Also write the body per frame");
-  app.add_flag("--resolve-initial", o.resolve_initial, "Push garment vertices that start inside the body out");
-  app.add_flag("--no-feature-points", o.no_feature_points, "Switch the feature points off (to measure their effect)");
+  app.add_flag("--resolve-initial", resolve_initial, "Push garment vertices that start inside the body out");
+  app.add_flag("--no-feature-points", no_feature_points, "Switch the feature points off (to measure their effect)");
   app.add_flag("--require-quality", o.require_quality,
                "Exit with 1 unless: 0 vertices inside at every frame, max depth <= thickness/2, mean strain <= 2 %, "
                "max strain <= 10 %, stitch gap <= 2 x thickness; always checked: no NaN, no vertex faster than "
@@ -174,44 +333,56 @@ int main(int argc, char** argv) {
   app.add_option("--check-max-strain", o.check_max_strain, "Fail if any edge strain exceeds this");
   app.add_option("--check-seam-gap", o.check_seam_gap, "Fail if a stitch opens wider than this (m)");
   CLI11_PARSE(app, argc, argv);
-  if (o.require_quality) {
-    o.check_inside = 0;
-    o.check_depth = 0.5f * o.thickness;
-    o.check_mean_strain = 0.02f;
-    o.check_max_strain = 0.10f;
-    o.check_seam_gap = 2.f * o.thickness;
-  }
   try {
 #ifndef TRYON_HAVE_OSMESA
     if (!o.png_frames.empty()) throw Error("tryon-drape was built without PNG previews (OSMesa and stb not found)");
 #endif
-    std::vector<std::string> frames = io::sequence_files(o.body_sequence);
-    if (o.frames > 0 && o.frames < static_cast<int>(frames.size())) frames.resize(o.frames);
-    if (frames.size() < 2) throw InputError(o.body_sequence + ": need at least two frames");
-    const TriMesh body0 = io::read_obj(frames[0]);
-    TriMesh garment = io::read_obj(o.garment);
-    if (o.garment_vertices > 0) garment = io::take_vertices(garment, o.garment_vertices);
-    std::vector<Stitch> stitches;
-    if (!o.stitches.empty()) {
-      if (o.weld > 0.f) throw InputError("--stitches and --weld renumber differently: give --weld 0 with --stitches");
-      stitches = io::read_stitches(o.stitches, static_cast<int>(garment.vertices.size()));
+    const bool flag_body = !scene.body_sequence.empty() || !scene.body_gltf.empty();
+    if (!o.scene.empty()) {
+      if (flag_body || !flag_garment.mesh.empty())
+        throw InputError("give either --scene or --body-sequence/--body-gltf with --garment, not both");
+      scene = io::load_scene(o.scene, o.data_dir);
+    } else {
+      if (!flag_body || flag_garment.mesh.empty())
+        throw InputError("give --scene, or a body (--body-sequence or --body-gltf) and --garment");
+      if (!scene.body_sequence.empty() && !scene.body_gltf.empty())
+        throw InputError("give one of --body-sequence and --body-gltf");
+      if (!garment_offset.empty()) flag_garment.offset = {garment_offset[0], garment_offset[1], garment_offset[2]};
+      if (app.count("--weld") == 0) flag_garment.weld = 0.0002f;
+      scene.path = "the command line";
+      scene.garments = {flag_garment};
     }
-    const int merged = io::weld(garment, o.weld);
-    translate(garment, {o.garment_offset[0], o.garment_offset[1], o.garment_offset[2]});
+    if (frames > 0) scene.frame_count = frames;
+    if (fps > 0.f) scene.fps = fps;
+    if (iterations > 0) scene.iterations = iterations;
+    if (thickness > 0.f) scene.thickness = thickness;
+    if (!material.empty()) scene.material = material;
+    if (!integrator.empty()) scene.integrator = integrator;
+    if (resolve_initial) scene.resolve_initial = true;
+    if (no_feature_points) scene.feature_points = false;
+    if (o.require_quality) {
+      o.check_inside = 0;
+      o.check_depth = 0.5f * scene.thickness;
+      o.check_mean_strain = 0.02f;
+      o.check_max_strain = 0.10f;
+      o.check_seam_gap = 2.f * scene.thickness;
+    }
+
+    const BodyFrames body(scene, o.loop);
+    const std::vector<Vec3> pose0 = body.vertices(0);
+    const ClothSetup cloth = build_cloth(scene, pose0, body.triangles());
     std::filesystem::create_directories(o.out);
 
     SimParams p;
-    p.frame_dt = 1.f / o.fps;
-    p.iterations = o.iterations;
-    p.thickness = o.thickness;
-    p.collision_radius = std::max(p.collision_radius, o.thickness);
-    p.material = Material::by_name(o.material);
-    p.resolve_initial_penetration = o.resolve_initial;
-    p.feature_points = !o.no_feature_points;
-    Garment g{to_matrix(garment.vertices), to_matrix(garment.triangles), {}, stitches, {}, {}};
-    const Body b{to_matrix(body0.vertices), to_matrix(body0.triangles)};
-    if (o.attach_within > 0.f)
-      g.attachments = bind_to_body(g.positions, vertices_near_body(g.positions, b, o.attach_within, o.attach_above), b);
+    p.frame_dt = 1.f / body.fps();
+    p.iterations = scene.iterations;
+    p.thickness = scene.thickness;
+    p.collision_radius = std::max(p.collision_radius, scene.thickness);
+    p.material = Material::by_name(scene.material);
+    p.resolve_initial_penetration = scene.resolve_initial;
+    p.feature_points = scene.feature_points;
+    Body b{to_matrix(pose0), to_matrix(body.triangles()), {}};
+    if (body.skinned()) b.skin = body.gltf()->skin;
 
     std::string backend = o.backend;
 #ifdef TRYON_HAVE_CUDA
@@ -222,18 +393,24 @@ int main(int argc, char** argv) {
     if (backend == "auto") backend = "cpu";
 #endif
     std::string device = "CPU (OpenMP)";
-    std::printf("tryon-drape: garment %zu vertices, %zu triangles (%d welded); body %zu vertices, %zu triangles; "
-                "%zu stitches, %zu attached; %zu frames; backend %s, %s, %d iterations\n",
-                garment.vertices.size(), garment.triangles.size(), merged, body0.vertices.size(),
-                body0.triangles.size(), stitches.size(), g.attachments.size(), frames.size(), backend.c_str(), o.integrator.c_str(), o.iterations);
+    std::printf("tryon-drape: %s\n  garment %zu vertices, %zu triangles (%d welded, %d polygons triangulated%s); "
+                "%zu stitches, %zu attached\n  body %zu vertices, %zu triangles (%s), %d frames at %g fps\n"
+                "  backend %s, %s, %d iterations, thickness %g m\n",
+                scene.path.c_str(), cloth.start.vertices.size(), cloth.start.triangles.size(), cloth.welded,
+                cloth.triangulated, cloth.rest.empty() ? "" : ", rest shape given", cloth.garment.stitches.size(),
+                cloth.garment.attachments.size(), pose0.size(), body.triangles().size(),
+                body.skinned() ? "skinned glTF" : "mesh sequence", body.count(), body.fps(), backend.c_str(),
+                scene.integrator.c_str(), scene.iterations, scene.thickness);
     Totals t;
-    // Builds the simulator of the chosen policies and runs the sequence.
+    // Builds the simulator of the chosen policies and runs the animation.
     auto simulate = [&](auto* policies) {
       using Sim = std::remove_pointer_t<decltype(policies)>;
-      Sim sim(g, b, p);
-      t = run(sim, o, frames, garment, body0);
+      Sim sim(cloth.garment, b, p);
+      const std::string warnings = sim.garment_report().warnings("garment");
+      if (!warnings.empty()) std::printf("warning: %s", warnings.c_str());
+      t = run(sim, o, body, cloth.start, pose0);
     };
-    const bool xpbd = o.integrator == "xpbd";
+    const bool xpbd = scene.integrator == "xpbd";
     if (backend == "cpu") {
       if (xpbd) simulate(static_cast<Simulator<CpuBackend, Xpbd, Lbvh>*>(nullptr));
       else simulate(static_cast<Simulator<CpuBackend, Verlet, Lbvh>*>(nullptr));
@@ -245,31 +422,32 @@ int main(int argc, char** argv) {
 #endif
     }
     const double n = std::max(1, t.frames);
-    char summary[2048];
+    char summary[2400];
     std::snprintf(summary, sizeof summary,
-                  "device                      %s\n"
-                  "frames simulated            %d\n"
-                  "time per frame (ms)         %.3f  (wall, step + stats: %.3f)\n"
-                  "  D-BVH                     %.3f\n"
-                  "  feature points            %.3f  (%.1f vertices a frame)\n"
-                  "  S-BVH + contacts          %.3f\n"
-                  "  iterations                %.3f\n"
-                  "vertices inside (worst)     %d\n"
-                  "max penetration (mm)        %.3f\n"
+                  "device                             %s\n"
+                  "frames simulated                   %d\n"
+                  "time per frame (ms)                %.3f  (wall, step + stats: %.3f)\n"
+                  "  D-BVH                            %.3f\n"
+                  "  feature points                   %.3f  (%.1f vertices a frame)\n"
+                  "  S-BVH + contacts                 %.3f\n"
+                  "  iterations                       %.3f\n"
+                  "vertices inside (worst frame)      %d\n"
+                  "max penetration (mm)               %.3f\n"
                   "mean penetration (mm, worst frame) %.3f\n"
-                  "edge strain max (%%)         %.2f\n"
-                  "edge strain mean (%%, worst frame) %.3f\n"
-                  "max stitch gap (mm)         %.3f\n"
-                  "fastest vertex (m/s)        %.2f\n"
-                  "NaN/Inf                     %s\n"
-                  "within body box + 0.5 m     %s\n",
+                  "edge strain max (%%)                %.2f\n"
+                  "edge strain mean (%%, worst frame)  %.3f\n"
+                  "edge strain p50 / p99 (%%, worst)   %.3f / %.3f\n"
+                  "max stitch gap (mm)                %.3f\n"
+                  "fastest vertex (m/s)               %.2f\n"
+                  "NaN/Inf                            %s\n"
+                  "within body box + 0.5 m            %s\n",
                   device.c_str(), t.frames, t.total / n, t.wall / n, t.dbvh / n, t.fp / n, t.feature_points / n,
                   t.sbvh / n, t.iter / n, t.worst_inside, 1e3 * t.max_depth, 1e3 * t.mean_depth_max,
-                  100 * t.max_strain, 100 * t.mean_strain_max, 1e3 * t.seam_gap, t.max_speed, t.finite ? "none" : "FOUND",
-                  t.in_bounds ? "yes" : "NO");
+                  100 * t.max_strain, 100 * t.mean_strain_max, 100 * t.p50_max, 100 * t.p99_max, 1e3 * t.seam_gap,
+                  t.max_speed, t.finite ? "none" : "FOUND", t.in_bounds ? "yes" : "NO");
     std::printf("%s", summary);
     std::ofstream(o.out + "/summary.txt") << summary;
-    bool ok = t.finite && t.in_bounds;
+    bool ok = true;
     auto check = [&](bool failed, const char* what) {
       if (failed) std::printf("check failed: %s\n", what);
       ok = ok && !failed;

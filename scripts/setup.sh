@@ -2,7 +2,7 @@
 # Installs the Debian packages that tryon needs and that are missing. Safe to
 # run any number of times: it installs nothing that is already there.
 set -euo pipefail
-packages=(cmake g++ make libeigen3-dev catch2 libbenchmark-dev libtinyobjloader-dev libcli11-dev libtinygltf-dev libosmesa6-dev libstb-dev xz-utils)
+packages=(cmake g++ make libeigen3-dev catch2 libbenchmark-dev libtinyobjloader-dev libcli11-dev libtinygltf-dev nlohmann-json3-dev libosmesa6-dev libstb-dev xz-utils)
 [ "${TRYON_WITH_EMBREE:-1}" = 1 ] && packages+=(libembree-dev)
 missing=()
 for p in "${packages[@]}"; do

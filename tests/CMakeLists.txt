@@ -14,6 +14,12 @@ endfunction()
 tryon_add_test(test_geometry cpu test_geometry.cpp)
 tryon_add_test(test_lbvh_cpu cpu test_lbvh_cpu.cpp)
 tryon_add_test(test_simulator_cpu cpu test_simulator_cpu.cpp)
+if(TRYON_HAVE_IO)
+  tryon_add_test(test_io cpu test_io.cpp)
+  target_link_libraries(test_io PRIVATE tryon::io)
+  target_compile_definitions(test_io PRIVATE TRYON_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+                             TRYON_CESIUM_GLTF="${PROJECT_SOURCE_DIR}/data/cesiumman/CesiumMan.gltf")
+endif()
 
 if(TRYON_HAVE_CUDA)
   # Built with the host C++ compiler against the prebuilt tryon::cuda, as a

@@ -9,6 +9,7 @@
 
 #include "tryon/procedural.hpp"
 #include "tryon/simulator.hpp"
+#include "tryon/skinning.hpp"
 
 namespace scenarios {
 using namespace tryon;
@@ -250,6 +251,60 @@ void bad_input() {
   resolve.resolve_initial_penetration = true;
   Sim fixed(garment_of(inside), body_of(sphere), resolve);
   REQUIRE(fixed.measure().inside == 0);
+}
+
+// A skinned box: the lower half follows joint 0 (still), the upper half joint
+// 1, a band in between both. Joint 1 lifts and turns the top frame by frame;
+// the backend's skinning matches skin_on_host, and a cloth bound to the top
+// follows it.
+inline Skin box_skin(const TriMesh& box) {
+  Skin s;
+  s.bind_vertices = box.vertices;
+  s.num_joints = 2;
+  for (const Vec3& v : box.vertices) {
+    const float w1 = v.y > 0.05f ? 1.f : (v.y < -0.05f ? 0.f : 0.5f);
+    s.influences.push_back({{0, 1, 0, 0}, {1.f - w1, w1, 0.f, 0.f}});
+  }
+  return s;
+}
+inline std::vector<JointTransform> box_pose(int frame) {
+  const float a = 0.02f * frame, c = std::cos(a), sn = std::sin(a);
+  JointTransform lift{{c, 0, sn, 0, 0, 1, 0, 0.005f * frame, -sn, 0, c, 0}};  // turn about y, then lift
+  return {JointTransform::identity(), lift};
+}
+
+template <class Sim>
+void skinned_body() {
+  const TriMesh box = make_box({-0.2f, -0.2f, -0.2f}, {0.2f, 0.2f, 0.2f}, 8);
+  const TriMesh cloth = make_grid(12, 12, 0.3f, 0.3f, 0.21f);
+  Body body = body_of(box);
+  body.skin = box_skin(box);
+  Garment g = garment_of(cloth);
+  Sim sim(g, body, SimParams{});
+  for (int f = 1; f <= 8; ++f) {
+    sim.step_skinned(box_pose(f));
+    const std::vector<Vec3> expect = skin_on_host(body.skin, box_pose(f));
+    const MatrixX3f got = sim.body_positions();
+    double err = 0;
+    for (int i = 0; i < got.rows(); ++i)
+      err = std::max(err, static_cast<double>(length(Vec3{got(i, 0), got(i, 1), got(i, 2)} - expect[i])));
+    REQUIRE(err <= 1e-6);
+  }
+  const QualityMetrics q = sim.measure();
+  REQUIRE(q.finite);
+  REQUIRE(q.inside == 0);  // the cloth rode up with the rising, turning top
+  REQUIRE(sim.positions().col(1).minCoeff() > 0.2f + 0.005f * 8 - 0.01f);
+  // Bad input: wrong joint count, NaN transform, no skin.
+  REQUIRE_THROWS_WITH(sim.step_skinned({JointTransform::identity()}),
+                      Catch::Contains("1 joint transforms for a skin of 2 joints"));
+  std::vector<JointTransform> bad = box_pose(1);
+  bad[1].m[3] = NAN;
+  REQUIRE_THROWS_WITH(sim.step_skinned(bad), Catch::Contains("joint transform 1 is NaN or Inf"));
+  Sim plain(garment_of(cloth), body_of(box), SimParams{});
+  REQUIRE_THROWS_WITH(plain.step_skinned(box_pose(1)), Catch::Contains("without a skin"));
+  Body wrong = body;
+  wrong.skin.influences[3].weight[0] = 0.7f;  // sums to 1.7 or 1.2
+  REQUIRE_THROWS_WITH(Sim(garment_of(cloth), wrong, SimParams{}), Catch::Contains("the weights of vertex 3 sum to"));
 }
 
 }  // namespace scenarios

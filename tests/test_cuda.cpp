@@ -140,6 +140,11 @@ TEST_CASE("cuda: bad input", "[cuda]") {
   scenarios::bad_input<GpuVerlet>();
 }
 
+TEST_CASE("cuda: a skinned body is posed on the GPU", "[cuda]") {
+  require_device();
+  scenarios::skinned_body<GpuVerlet>();
+}
+
 // CPU and GPU agree per stage (feature-point and contact sets, every frame)
 // and on the positions after 10 frames within 1e-5 of the garment's size.
 TEST_CASE("cuda: the GPU agrees with the CPU backend", "[cuda]") {

@@ -34,6 +34,7 @@
 #include "tryon/cloth/model.hpp"
 #include "tryon/cloth/params_impl.hpp"
 #include "tryon/error.hpp"
+#include "tryon/skinning.hpp"
 
 namespace tryon {
 
@@ -53,6 +54,7 @@ struct Garment {
 struct Body {
   MatrixX3f rest_vertices;  // the pose that the garment starts on
   MatrixX3i triangles;      // fixed from then on; both empty: no body
+  Skin skin;                // optional: lets step_skinned pose the body on the backend
 };
 
 // Vec3/Tri lists to Eigen.
@@ -82,6 +84,7 @@ struct QualityMetrics {
   double max_depth = 0;       // deepest penetration (m)
   double mean_depth = 0;      // mean over the inside vertices (m)
   double max_strain = 0, mean_strain = 0;  // |l - l0| / l0 over the mesh edges (stretch and shear)
+  double strain_p50 = 0, strain_p99 = 0;   // median and 99th percentile of the same
   double max_seam_gap = 0;    // largest stitch distance (m)
   bool finite = true;         // no NaN or Inf in the positions
   double kinetic_energy = 0;  // from the last substep's motion (J)
@@ -142,7 +145,7 @@ class Simulator {
     params_.validate();
     const std::vector<Vec3> start = to_vec3(garment.positions);
     const std::vector<Tri> tris = to_tris(garment.triangles);
-    validate_mesh(start, tris, "garment");
+    garment_report_ = validate_mesh(start, tris, "garment");
     std::vector<Vec3> rest = start;
     if (garment.rest_positions.rows() > 0) {
       if (garment.rest_positions.rows() != garment.positions.rows())
@@ -154,10 +157,21 @@ class Simulator {
     body_vertices_host_ = to_vec3(body.rest_vertices);
     const std::vector<Tri> body_tris = to_tris(body.triangles);
     // An empty body (no vertices, no triangles) is allowed: the cloth then only falls.
-    if (!body_vertices_host_.empty() || !body_tris.empty()) validate_mesh(body_vertices_host_, body_tris, "body");
+    if (!body_vertices_host_.empty() || !body_tris.empty())
+      body_report_ = validate_mesh(body_vertices_host_, body_tris, "body");
     num_vertices_ = static_cast<int>(start.size());
     num_body_vertices_ = static_cast<int>(body_vertices_host_.size());
     num_body_tris_ = static_cast<int>(body_tris.size());
+    if (!body.skin.empty()) {
+      validate_skin(body.skin, "body");
+      if (static_cast<int>(body.skin.bind_vertices.size()) != num_body_vertices_)
+        throw InputError("body: the skin has " + std::to_string(body.skin.bind_vertices.size()) +
+                         " bind vertices, the body " + std::to_string(num_body_vertices_));
+      num_joints_ = body.skin.num_joints;
+      skin_bind_.upload(body.skin.bind_vertices);
+      skin_influences_.upload(body.skin.influences);
+      joints_.resize(num_joints_);
+    }
 
     // Fixed vertices: pins keep their start position, attachments follow the body.
     std::vector<char> fixed(num_vertices_, 0);
@@ -238,6 +252,27 @@ class Simulator {
     // captured iteration graph of a GPU backend refers to.
     backend_.copy(body_prev_.data(), body_cur_.data(), body_cur_.size());
     body_cur_.upload(body_vertices_host_);
+    advance();
+  }
+
+  // Advances one body frame of a skinned body (Body::skin): the pose is
+  // skinned on the backend from one transform a joint.
+  void step_skinned(const std::vector<JointTransform>& joints) {
+    if (num_joints_ == 0) throw InputError("step_skinned: the body was given without a skin");
+    validate_joint_transforms(joints, num_joints_, "step_skinned");
+    joints_.upload(joints);
+    backend_.copy(body_prev_.data(), body_cur_.data(), body_cur_.size());
+    backend_.for_each(num_body_vertices_,
+                      SkinVertices{skin_bind_.data(), skin_influences_.data(), joints_.data(), body_cur_.data()});
+    advance();
+  }
+
+  // The body at the current pose, copied to the host.
+  MatrixX3f body_positions() const { return to_matrix(body_cur_.to_host()); }
+
+ private:
+  // The frame, once the body's pose k is in body_cur_ and pose k-1 in body_prev_.
+  void advance() {
     ++frame_;
     const bool rebuild_dbvh = (frame_ - 1) % params_.dbvh_rebuild_interval == 0;
     const bool rebuild_sbvh = frame_ % params_.sbvh_rebuild_interval == 0;
@@ -275,6 +310,8 @@ class Simulator {
     stats_valid_ = false;
   }
 
+
+ public:
   // Per-stage times and counts of the last frame (synchronizes with the backend).
   const FrameStats& stats() {
     if (!stats_valid_ && frame_ > 0) {
@@ -310,6 +347,9 @@ class Simulator {
   int num_vertices() const { return num_vertices_; }
   int frame() const { return frame_; }
   const ClothTopology& topology() const { return topology_; }
+  // What the input checks allowed but found (zero-area triangles, non-manifold edges).
+  const MeshReport& garment_report() const { return garment_report_; }
+  const MeshReport& body_report() const { return body_report_; }
   const SimParams& params() const { return params_; }
   Backend& backend() { return backend_; }
 
@@ -348,15 +388,25 @@ class Simulator {
     backend_.for_each(nc, ConstraintStrain{x_.data(), constraints_.data(), scratch_.data()});
     std::vector<float> strain = scratch_.to_host();
     double sum = 0;
-    int count = 0;
+    std::vector<float> edges;  // the strained constraints (stretch and shear)
+    edges.reserve(nc);
     for (std::size_t c = 0; c < nc; ++c)
       if (strain[c] >= 0.f) {
         if (!std::isfinite(strain[c])) q.finite = false;
         q.max_strain = std::max(q.max_strain, static_cast<double>(strain[c]));
         sum += strain[c];
-        ++count;
+        edges.push_back(strain[c]);
       }
-    q.mean_strain = count ? sum / count : 0.0;
+    q.mean_strain = edges.empty() ? 0.0 : sum / edges.size();
+    auto percentile = [&](double f) {
+      const std::size_t k = static_cast<std::size_t>(f * static_cast<double>(edges.size() - 1));
+      std::nth_element(edges.begin(), edges.begin() + k, edges.end());
+      return static_cast<double>(edges[k]);
+    };
+    if (!edges.empty()) {
+      q.strain_p50 = percentile(0.5);
+      q.strain_p99 = percentile(0.99);
+    }
     backend_.for_each(nc, ConstraintGap{x_.data(), constraints_.data(), scratch_.data()});
     const std::vector<float> gap = scratch_.to_host();
     for (std::size_t c = 0; c < nc; ++c)
@@ -447,6 +497,7 @@ class Simulator {
   int num_vertices_ = 0, num_body_vertices_ = 0, num_body_tris_ = 0;
   int frame_ = 0;
   ClothTopology topology_;
+  MeshReport garment_report_, body_report_;
   std::vector<Vec3> body_vertices_host_;
   Buffer<Vec3> x_, x_prev_, pin_target_;
   Buffer<Attachment> attach_;
@@ -455,6 +506,10 @@ class Simulator {
   Buffer<Tether> tethers_;
   bool has_tethers_ = false;
   Buffer<Tri> body_tris_;
+  int num_joints_ = 0;
+  Buffer<Vec3> skin_bind_;
+  Buffer<SkinInfluence> skin_influences_;
+  Buffer<JointTransform> joints_;
   Buffer<int> edge_neighbor_, vertex_offsets_, vertex_corners_;
   Buffer<Vec3> body_prev_, body_cur_, face_normals_, vertex_normals_, edge_normals_;
   Buffer<Aabb> tri_boxes_, swept_boxes_;

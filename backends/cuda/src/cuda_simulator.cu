@@ -21,6 +21,18 @@ void Simulator<I, B>::step(const MatrixX3f& body_k) {
   impl_->sim.step(body_k);
 }
 template <class I, template <class> class B>
+void Simulator<I, B>::step_skinned(const std::vector<JointTransform>& joints) {
+  impl_->sim.step_skinned(joints);
+}
+template <class I, template <class> class B>
+MatrixX3f Simulator<I, B>::body_positions() const {
+  return impl_->sim.body_positions();
+}
+template <class I, template <class> class B>
+const MeshReport& Simulator<I, B>::garment_report() const {
+  return impl_->sim.garment_report();
+}
+template <class I, template <class> class B>
 const FrameStats& Simulator<I, B>::stats() {
   return impl_->sim.stats();
 }

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <map>
 #include <queue>
 #include <string>
@@ -95,14 +96,36 @@ inline void colour_constraints(ClothTopology& topo, int num_vertices) {
 
 inline std::string vertex_name(int i) { return "vertex " + std::to_string(i); }
 
+// What validate_mesh accepts but reports: a caller may warn about these.
+struct MeshReport {
+  int zero_area_triangles = 0;  // allowed: they get no normal and no mass share
+  int non_manifold_edges = 0;   // edges of more than two triangles; allowed
+  int first_zero_area = -1, first_non_manifold_triangle = -1;
+  std::string warnings(const std::string& what) const {
+    std::string w;
+    if (zero_area_triangles)
+      w += what + ": " + std::to_string(zero_area_triangles) + " zero-area triangles (first: triangle " +
+           std::to_string(first_zero_area) + ")\n";
+    if (non_manifold_edges)
+      w += what + ": " + std::to_string(non_manifold_edges) + " non-manifold edges (first in triangle " +
+           std::to_string(first_non_manifold_triangle) + ")\n";
+    return w;
+  }
+};
+
 // Checks a triangle mesh: non-empty, finite coordinates, indices in range and
-// distinct within a triangle. `what` names the mesh in the message.
-inline void validate_mesh(const std::vector<Vec3>& v, const std::vector<Tri>& f, const std::string& what) {
+// distinct within a triangle; these throw InputError. Zero-area triangles and
+// non-manifold edges are allowed and counted in the report. `what` names the
+// mesh in the message.
+inline MeshReport validate_mesh(const std::vector<Vec3>& v, const std::vector<Tri>& f, const std::string& what) {
   if (v.empty()) throw InputError(what + ": the mesh has no vertices");
   if (f.empty()) throw InputError(what + ": the mesh has no triangles");
   for (std::size_t i = 0; i < v.size(); ++i)
     if (!is_finite(v[i])) throw InputError(what + ": " + vertex_name(static_cast<int>(i)) + " is NaN or Inf");
   const int n = static_cast<int>(v.size());
+  MeshReport report;
+  std::vector<std::pair<std::uint64_t, int>> edges;  // (sorted vertex pair, triangle)
+  edges.reserve(3 * f.size());
   for (std::size_t t = 0; t < f.size(); ++t) {
     const Tri& tri = f[t];
     for (int k : {tri.a, tri.b, tri.c})
@@ -111,7 +134,24 @@ inline void validate_mesh(const std::vector<Vec3>& v, const std::vector<Tri>& f,
                          " out of range [0, " + std::to_string(n) + ")");
     if (tri.a == tri.b || tri.b == tri.c || tri.a == tri.c)
       throw InputError(what + ": triangle " + std::to_string(t) + " repeats a vertex index");
+    if (!(length_squared(cross(v[tri.b] - v[tri.a], v[tri.c] - v[tri.a])) > 0.f)) {
+      if (report.zero_area_triangles++ == 0) report.first_zero_area = static_cast<int>(t);
+    }
+    const int c[3] = {tri.a, tri.b, tri.c};
+    for (int e = 0; e < 3; ++e) {
+      const std::uint64_t lo = static_cast<std::uint64_t>(std::min(c[e], c[(e + 1) % 3]));
+      const std::uint64_t hi = static_cast<std::uint64_t>(std::max(c[e], c[(e + 1) % 3]));
+      edges.push_back({lo << 32 | hi, static_cast<int>(t)});
+    }
   }
+  std::sort(edges.begin(), edges.end());
+  for (std::size_t i = 0; i < edges.size();) {
+    std::size_t j = i;
+    while (j < edges.size() && edges[j].first == edges[i].first) ++j;
+    if (j - i > 2 && report.non_manifold_edges++ == 0) report.first_non_manifold_triangle = edges[i].second;
+    i = j;
+  }
+  return report;
 }
 
 // Builds the constraints of a garment whose rest shape is `rest`. Masses come

@@ -79,6 +79,9 @@ class Simulator {
   Simulator& operator=(const Simulator&) = delete;
 
   void step(const MatrixX3f& body_k);
+  void step_skinned(const std::vector<JointTransform>& joints);
+  MatrixX3f body_positions() const;
+  const MeshReport& garment_report() const;
   const FrameStats& stats();
   MatrixX3f positions() const;
   // Device pointer to N packed xyz floats, valid until the next step().

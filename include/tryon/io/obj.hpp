@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <sstream>
 #include <string>
@@ -19,15 +20,14 @@
 
 namespace tryon::io {
 
-// Reads the triangles of an OBJ file (polygons are triangulated). Errors name
-// the file and what is wrong.
-inline TriMesh read_obj(const std::string& path) {
-  if (!std::filesystem::exists(path)) throw InputError(path + ": no such file");
+// Parses OBJ text already in memory; `path` names it in errors. Polygons are
+// fan-triangulated; `triangulated` (if given) receives how many there were.
+inline TriMesh parse_obj(const std::string& text, const std::string& path, int* triangulated = nullptr) {
   tinyobj::ObjReaderConfig config;
-  config.triangulate = true;
+  config.triangulate = false;  // done below, so that the polygons are counted
   config.vertex_color = false;
   tinyobj::ObjReader reader;
-  if (!reader.ParseFromFile(path, config))
+  if (!reader.ParseFromString(text, "", config))
     throw InputError(path + ": not a readable OBJ file: " + reader.Error());
   const tinyobj::attrib_t& attrib = reader.GetAttrib();
   TriMesh m;
@@ -35,22 +35,41 @@ inline TriMesh read_obj(const std::string& path) {
   m.vertices.resize(nv);
   for (std::size_t i = 0; i < nv; ++i)
     m.vertices[i] = {attrib.vertices[3 * i], attrib.vertices[3 * i + 1], attrib.vertices[3 * i + 2]};
+  int split = 0;
+  std::size_t face = 0;
   for (const auto& shape : reader.GetShapes()) {
     const auto& idx = shape.mesh.indices;
-    for (std::size_t f = 0; f + 2 < idx.size(); f += 3) {
-      const int a = idx[f].vertex_index, b = idx[f + 1].vertex_index, c = idx[f + 2].vertex_index;
-      for (int k : {a, b, c})
+    std::size_t first = 0;
+    for (const unsigned corners : shape.mesh.num_face_vertices) {
+      if (first + corners > idx.size()) throw InputError(path + ": face " + std::to_string(face) + " is truncated");
+      for (std::size_t c = 0; c < corners; ++c) {
+        const int k = idx[first + c].vertex_index;
         if (k < 0 || static_cast<std::size_t>(k) >= nv)
-          throw InputError(path + ": face " + std::to_string(f / 3) + " refers to vertex " + std::to_string(k + 1) +
+          throw InputError(path + ": face " + std::to_string(face) + " refers to vertex " + std::to_string(k + 1) +
                            " but the file has " + std::to_string(nv));
-      m.triangles.push_back({a, b, c});
+      }
+      if (corners < 3) throw InputError(path + ": face " + std::to_string(face) + " has fewer than 3 corners");
+      if (corners > 3) ++split;
+      for (std::size_t c = 1; c + 1 < corners; ++c)
+        m.triangles.push_back({idx[first].vertex_index, idx[first + c].vertex_index, idx[first + c + 1].vertex_index});
+      first += corners;
+      ++face;
     }
   }
   if (m.vertices.empty()) throw InputError(path + ": the OBJ has no vertices");
   if (m.triangles.empty()) throw InputError(path + ": the OBJ has no faces");
   for (std::size_t i = 0; i < nv; ++i)
     if (!is_finite(m.vertices[i])) throw InputError(path + ": vertex " + std::to_string(i + 1) + " is NaN or Inf");
+  if (triangulated) *triangulated = split;
   return m;
+}
+
+// Reads the triangles of an OBJ file. Errors name the file and what is wrong.
+inline TriMesh read_obj(const std::string& path, int* triangulated = nullptr) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw InputError(path + ": no such file");
+  const std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  return parse_obj(text, path, triangulated);
 }
 
 // Keeps the first `count` vertices and the triangles that use only them.
@@ -142,26 +161,6 @@ inline void write_obj(const std::string& path, const std::vector<Vec3>& v, const
   for (const Vec3& p : v) f << "v " << p.x << ' ' << p.y << ' ' << p.z << '\n';
   for (const Tri& tri : t) f << "f " << tri.a + 1 << ' ' << tri.b + 1 << ' ' << tri.c + 1 << '\n';
   if (!f) throw Error(path + ": write failed");
-}
-
-// The frames of a body sequence: NAME<k>.obj files of one folder in numeric
-// order of k (shell0.obj, shell1.obj, ...), or the sorted .obj files.
-inline std::vector<std::string> sequence_files(const std::string& folder) {
-  if (!std::filesystem::is_directory(folder)) throw InputError(folder + ": not a folder");
-  std::vector<std::pair<long, std::string>> files;
-  for (const auto& e : std::filesystem::directory_iterator(folder)) {
-    if (e.path().extension() != ".obj") continue;
-    const std::string stem = e.path().stem().string();
-    std::size_t d = stem.size();
-    while (d > 0 && std::isdigit(static_cast<unsigned char>(stem[d - 1]))) --d;
-    const long k = d < stem.size() ? std::stol(stem.substr(d)) : -1;
-    files.push_back({k, e.path().string()});
-  }
-  std::sort(files.begin(), files.end());
-  std::vector<std::string> out;
-  for (const auto& f : files) out.push_back(f.second);
-  if (out.empty()) throw InputError(folder + ": no .obj frames in the folder");
-  return out;
 }
 
 }  // namespace tryon::io
