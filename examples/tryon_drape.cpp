@@ -3,10 +3,14 @@
 // of the animation, PNG previews, per-frame metrics and a summary.
 #include <CLI/CLI.hpp>
 
+#include <unistd.h>
+
 #include <chrono>
 #include <cstdio>
+#include <functional>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <memory>
 #include <type_traits>
 
@@ -69,6 +73,8 @@ class BodyFrames {
     if (s.frame_count > 0) count_ = std::min(count_, s.frame_count);
     if (loop > 0) count_ = loop;  // looped: the sequence back and forth, the glTF cycle over and over
     if (count_ < 2) throw InputError(s.path + ": need at least two body frames");
+    if (loop > 0 && !gltf_)  // read every frame now, so that memory stays flat during the run
+      for (int k = 0; k < std::min(count_, 2 * available_); ++k) vertices(k);
   }
 
   int count() const { return count_; }
@@ -90,9 +96,13 @@ class BodyFrames {
       i %= period;
       if (i >= n) i = period - i;
     }
-    TriMesh m = i == 0 && first_ == 0 ? first_mesh_ : io::read_sequence_frame(files_[first_ + i], first_mesh_);
-    for (Vec3& p : m.vertices) p = transform_.apply(p);
-    return m.vertices;
+    std::vector<Vec3>& cached = cache_[i];
+    if (cached.empty()) {  // read once: a looped run visits each frame many times
+      TriMesh m = i == 0 && first_ == 0 ? first_mesh_ : io::read_sequence_frame(files_[first_ + i], first_mesh_);
+      for (Vec3& p : m.vertices) p = transform_.apply(p);
+      cached = std::move(m.vertices);
+    }
+    return cached;
   }
 
  private:
@@ -101,6 +111,7 @@ class BodyFrames {
   std::vector<std::string> files_;
   TriMesh first_mesh_;
   std::vector<Tri> triangles_;
+  mutable std::map<int, std::vector<Vec3>> cache_;
   float fps_ = 25.f;
   int first_ = 0, count_ = 0, available_ = 0;
 };
@@ -191,8 +202,17 @@ struct Totals {
   bool finite = true, in_bounds = true;
 };
 
+// Resident memory of this process (MB), from /proc.
+double resident_mb() {
+  long pages_total = 0, pages_resident = 0;
+  std::ifstream statm("/proc/self/statm");
+  statm >> pages_total >> pages_resident;
+  return static_cast<double>(pages_resident) * static_cast<double>(sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
+}
+
 template <class Sim>
-Totals run(Sim& sim, const Options& o, const BodyFrames& body, const TriMesh& cloth, const std::vector<Vec3>& pose0) {
+Totals run(Sim& sim, const Options& o, const BodyFrames& body, const TriMesh& cloth, const std::vector<Vec3>& pose0,
+           const std::function<double()>& device_mb) {
   Totals t;
   std::vector<io::AnimatedMesh> animation;  // for --gltf; frame 0 is the start, as given
   if (!o.gltf.empty()) animation = {{"cloth", cloth.triangles, {cloth.vertices}}, {"body", body.triangles(), {pose0}}};
@@ -201,7 +221,8 @@ Totals run(Sim& sim, const Options& o, const BodyFrames& body, const TriMesh& cl
     csv.open(o.metrics_csv);
     if (!csv) throw Error(o.metrics_csv + ": cannot write");
     csv << "frame,total_ms,dbvh_ms,feature_points_ms,sbvh_ms,iterations_ms,feature_points,contacts,inside,max_depth_m,"
-           "mean_depth_m,max_strain,mean_strain,strain_p50,strain_p99,max_seam_gap_m,max_speed_m_s,finite\n";
+           "mean_depth_m,max_strain,mean_strain,strain_p50,strain_p99,max_seam_gap_m,max_speed_m_s,finite,wall_ms,"
+           "rss_mb,device_mb\n";
   }
   const int count = body.count();
   for (int k = 1; k < count; ++k) {
@@ -216,7 +237,8 @@ Totals run(Sim& sim, const Options& o, const BodyFrames& body, const TriMesh& cl
     else
       sim.step(to_matrix(bv));
     const FrameStats s = sim.stats();  // synchronizes
-    t.wall += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - w0).count();
+    const double wall = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - w0).count();
+    t.wall += wall;
     const QualityMetrics q = sim.measure();
     ++t.frames;
     t.dbvh += s.dbvh_ms;
@@ -246,7 +268,8 @@ Totals run(Sim& sim, const Options& o, const BodyFrames& body, const TriMesh& cl
       csv << k << ',' << s.total_ms << ',' << s.dbvh_ms << ',' << s.feature_points_ms << ',' << s.sbvh_ms << ','
           << s.iterations_ms << ',' << s.feature_points << ',' << s.contacts << ',' << q.inside << ',' << q.max_depth
           << ',' << q.mean_depth << ',' << q.max_strain << ',' << q.mean_strain << ',' << q.strain_p50 << ','
-          << q.strain_p99 << ',' << q.max_seam_gap << ',' << q.max_speed << ',' << q.finite << '\n';
+          << q.strain_p99 << ',' << q.max_seam_gap << ',' << q.max_speed << ',' << q.finite << ',' << wall << ','
+          << resident_mb() << ',' << device_mb() << '\n';
     char name[64];
     if (o.write_frames) {
       std::snprintf(name, sizeof name, "/cloth_%04d.%s", k, o.cloth_format.c_str());
@@ -402,13 +425,17 @@ int main(int argc, char** argv) {
                 body.skinned() ? "skinned glTF" : "mesh sequence", body.count(), body.fps(), backend.c_str(),
                 scene.integrator.c_str(), scene.iterations, scene.thickness);
     Totals t;
+    std::function<double()> device_mb = [] { return 0.0; };
+#ifdef TRYON_HAVE_CUDA
+    if (backend == "cuda") device_mb = [] { return static_cast<double>(cuda::memory_in_use()) / (1024.0 * 1024.0); };
+#endif
     // Builds the simulator of the chosen policies and runs the animation.
     auto simulate = [&](auto* policies) {
       using Sim = std::remove_pointer_t<decltype(policies)>;
       Sim sim(cloth.garment, b, p);
       const std::string warnings = sim.garment_report().warnings("garment");
       if (!warnings.empty()) std::printf("warning: %s", warnings.c_str());
-      t = run(sim, o, body, cloth.start, pose0);
+      t = run(sim, o, body, cloth.start, pose0, device_mb);
     };
     const bool xpbd = scene.integrator == "xpbd";
     if (backend == "cpu") {

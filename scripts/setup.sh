@@ -4,6 +4,9 @@
 set -euo pipefail
 packages=(cmake g++ make libeigen3-dev catch2 libbenchmark-dev libtinyobjloader-dev libcli11-dev libtinygltf-dev nlohmann-json3-dev libosmesa6-dev libstb-dev xz-utils)
 [ "${TRYON_WITH_EMBREE:-1}" = 1 ] && packages+=(libembree-dev)
+# Extra packages for one script (scripts/fuzz.sh: clang and its fuzzer runtime).
+read -r -a extra <<< "${TRYON_EXTRA_PACKAGES:-}"
+packages+=("${extra[@]}")
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -27,3 +27,9 @@ if [ "${TRYON_SANITIZE:-1}" = 1 ]; then
      LSAN_OPTIONS=suppressions="$root/tests/lsan.supp" \
      ctest --output-on-failure -j2 -E downstream_package)
 fi
+
+# A short fuzzing run of the file readers (clang, libFuzzer; ~1 minute).
+# TRYON_FUZZ=0 leaves this out.
+if [ "${TRYON_FUZZ:-1}" = 1 ]; then
+  FUZZ_SECONDS=${FUZZ_SECONDS:-15} TRYON_FUZZ_BUILD_DIR=${build}-fuzz bash scripts/fuzz.sh
+fi

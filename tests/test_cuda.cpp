@@ -145,6 +145,30 @@ TEST_CASE("cuda: a skinned body is posed on the GPU", "[cuda]") {
   scenarios::skinned_body<GpuVerlet>();
 }
 
+// Out of GPU memory is a clear error, and what was allocated before it is
+// given back.
+TEST_CASE("cuda: out of GPU memory is a clear error with nothing leaked", "[cuda]") {
+  require_device();
+  using namespace scenarios;
+  const TriMesh sphere = make_sphere({0.f, 0.f, 0.f}, 0.3f, 32, 16);
+  const TriMesh cloth = make_grid(40, 40, 1.0f, 1.0f, 0.305f);
+  const std::size_t before = cuda::memory_in_use();
+  cuda::set_memory_limit(before + 64 * 1024);
+  REQUIRE_THROWS_WITH(GpuVerlet(garment_of(cloth), body_of(sphere), SimParams{}),
+                      Catch::Contains("out of GPU memory") && Catch::Contains("set_memory_limit"));
+  cuda::set_memory_limit(0);
+  REQUIRE(cuda::memory_in_use() == before);
+  {
+    GpuVerlet sim(garment_of(cloth), body_of(sphere), SimParams{});
+    sim.step(moved(sphere, {0.f, 0.001f, 0.f}));
+    const std::size_t after_first = cuda::memory_in_use();
+    REQUIRE(after_first > before);
+    for (int f = 2; f <= 20; ++f) sim.step(moved(sphere, {0.f, 0.001f * f, 0.f}));
+    REQUIRE(cuda::memory_in_use() == after_first);  // no allocation in step()
+  }
+  REQUIRE(cuda::memory_in_use() == before);
+}
+
 // CPU and GPU agree per stage (feature-point and contact sets, every frame)
 // and on the positions after 10 frames within 1e-5 of the garment's size.
 TEST_CASE("cuda: the GPU agrees with the CPU backend", "[cuda]") {

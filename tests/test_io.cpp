@@ -37,6 +37,14 @@ TEST_CASE("obj: polygons are triangulated and counted", "[io]") {
   REQUIRE(m.triangles[1].c == 3);
 }
 
+TEST_CASE("obj: skin-weight lines are ignored safely", "[io]") {
+  // tinyobjloader would convert this joint id to int unchecked (fuzz_obj's
+  // first finding); the sanitizer build of this test would report it.
+  const TriMesh m =
+      io::parse_obj("v 0 0 0\nv 1 0 0\nv 0 1 0\n  vw 0 88888888888888888888 1\nvw 1 2 0.5\nf 1 2 3\n", "vw.obj");
+  REQUIRE(m.triangles.size() == 1);
+}
+
 TEST_CASE("obj: bad files name the file and the problem", "[io]") {
   REQUIRE_THROWS_WITH(io::read_obj("/nonexistent/x.obj"), Catch::Contains("/nonexistent/x.obj: no such file"));
   REQUIRE_THROWS_WITH(io::parse_obj("v 0 0 0\nv 1 0 0\nf 1 2 7\n", "a.obj"),

@@ -20,6 +20,9 @@ bool available(std::string* reason) {
   return true;
 }
 
+std::size_t memory_in_use() { return cuda_detail::memory_account().in_use.load(); }
+void set_memory_limit(std::size_t bytes) { cuda_detail::memory_account().limit = bytes; }
+
 std::string device_name() {
   int device = 0;
   TRYON_CUDA_CHECK(cudaGetDevice(&device));

@@ -23,6 +23,20 @@ namespace tryon::io {
 // Parses OBJ text already in memory; `path` names it in errors. Polygons are
 // fan-triangulated; `triangulated` (if given) receives how many there were.
 inline TriMesh parse_obj(const std::string& text, const std::string& path, int* triangulated = nullptr) {
+  // `vw` lines (skin weights, unused here) are commented out first:
+  // tinyobjloader 2.0 converts their joint ids to int without a range check,
+  // which is undefined behaviour on a hostile file (found by fuzz_obj).
+  std::string clean;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (i > 0 && text[i - 1] != '\n' && text[i - 1] != '\r') continue;
+    std::size_t k = i;
+    while (k < text.size() && (text[k] == ' ' || text[k] == '\t')) ++k;
+    if (text.compare(k, 2, "vw") == 0) {
+      if (clean.empty()) clean = text;
+      clean[k] = '#';
+    }
+  }
+  if (!clean.empty()) return parse_obj(clean, path, triangulated);
   tinyobj::ObjReaderConfig config;
   config.triangulate = false;  // done below, so that the polygons are counted
   config.vertex_color = false;
@@ -127,12 +141,12 @@ inline int weld(TriMesh& m, float tolerance) {
   return merged;
 }
 
-// Reads the sewing lines `stitch a b c ratio` of an OBJ file (Codim-IPC's
+// Reads the sewing lines `stitch a b c ratio` of OBJ text (Codim-IPC's
 // convention: 0-based vertex indices): vertex a is sewn to the point
-// (1-ratio)*b + ratio*c. Other lines are ignored.
-inline std::vector<Stitch> read_stitches(const std::string& path, int num_vertices) {
-  std::ifstream f(path);
-  if (!f) throw InputError(path + ": no such file");
+// (1-ratio)*b + ratio*c. Other lines are ignored; `path` names it in errors.
+inline std::vector<Stitch> read_stitches_from_text(const std::string& text, const std::string& path,
+                                                   int num_vertices) {
+  std::istringstream f(text);
   std::vector<Stitch> out;
   std::string line;
   for (int number = 1; std::getline(f, line); ++number) {
@@ -151,6 +165,13 @@ inline std::vector<Stitch> read_stitches(const std::string& path, int num_vertic
   }
   if (out.empty()) throw InputError(path + ": no stitch lines");
   return out;
+}
+
+inline std::vector<Stitch> read_stitches(const std::string& path, int num_vertices) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw InputError(path + ": no such file");
+  const std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  return read_stitches_from_text(text, path, num_vertices);
 }
 
 inline void write_obj(const std::string& path, const std::vector<Vec3>& v, const std::vector<Tri>& t) {

@@ -7,6 +7,7 @@
 // CUDA device is usable or a CUDA call fails (the message names the call).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -22,6 +23,11 @@ namespace cuda {
 bool available(std::string* reason = nullptr);
 // The name of the current device ("NVIDIA H100 80GB HBM3", ...).
 std::string device_name();
+// Device memory held by tryon's buffers (bytes), and a cap on it for the
+// whole program (0: none, the default). Past the cap, or when cudaMalloc
+// fails, the allocation throws tryon::BackendError saying "out of GPU memory".
+std::size_t memory_in_use();
+void set_memory_limit(std::size_t bytes);
 
 // A copy of a tree built on the GPU, for checks against the CPU backend.
 struct LbvhSnapshot {

@@ -7,6 +7,7 @@
 #include <cub/device/device_radix_sort.cuh>
 #include <cub/device/device_reduce.cuh>
 #include <cub/device/device_scan.cuh>
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -28,6 +29,33 @@ inline void cuda_check(cudaError_t status, const char* what) {
 #define TRYON_CUDA_CHECK(call) ::tryon::cuda_check((call), #call)
 
 namespace cuda_detail {
+// Device memory held by the backend's buffers, and an optional cap on it (0:
+// none), shared by every simulator and tree of the program.
+struct MemoryAccount {
+  std::atomic<std::size_t> in_use{0}, limit{0};
+};
+inline MemoryAccount& memory_account() {
+  static MemoryAccount account;
+  return account;
+}
+inline void* allocate(std::size_t bytes) {
+  MemoryAccount& m = memory_account();
+  const std::size_t limit = m.limit.load(), used = m.in_use.load();
+  if (limit > 0 && used + bytes > limit)
+    throw BackendError("tryon: out of GPU memory: " + std::to_string(bytes) + " more bytes would exceed the limit of " +
+                       std::to_string(limit) + " set by tryon::cuda::set_memory_limit (" + std::to_string(used) +
+                       " in use)");
+  void* p = nullptr;
+  cuda_check(cudaMalloc(&p, bytes), ("cudaMalloc of " + std::to_string(bytes) + " bytes").c_str());
+  m.in_use += bytes;
+  return p;
+}
+inline void release(void* p, std::size_t bytes) {
+  if (!p) return;
+  cudaFree(p);  // no check: called from destructors
+  memory_account().in_use -= bytes;
+}
+
 template <class F>
 __global__ void for_each_kernel(int n, F f) {
   const int i = blockIdx.x * blockDim.x + threadIdx.x;
@@ -68,17 +96,19 @@ class CudaBackend {
       std::swap(capacity_, o.capacity_);
       return *this;
     }
-    ~Buffer() {
-      if (ptr_) cudaFree(ptr_);
-    }
+    ~Buffer() { cuda_detail::release(ptr_, capacity_ * sizeof(T)); }
     // Grows only; shrinking keeps the allocation so that per-frame resizes are free.
     void resize(std::size_t n) {
       if (n > capacity_) {
-        T* fresh = nullptr;
-        TRYON_CUDA_CHECK(cudaMalloc(&fresh, n * sizeof(T)));
+        if (n > SIZE_MAX / sizeof(T)) throw BackendError("tryon: buffer of " + std::to_string(n) + " elements is too large");
+        T* fresh = static_cast<T*>(cuda_detail::allocate(n * sizeof(T)));
         if (ptr_) {
-          if (size_) TRYON_CUDA_CHECK(cudaMemcpy(fresh, ptr_, size_ * sizeof(T), cudaMemcpyDeviceToDevice));
-          TRYON_CUDA_CHECK(cudaFree(ptr_));
+          if (size_) {
+            const cudaError_t copied = cudaMemcpy(fresh, ptr_, size_ * sizeof(T), cudaMemcpyDeviceToDevice);
+            if (copied != cudaSuccess) cuda_detail::release(fresh, n * sizeof(T));
+            TRYON_CUDA_CHECK(copied);
+          }
+          cuda_detail::release(ptr_, capacity_ * sizeof(T));
         }
         ptr_ = fresh;
         capacity_ = n;
