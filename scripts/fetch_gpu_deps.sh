@@ -7,5 +7,5 @@ cd "$(dirname "$0")/.."
 grep -qx '/.deps/' .git/info/exclude 2>/dev/null || echo '/.deps/' >> .git/info/exclude
 mkdir -p .deps && cd .deps
 apt-get download libeigen3-dev catch2 libbenchmark-dev libbenchmark1debian libtinyobjloader-dev \
-  libtinyobjloader2rc10 libcli11-dev libtinygltf-dev libtinygltf2d libstb0
+  libtinyobjloader2rc10 libcli11-dev libtinygltf-dev libtinygltf2d libstb0 nlohmann-json3-dev
 ls

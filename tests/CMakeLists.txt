@@ -31,5 +31,5 @@ endif()
 # A downstream project finds the installed package and builds with g++ alone.
 add_test(NAME downstream_package
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/downstream
-          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/downstream -P ${CMAKE_CURRENT_SOURCE_DIR}/downstream/run.cmake)
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/downstream -DEXPECT_IO=${TRYON_HAVE_IO} -P ${CMAKE_CURRENT_SOURCE_DIR}/downstream/run.cmake)
 set_tests_properties(downstream_package PROPERTIES LABELS cpu)
