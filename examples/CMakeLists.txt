@@ -103,4 +103,12 @@ if(TRYON_BUILD_TESTS)
   tryon_bad_input(drape_scene_unknown_key "typo_scene.json: unknown key 'thicknes' in the scene"
                   --scene ${data}/typo_scene.json)
   tryon_bad_input(drape_scene_missing "/nonexistent.json: no such file" --scene /nonexistent.json)
+  # --backend cuda: runs where a GPU is, and elsewhere says why it cannot (never a crash).
+  if(TRYON_HAVE_CUDA)
+    set(no_gpu "checks: passed|tryon-drape: error: tryon: CUDA call failed: .*")
+  else()
+    set(no_gpu "tryon-drape: error: tryon-drape was built without the CUDA backend")
+  endif()
+  tryon_bad_input(drape_backend_cuda "${no_gpu}" --scene ${scenes}/rumba_dress.json --frames 2 --no-frames
+                  --backend cuda --out ${CMAKE_CURRENT_BINARY_DIR}/cuda-out)
 endif()

@@ -306,7 +306,7 @@ int main(int argc, char** argv) {
   io::Scene scene;
   io::GarmentSource flag_garment;
   int frames = 0, iterations = 0;
-  float fps = 0.f, thickness = 0.f;
+  float fps = 0.f, thickness = 0.f, relaxation = 0.f;
   std::string material, integrator;
   std::vector<float> garment_offset;
   bool resolve_initial = false, no_feature_points = false;
@@ -331,6 +331,7 @@ int main(int argc, char** argv) {
   app.add_option("--fps", fps, "Body frame rate");
   app.add_option("--iterations", iterations, "Iterations per frame");
   app.add_option("--thickness", thickness, "Cloth-body distance kept (m)");
+  app.add_option("--relaxation", relaxation, "Over-relaxation of the constraint projection, in (0, 2)");
   app.add_option("--material", material, "cotton, silk or denim");
   app.add_option("--integrator", integrator, "verlet or xpbd")->check(CLI::IsMember({"verlet", "xpbd"}));
   app.add_option("--backend", o.backend, "cpu, cuda or auto (cuda where a GPU is usable)")
@@ -379,6 +380,7 @@ int main(int argc, char** argv) {
     if (fps > 0.f) scene.fps = fps;
     if (iterations > 0) scene.iterations = iterations;
     if (thickness > 0.f) scene.thickness = thickness;
+    if (relaxation > 0.f) scene.relaxation = relaxation;
     if (!material.empty()) scene.material = material;
     if (!integrator.empty()) scene.integrator = integrator;
     if (resolve_initial) scene.resolve_initial = true;
@@ -400,6 +402,7 @@ int main(int argc, char** argv) {
     p.frame_dt = 1.f / body.fps();
     p.iterations = scene.iterations;
     p.thickness = scene.thickness;
+    p.relaxation = scene.relaxation;
     p.collision_radius = std::max(p.collision_radius, scene.thickness);
     p.material = Material::by_name(scene.material);
     p.resolve_initial_penetration = scene.resolve_initial;

@@ -19,6 +19,12 @@ if [ -z "${TRYON_SKIP_BUILD:-}" ]; then
 fi
 mkdir -p "$out"
 csv="$out/soak_$backend.csv"
+# tryon-drape's own checks (the explosion check among them) may fail on a long
+# run; the report below is made either way, and says so.
+set +e
 timeout "${SOAK_TIMEOUT:-3600}" "$build/examples/tryon-drape" --scene examples/scenes/rumba_dress.json \
-  --backend "$backend" --loop "$frames" --no-frames --out "$out" --metrics-csv "$csv" "$@" | tee "$out/soak_$backend.txt"
+  --backend "$backend" --loop "$frames" --no-frames --out "$out" --metrics-csv "$csv" "$@" > "$out/soak_$backend.txt"
+drape=$?
+set -e
+echo "tryon-drape exit status $drape (0: its checks passed; 1: a check failed; 124: SOAK_TIMEOUT)" | tee -a "$out/soak_$backend.txt"
 python3 scripts/soak_report.py "$csv" | tee -a "$out/soak_$backend.txt"

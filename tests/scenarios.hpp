@@ -241,6 +241,8 @@ void bad_input() {
   bad = p;
   bad.iterations = 0;
   REQUIRE_THROWS_WITH(Sim(garment_of(cloth), body_of(sphere), bad), Catch::Contains("iterations"));
+  bad.iterations = 1000000;
+  REQUIRE_THROWS_WITH(Sim(garment_of(cloth), body_of(sphere), bad), Catch::Contains("iterations must be in [1, 10000]"));
   bad = p;
   bad.thickness = -1.f;
   REQUIRE_THROWS_WITH(Sim(garment_of(cloth), body_of(sphere), bad), Catch::Contains("thickness"));

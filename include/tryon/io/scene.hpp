@@ -43,6 +43,7 @@ struct Scene {
   std::vector<GarmentSource> garments;
   int iterations = 25;
   float thickness = 0.004f;
+  float relaxation = 1.f;  // over-relaxation of the constraint projection (SimParams::relaxation)
   std::string material = "cotton", integrator = "verlet";
   bool feature_points = true, resolve_initial = false;
 };
@@ -106,7 +107,7 @@ inline Scene parse_scene(const std::string& text, const std::string& path, const
   Scene s;
   s.path = path;
   expect_keys(j, {"body", "garments", "frames", "iterations", "thickness", "material", "integrator",
-                  "feature_points", "resolve_initial_penetration", "comment"},
+                  "feature_points", "resolve_initial_penetration", "relaxation", "comment"},
               "the scene", path);
   if (!j.contains("body")) throw InputError(path + ": the scene has no body");
   if (!j.contains("garments")) throw InputError(path + ": the scene has no garments");
@@ -179,6 +180,7 @@ inline Scene parse_scene(const std::string& text, const std::string& path, const
   }
   get(j, "iterations", s.iterations, "the scene", path);
   get(j, "thickness", s.thickness, "the scene", path);
+  get(j, "relaxation", s.relaxation, "the scene", path);
   get(j, "material", s.material, "the scene", path);
   get(j, "integrator", s.integrator, "the scene", path);
   if (s.integrator != "verlet" && s.integrator != "xpbd")
