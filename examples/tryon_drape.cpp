@@ -128,7 +128,8 @@ ClothSetup build_cloth(const io::Scene& s, const std::vector<Vec3>& pose0, const
   ClothSetup c;
   const Body body{to_matrix(pose0), to_matrix(body_tris), {}};
   std::vector<Stitch> stitches;
-  std::vector<int> attach;
+  std::vector<int> attach, waistband;  // waistbands bind to the body triangles their skirt was fitted to
+  std::vector<char> waistband_triangles;
   bool any_rest = false;
   for (const io::GarmentSource& g : s.garments) {
     TriMesh m;
@@ -171,8 +172,12 @@ ClothSetup build_cloth(const io::Scene& s, const std::vector<Vec3>& pose0, const
       const MatrixX3f x = to_matrix(m.vertices);
       for (int v : vertices_near_body(x, body, g.attach_within, g.attach_above)) attach.push_back(base + v);
     }
-    if (g.attach_top_ring)
-      for (int v = 0; v < g.skirt_spec.segments; ++v) attach.push_back(base + v);
+    if (g.attach_top_ring) {
+      const std::vector<char> mask = skirt_body_triangles(pose0, body_tris, g.skirt_spec);
+      if (waistband_triangles.empty()) waistband_triangles.assign(mask.size(), 0);
+      for (std::size_t t = 0; t < mask.size(); ++t) waistband_triangles[t] |= mask[t];
+      for (int v = 0; v < g.skirt_spec.segments; ++v) waistband.push_back(base + v);
+    }
     for (Stitch st : own) {
       st.a += base;
       st.b += base;
@@ -190,6 +195,13 @@ ClothSetup build_cloth(const io::Scene& s, const std::vector<Vec3>& pose0, const
   std::sort(attach.begin(), attach.end());
   attach.erase(std::unique(attach.begin(), attach.end()), attach.end());
   if (!attach.empty()) c.garment.attachments = bind_to_body(c.garment.positions, attach, body);
+  waistband.erase(std::remove_if(waistband.begin(), waistband.end(),
+                                 [&](int v) { return std::binary_search(attach.begin(), attach.end(), v); }),
+                  waistband.end());
+  if (!waistband.empty()) {
+    const std::vector<Attachment> w = bind_to_body(c.garment.positions, waistband, body, &waistband_triangles);
+    c.garment.attachments.insert(c.garment.attachments.end(), w.begin(), w.end());
+  }
   return c;
 }
 

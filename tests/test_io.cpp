@@ -267,6 +267,15 @@ TEST_CASE("fit_skirt: the skirt clears the body by about its clearance", "[io]")
       REQUIRE(dot(step, out) >= -1e-5f);
       REQUIRE(length(step - dot(step, out) * out) <= 1e-5f);
     }
+  // The waistband binds only to the triangles the skirt was fitted to.
+  const std::vector<char> mask = skirt_body_triangles(pose0, g.triangles, spec);
+  REQUIRE(std::count(mask.begin(), mask.end(), 1) > 0);
+  REQUIRE(std::count(mask.begin(), mask.end(), 0) > 0);  // the head, the hands, ...
+  std::vector<int> ring;
+  for (int v = 0; v < spec.segments; ++v) ring.push_back(v);
+  for (const Attachment& a : bind_to_body(garment.positions, ring, body, &mask)) REQUIRE(mask[a.triangle]);
+  std::vector<char> none(mask.size(), 0);
+  REQUIRE_THROWS_WITH(bind_to_body(garment.positions, ring, body, &none), Catch::Contains("no allowed body triangle"));
   SkirtSpec bad = spec;
   bad.top = bad.bottom;
   REQUIRE_THROWS_WITH(fit_skirt(pose0, bad), Catch::Contains("top must be above bottom"));

@@ -19,9 +19,11 @@ class RestBody {
       boxes_[t] = triangle_aabb(verts_[tris_[t].a], verts_[tris_[t].b], verts_[tris_[t].c]);
     tree_.build(boxes_.data(), static_cast<int>(boxes_.size()));
   }
-  // The nearest triangle to p closer than sqrt(max_distance2), or prim -1.
-  Nearest nearest(Vec3 p, float max_distance2) const {
+  // The nearest triangle to p closer than sqrt(max_distance2), or prim -1;
+  // with `allowed`, only among the triangles it marks.
+  Nearest nearest(Vec3 p, float max_distance2, const std::vector<char>* allowed = nullptr) const {
     return query_nearest(tree_.view(), p, max_distance2, [&](int t) {
+      if (allowed && !(*allowed)[t]) return INFINITY;  // beyond any radius, FLT_MAX included
       return length_squared(p - closest_point_on_triangle(p, verts_[tris_[t].a], verts_[tris_[t].b],
                                                           verts_[tris_[t].c]).point);
     });
@@ -53,9 +55,13 @@ inline std::vector<int> vertices_near_body(const MatrixX3f& garment, const Body&
 // pose: the barycentric weights of its projection on the triangle's plane and
 // its height above it, so that the binding reproduces the vertex exactly at
 // the rest pose and carries it along at every other pose.
+// `allowed` (one flag a body triangle) restricts the triangles bound to.
 inline std::vector<Attachment> bind_to_body(const MatrixX3f& garment, const std::vector<int>& vertices,
-                                            const Body& body) {
+                                            const Body& body, const std::vector<char>* allowed = nullptr) {
   const RestBody rest(body);
+  if (allowed && allowed->size() != rest.triangles().size())
+    throw InputError("bind_to_body: the triangle mask has " + std::to_string(allowed->size()) + " flags for " +
+                     std::to_string(rest.triangles().size()) + " triangles");
   const std::vector<Vec3>& bv = rest.vertices();
   const std::vector<Vec3> gv = to_vec3(garment);
   std::vector<Attachment> out;
@@ -63,7 +69,8 @@ inline std::vector<Attachment> bind_to_body(const MatrixX3f& garment, const std:
     if (v < 0 || v >= static_cast<int>(gv.size()))
       throw InputError("bind_to_body: garment vertex " + std::to_string(v) + " out of range");
     const Vec3 p = gv[v];
-    const Nearest hit = rest.nearest(p, FLT_MAX);
+    const Nearest hit = rest.nearest(p, FLT_MAX, allowed);
+    if (hit.prim < 0) throw InputError("bind_to_body: no allowed body triangle for vertex " + std::to_string(v));
     const Tri f = rest.triangles()[hit.prim];
     float a, b, c;
     if (!project_barycentric(p, bv[f.a], bv[f.b], bv[f.c], a, b, c))

@@ -39,12 +39,10 @@ struct SkirtSpec {
   }
 };
 
-inline TriMesh fit_skirt(const std::vector<Vec3>& body, const SkirtSpec& spec) {
+// Step 1: the skirt's axis (x, z) around the body vertices between the heights.
+inline std::pair<float, float> skirt_axis(const std::vector<Vec3>& body, const SkirtSpec& spec) {
   spec.validate();
-  const float pi = 3.14159265358979f;
   const float ring_step = (spec.top - spec.bottom) / static_cast<float>(spec.rings - 1);
-  const float seg_step = 2.f * pi / static_cast<float>(spec.segments);
-  // 1. The axis.
   auto mean_xz = [&](float cx, float cz, float limit) {
     double sx = 0, sz = 0;
     int n = 0;
@@ -59,8 +57,30 @@ inline TriMesh fit_skirt(const std::vector<Vec3>& body, const SkirtSpec& spec) {
                                  " and " + std::to_string(spec.top));
     return std::pair<float, float>{static_cast<float>(sx / n), static_cast<float>(sz / n)};
   };
-  auto [cx, cz] = mean_xz(0.f, 0.f, 1e30f);
-  std::tie(cx, cz) = mean_xz(cx, cz, spec.max_radius);
+  const auto guess = mean_xz(0.f, 0.f, 1e30f);
+  return mean_xz(guess.first, guess.second, spec.max_radius);
+}
+
+// The body triangles the skirt is fitted to: all three corners within
+// max_radius of the axis. Binding the waistband to these alone keeps it off
+// an arm that hangs beside the hips.
+inline std::vector<char> skirt_body_triangles(const std::vector<Vec3>& body, const std::vector<Tri>& triangles,
+                                              const SkirtSpec& spec) {
+  const auto [cx, cz] = skirt_axis(body, spec);
+  std::vector<char> mask(triangles.size(), 0);
+  auto near_axis = [&](int v) { return std::hypot(body[v].x - cx, body[v].z - cz) < spec.max_radius; };
+  for (std::size_t t = 0; t < triangles.size(); ++t)
+    mask[t] = near_axis(triangles[t].a) && near_axis(triangles[t].b) && near_axis(triangles[t].c);
+  return mask;
+}
+
+inline TriMesh fit_skirt(const std::vector<Vec3>& body, const SkirtSpec& spec) {
+  spec.validate();
+  const float pi = 3.14159265358979f;
+  const float ring_step = (spec.top - spec.bottom) / static_cast<float>(spec.rings - 1);
+  const float seg_step = 2.f * pi / static_cast<float>(spec.segments);
+  // 1. The axis.
+  const auto [cx, cz] = skirt_axis(body, spec);
   // 2. Radii from the body.
   std::vector<float> radius(static_cast<std::size_t>(spec.rings) * spec.segments, -1.f);
   for (const Vec3& p : body) {
