@@ -48,9 +48,18 @@ if(TRYON_BUILD_TESTS)
   add_test(NAME drape_rumba_flags
     COMMAND ${drape} --body-sequence ${TRYON_SCENE_DIR}/rumba/shell*.obj --garment ${TRYON_SCENE_DIR}/dress_knife_drape.obj
             --garment-vertices 15656 --garment-offset 0,0.75,0 --stitches ${TRYON_SCENE_DIR}/dress_knife_stage.obj
-            --weld 0 --attach-within 0.003 --attach-above 1.1 --backend cpu --frames 3 --cloth-format ply
+            --weld 0 --attach-within 0.003 --attach-above 1.1 --backend cpu --frames 3 --cloth-format ply --write-body
             --out ${CMAKE_CURRENT_BINARY_DIR}/flags-out --check-inside 0)
-  set_tests_properties(drape_rumba_flags PROPERTIES LABELS cpu PASS_REGULAR_EXPRESSION "checks: passed")
+  set_tests_properties(drape_rumba_flags PROPERTIES LABELS cpu PASS_REGULAR_EXPRESSION "checks: passed"
+                       FIXTURES_SETUP ply_frames)
+  # Its PLY output read back: the body frames as a PLY sequence (a pattern),
+  # the cloth of frame 1 as the garment.
+  add_test(NAME drape_ply_sequence
+    COMMAND ${drape} --body-sequence ${CMAKE_CURRENT_BINARY_DIR}/flags-out/body_*.ply
+            --garment ${CMAKE_CURRENT_BINARY_DIR}/flags-out/cloth_0001.ply --weld 0 --backend cpu --no-frames
+            --out ${CMAKE_CURRENT_BINARY_DIR}/ply-out)
+  set_tests_properties(drape_ply_sequence PROPERTIES LABELS cpu FIXTURES_REQUIRED ply_frames
+                       PASS_REGULAR_EXPRESSION "body 12811 vertices, 25472 triangles \\(mesh sequence\\), 2 frames.*checks: passed")
   # CesiumMan: the skinned glTF walk with the generated skirt, 13 frames. A guard
   # against regressions at the present level (up to 61 vertices inside, where
   # the thighs pinch the skirt), not the quality bar.
