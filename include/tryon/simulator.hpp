@@ -18,6 +18,9 @@
 //                  where the garment has pinned or attached vertices.
 //               c. Collide: per vertex, walk the candidate to the nearest
 //                  triangle around it, push out to the thickness, friction.
+//               The candidates of step 3 are found again
+//               `contact_refreshes` times: before the last iteration, and
+//               at even spacing back from it.
 #pragma once
 
 #include <Eigen/Core>
@@ -298,10 +301,7 @@ class Simulator {
     }
     events_[2] = backend_.record();
     update_body_pose(rebuild_sbvh);
-    backend_.for_each(num_vertices_, ContactCandidates<typename BvhType::View>{
-                                         x_.data(), x_prev_.data(), inv_mass_.data(), body_view(), sbvh_.view(),
-                                         params_.collision_radius, static_cast<float>(params_.iterations),
-                                         candidate_.data()});
+    find_candidates(params_.iterations);
     events_[3] = backend_.record();
     backend_.replay(iterations_graph_, [this] { run_iterations(); });
     events_[4] = backend_.record();
@@ -445,6 +445,15 @@ class Simulator {
     sbvh_built_ = true;
   }
 
+  // Each cloth vertex's nearest body triangle within reach of the motion of
+  // the `substeps_left` substeps to come.
+  void find_candidates(int substeps_left) {
+    backend_.for_each(num_vertices_, ContactCandidates<typename BvhType::View>{
+                                         x_.data(), x_prev_.data(), inv_mass_.data(), attach_.data(), body_view(),
+                                         sbvh_.view(), params_.collision_radius,
+                                         static_cast<float>(substeps_left), candidate_.data()});
+  }
+
   void run_iterations() {
     const float h = params_.frame_dt / static_cast<float>(params_.iterations);
     const float keep = fmaxf(0.f, 1.f - params_.material.damping * h);
@@ -453,11 +462,19 @@ class Simulator {
                                           face_normals_.data(), params_.gravity, h, keep};
     const ProjectColour<Integrator> project{x_.data(), inv_mass_.data(), constraints_.data(),
                                             type_stiffness_.data(), type_compliance_.data(), h, params_.relaxation};
-    const Collide collide{x_.data(),         x_prev_.data(),          inv_mass_.data(),
+    const Collide collide{x_.data(),         x_prev_.data(),          inv_mass_.data(),  attach_.data(),
                           body_view(),       edge_neighbor_.data(),   candidate_.data(),
                           params_.thickness, params_.friction_static, params_.friction_kinetic,
                           contact_.data()};
-    for (int it = 0; it < params_.iterations; ++it) {
+    const int n = params_.iterations, refreshes = std::min(params_.contact_refreshes, n - 1);
+    const int spacing = refreshes > 0 ? (n - 1 + refreshes - 1) / refreshes : 1;
+    for (int it = 0; it < n; ++it) {
+      // Refresh the candidates before the last iteration and every `spacing`
+      // iterations back from it: cloth pushed during the frame onto another
+      // body part (an arm closing on the torso) is then found there, where
+      // the walk from the old candidate cannot reach.
+      const int back = n - 1 - it;
+      if (refreshes > 0 && it > 0 && back % spacing == 0 && back / spacing < refreshes) find_candidates(n - it);
       backend_.for_each(num_vertices_, integrate);
       backend_.for_each_group(topology_.colour_offsets, project);
       if (has_tethers_) backend_.for_each(num_vertices_, ApplyTethers{x_.data(), tethers_.data()});

@@ -301,6 +301,7 @@ struct ContactCandidates {
   const Vec3* x;
   const Vec3* x_prev;
   const float* inv_mass;
+  const Attachment* attach;  // attached vertices collide too (see Collide)
   BodyView body;
   View sbvh;
   float radius;
@@ -309,7 +310,7 @@ struct ContactCandidates {
   TRYON_HOT TRYON_HD void operator()(int i) const {
     const int previous = candidate[i];
     candidate[i] = -1;
-    if (inv_mass[i] == 0.f) return;
+    if (inv_mass[i] == 0.f && attach[i].triangle < 0) return;  // pinned: placed by the user alone
     const Vec3 p = x[i];
     const float reach = radius + 1.5f * substeps * length(p - x_prev[i]);
     // Last frame's candidate bounds the search: the nearest triangle is no
@@ -329,10 +330,14 @@ struct ContactCandidates {
 // - Push out to the thickness along the pseudo-normal. The push is not turned
 //   into velocity: x_prev moves with it, the inward normal motion is dropped.
 // - Static and kinetic friction on the tangential motion of the substep.
+// - Attached vertices (kinematic: placed on their body triangle each substep)
+//   are only pushed out where the binding puts them inside another part of
+//   the body, to a quarter of the thickness, with no friction.
 struct Collide {
   Vec3* x;
   Vec3* x_prev;
   const float* inv_mass;
+  const Attachment* attach;
   BodyView body;
   const int* edge_neighbor;
   int* candidate;
@@ -343,7 +348,8 @@ struct Collide {
   TRYON_HOT TRYON_HD void operator()(int i) const {
     contact[i] = -1;
     int t = candidate[i];
-    if (t < 0 || inv_mass[i] == 0.f) return;
+    const bool attached = inv_mass[i] == 0.f;  // pinned vertices have no candidate
+    if (t < 0) return;
     Vec3 p = x[i];
     BodyContact c = triangle_contact(body, t, p);
     for (int step = 0; step < 8; ++step) {
@@ -374,6 +380,13 @@ struct Collide {
       c = next_c;
     }
     candidate[i] = t;
+    if (attached) {
+      const float target = 0.25f * thickness;
+      if (!(c.distance < target)) return;
+      x[i] = p + c.normal * (target - c.distance);
+      contact[i] = t;
+      return;
+    }
     if (!(c.distance < thickness)) return;
     const Vec3 n = c.normal;
     const float depth = thickness - c.distance;

@@ -26,6 +26,8 @@ inline void SimParams::validate() const {
   if (!(friction_static >= 0.f) || !(friction_kinetic >= 0.f)) fail("friction coefficients must be non-negative");
   if (!(relaxation > 0.f && relaxation < 2.f)) fail("relaxation must be in (0, 2)");
   if (!is_finite(gravity)) fail("gravity must be finite");
+  if (contact_refreshes < 0 || contact_refreshes > 10000)
+    fail("contact_refreshes must be in [0, 10000], got " + std::to_string(contact_refreshes));
   if (dbvh_rebuild_interval < 1 || sbvh_rebuild_interval < 1) fail("BVH rebuild intervals must be at least 1");
   const Material& m = material;
   if (!(m.density > 0.f)) fail("material density must be positive");
