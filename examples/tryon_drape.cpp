@@ -302,11 +302,14 @@ Totals run(Sim& sim, const Options& o, const BodyFrames& body, const TriMesh& cl
       animation[0].frames.push_back(xv);
       animation[1].frames.push_back(bv);
     }
+    // A progress bar on a terminal; a line every 100 frames into a log.
     const int bar = 30, filled = bar * k / (count - 1);
-    std::fprintf(stderr, "\r[%.*s%*s] frame %d/%d  %.1f frames/s  inside %d ", filled,
-                 "##############################", bar - filled, "", k, count - 1, 1000.0 * t.frames / t.wall, q.inside);
+    if (isatty(2) || k % 100 == 0 || k == count - 1)
+      std::fprintf(stderr, "%s[%.*s%*s] frame %d/%d  %.1f frames/s  inside %d %s", isatty(2) ? "\r" : "", filled,
+                   "##############################", bar - filled, "", k, count - 1, 1000.0 * t.frames / t.wall,
+                   q.inside, isatty(2) ? "" : "\n");
   }
-  std::fprintf(stderr, "\n");
+  if (isatty(2)) std::fprintf(stderr, "\n");
   if (!animation.empty()) io::write_gltf_animation(o.gltf, animation, body.fps());
   return t;
 }

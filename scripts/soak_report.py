@@ -4,7 +4,9 @@ worst strain and penetration, memory after the first frame, and the time per
 frame at the start and the end of the run. Exits 1 on NaN, on memory that
 grows after frame 1, or on a slowdown of more than 20 %: the median frame time
 of the last loop of the body's motion against the first (the period, in frames,
-is the second argument: 240 for the Rumba played back and forth)."""
+is the second argument: 240 for the Rumba played back and forth; a third
+argument moves the first period to start at that frame, for a run whose
+start shared the machine)."""
 import csv
 import statistics
 import sys
@@ -20,7 +22,8 @@ if n < 2 * period:
 finite = all(r["finite"] == "1" for r in rows)
 rss = [f(r, "rss_mb") for r in rows]
 dev = [f(r, "device_mb") for r in rows]
-first, last = rows[:period], rows[n - period:]
+start = int(sys.argv[3]) if len(sys.argv) > 3 else 0
+first, last = rows[start:start + period], rows[n - period:]
 early = statistics.median(f(r, "total_ms") for r in first)
 late = statistics.median(f(r, "total_ms") for r in last)
 early_wall = statistics.median(f(r, "wall_ms") for r in first)
@@ -40,7 +43,7 @@ print(f"fastest vertex (m/s)           {fastest:.2f}  (frames over 50 m/s: {sum(
 print(f"max stitch gap (mm)            {1e3 * max(f(r, 'max_seam_gap_m') for r in rows):.2f}")
 print(f"RSS MB: frame 1 / max after it / last      {rss[0]:.1f} / {max(rss[1:]):.1f} / {rss[-1]:.1f}")
 print(f"device MB: frame 1 / max after it / last   {dev[0]:.2f} / {max(dev[1:]):.2f} / {dev[-1]:.2f}")
-print(f"frame ms (backend events), medians of the first / last {period} frames  {early:.3f} / {late:.3f}  (ratio {late / early:.3f})")
+print(f"frame ms (backend events), medians of frames {start + 1}-{start + period} / the last {period}  {early:.3f} / {late:.3f}  (ratio {late / early:.3f})")
 print(f"frame ms (wall, step + stats), same                          {early_wall:.3f} / {late_wall:.3f}  (ratio {late_wall / early_wall:.3f})")
 bad = []
 if not finite:
