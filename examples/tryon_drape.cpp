@@ -320,7 +320,7 @@ int main(int argc, char** argv) {
   Options o;
   io::Scene scene;
   io::GarmentSource flag_garment;
-  int frames = 0, iterations = 0;
+  int frames = 0, iterations = 0, contact_refreshes = -1;
   float fps = 0.f, thickness = 0.f, relaxation = 0.f;
   std::string material, integrator;
   std::vector<float> garment_offset;
@@ -346,6 +346,7 @@ int main(int argc, char** argv) {
   app.add_option("--fps", fps, "Body frame rate");
   app.add_option("--iterations", iterations, "Iterations per frame");
   app.add_option("--thickness", thickness, "Cloth-body distance kept (m)");
+  app.add_option("--contact-refreshes", contact_refreshes, "Times the contact candidates are found again in a frame");
   app.add_option("--relaxation", relaxation, "Over-relaxation of the constraint projection, in (0, 2)");
   app.add_option("--material", material, "cotton, silk or denim");
   app.add_option("--integrator", integrator, "verlet or xpbd")->check(CLI::IsMember({"verlet", "xpbd"}));
@@ -396,6 +397,7 @@ int main(int argc, char** argv) {
     if (iterations > 0) scene.iterations = iterations;
     if (thickness > 0.f) scene.thickness = thickness;
     if (relaxation > 0.f) scene.relaxation = relaxation;
+    if (contact_refreshes >= 0) scene.contact_refreshes = contact_refreshes;
     if (!material.empty()) scene.material = material;
     if (!integrator.empty()) scene.integrator = integrator;
     if (resolve_initial) scene.resolve_initial = true;
@@ -418,6 +420,7 @@ int main(int argc, char** argv) {
     p.iterations = scene.iterations;
     p.thickness = scene.thickness;
     p.relaxation = scene.relaxation;
+    p.contact_refreshes = scene.contact_refreshes;
     p.collision_radius = std::max(p.collision_radius, scene.thickness);
     p.material = Material::by_name(scene.material);
     p.resolve_initial_penetration = scene.resolve_initial;

@@ -331,8 +331,10 @@ struct ContactCandidates {
 //   into velocity: x_prev moves with it, the inward normal motion is dropped.
 // - Static and kinetic friction on the tangential motion of the substep.
 // - Attached vertices (kinematic: placed on their body triangle each substep)
-//   are only pushed out where the binding puts them inside another part of
-//   the body, to a quarter of the thickness, with no friction.
+//   are only pushed out where the binding puts them slightly inside another
+//   part of the body (by less than the thickness: a crease), to a quarter of
+//   the thickness, with no friction. Deeper, it is another limb passing
+//   through the binding, which moving a kinematic vertex cannot undo.
 struct Collide {
   Vec3* x;
   Vec3* x_prev;
@@ -382,7 +384,7 @@ struct Collide {
     candidate[i] = t;
     if (attached) {
       const float target = 0.25f * thickness;
-      if (!(c.distance < target)) return;
+      if (!(c.distance < target) || c.distance < -thickness) return;
       x[i] = p + c.normal * (target - c.distance);
       contact[i] = t;
       return;

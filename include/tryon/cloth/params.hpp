@@ -61,7 +61,7 @@ struct SimParams {
   // Times the contact candidates are found again during a frame's iterations
   // (before the last one, and evenly spaced back from it; at most
   // iterations - 1): a nearest-triangle query a vertex each.
-  int contact_refreshes = 1;
+  int contact_refreshes = 2;
   bool feature_points = true;  // the method's local driving; off only to measure its effect
   // Long-range attachments: each free vertex stays within its rest path
   // length of the nearest pinned or attached vertex (no effect without any).

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "tryon/error.hpp"
+#include "tryon/cloth/params.hpp"
 #include "tryon/fit.hpp"
 #include "tryon/io/gltf.hpp"
 
@@ -44,6 +45,7 @@ struct Scene {
   int iterations = 25;
   float thickness = 0.004f;
   float relaxation = 1.f;  // over-relaxation of the constraint projection (SimParams::relaxation)
+  int contact_refreshes = SimParams{}.contact_refreshes;
   std::string material = "cotton", integrator = "verlet";
   bool feature_points = true, resolve_initial = false;
 };
@@ -107,7 +109,7 @@ inline Scene parse_scene(const std::string& text, const std::string& path, const
   Scene s;
   s.path = path;
   expect_keys(j, {"body", "garments", "frames", "iterations", "thickness", "material", "integrator",
-                  "feature_points", "resolve_initial_penetration", "relaxation", "comment"},
+                  "feature_points", "resolve_initial_penetration", "relaxation", "contact_refreshes", "comment"},
               "the scene", path);
   if (!j.contains("body")) throw InputError(path + ": the scene has no body");
   if (!j.contains("garments")) throw InputError(path + ": the scene has no garments");
@@ -181,6 +183,7 @@ inline Scene parse_scene(const std::string& text, const std::string& path, const
   get(j, "iterations", s.iterations, "the scene", path);
   get(j, "thickness", s.thickness, "the scene", path);
   get(j, "relaxation", s.relaxation, "the scene", path);
+  get(j, "contact_refreshes", s.contact_refreshes, "the scene", path);
   get(j, "material", s.material, "the scene", path);
   get(j, "integrator", s.integrator, "the scene", path);
   if (s.integrator != "verlet" && s.integrator != "xpbd")
