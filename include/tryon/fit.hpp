@@ -66,7 +66,8 @@ inline std::pair<float, float> skirt_axis(const std::vector<Vec3>& body, const S
 // an arm that hangs beside the hips.
 inline std::vector<char> skirt_body_triangles(const std::vector<Vec3>& body, const std::vector<Tri>& triangles,
                                               const SkirtSpec& spec) {
-  const auto [cx, cz] = skirt_axis(body, spec);
+  const std::pair<float, float> axis = skirt_axis(body, spec);  // not a structured binding:
+  const float cx = axis.first, cz = axis.second;  // clang 14 cannot capture one in a lambda
   std::vector<char> mask(triangles.size(), 0);
   auto near_axis = [&](int v) { return std::hypot(body[v].x - cx, body[v].z - cz) < spec.max_radius; };
   for (std::size_t t = 0; t < triangles.size(); ++t)
@@ -80,7 +81,8 @@ inline TriMesh fit_skirt(const std::vector<Vec3>& body, const SkirtSpec& spec) {
   const float ring_step = (spec.top - spec.bottom) / static_cast<float>(spec.rings - 1);
   const float seg_step = 2.f * pi / static_cast<float>(spec.segments);
   // 1. The axis.
-  const auto [cx, cz] = skirt_axis(body, spec);
+  const std::pair<float, float> axis = skirt_axis(body, spec);
+  const float cx = axis.first, cz = axis.second;
   // 2. Radii from the body.
   std::vector<float> radius(static_cast<std::size_t>(spec.rings) * spec.segments, -1.f);
   for (const Vec3& p : body) {
