@@ -61,11 +61,12 @@ if(TRYON_BUILD_TESTS)
   set_tests_properties(drape_ply_sequence PROPERTIES LABELS cpu FIXTURES_REQUIRED ply_frames
                        PASS_REGULAR_EXPRESSION "body 12811 vertices, 25472 triangles \\(mesh sequence\\), 2 frames.*checks: passed")
   # CesiumMan: the skinned glTF walk with the generated skirt, 13 frames. A guard
-  # against regressions at the present level (up to 61 vertices inside, where
-  # the thighs pinch the skirt), not the quality bar.
+  # against regressions at the present level (18 vertices inside at worst,
+  # where a forearm passes through the waistband; mean strain 3.2 %), not the
+  # quality bar.
   add_test(NAME drape_cesiumman_skirt
     COMMAND ${drape} --scene ${scenes}/cesiumman_skirt.json --backend cpu --frames 13 --no-frames
-            --out ${CMAKE_CURRENT_BINARY_DIR}/cesium-out --check-inside 70 --check-mean-strain 0.06)
+            --out ${CMAKE_CURRENT_BINARY_DIR}/cesium-out --check-inside 25 --check-mean-strain 0.05)
   set_tests_properties(drape_cesiumman_skirt PROPERTIES LABELS cpu PASS_REGULAR_EXPRESSION "skinned glTF.*checks: passed")
   # The pattern rest shape: strain measured against dress_knife_stage.obj.
   add_test(NAME drape_rumba_pattern_rest
