@@ -310,7 +310,6 @@ class Simulator {
     stats_valid_ = false;
   }
 
-
  public:
   // Per-stage times and counts of the last frame (synchronizes with the backend).
   const FrameStats& stats() {

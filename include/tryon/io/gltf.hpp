@@ -384,16 +384,21 @@ class GltfBody {
   }
 
  private:
+  // BodyTransform::apply as a matrix (it is affine): its columns are the
+  // images of the unit vectors, less that of the origin.
   gltf_detail::Mat4 world_transform() const {
-    using namespace gltf_detail;
-    Mat4 w = mat_identity();
-    const double s = transform.scale;
-    if (transform.z_up_to_y_up)  // (x, y, z) -> (x, z, -y)
-      w = {1, 0, 0, 0, 0, 0, -1, 0, 0, 1, 0, 0, 0, 0, 0, 1};
-    for (int i = 0; i < 12; ++i) w[i] *= s;
-    w[12] = transform.offset.x;
-    w[13] = transform.offset.y;
-    w[14] = transform.offset.z;
+    gltf_detail::Mat4 w = gltf_detail::mat_identity();
+    const Vec3 o = transform.apply({0.f, 0.f, 0.f});
+    const Vec3 axes[3] = {transform.apply({1.f, 0.f, 0.f}) - o, transform.apply({0.f, 1.f, 0.f}) - o,
+                          transform.apply({0.f, 0.f, 1.f}) - o};
+    for (int c = 0; c < 3; ++c) {
+      w[4 * c] = axes[c].x;
+      w[4 * c + 1] = axes[c].y;
+      w[4 * c + 2] = axes[c].z;
+    }
+    w[12] = o.x;
+    w[13] = o.y;
+    w[14] = o.z;
     return w;
   }
 
