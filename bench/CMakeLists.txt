@@ -13,9 +13,15 @@ if(TRYON_BENCH_EMBREE)
 endif()
 
 add_executable(bench_frame bench_frame.cpp)
-target_link_libraries(bench_frame PRIVATE tryon::tryon benchmark::benchmark)
+target_link_libraries(bench_frame PRIVATE tryon::tryon tryon::io benchmark::benchmark)
+target_compile_definitions(bench_frame PRIVATE TRYON_BENCH_DATA="${CMAKE_BINARY_DIR}/data"
+                                               TRYON_BENCH_SCENES="${PROJECT_SOURCE_DIR}/examples/scenes")
+add_dependencies(bench_frame tryon_scene_data)
 
 if(TRYON_HAVE_CUDA)
   add_executable(bench_cuda bench_cuda.cpp)
-  target_link_libraries(bench_cuda PRIVATE tryon::cuda benchmark::benchmark)
+  target_link_libraries(bench_cuda PRIVATE tryon::cuda tryon::io benchmark::benchmark)
+  target_compile_definitions(bench_cuda PRIVATE TRYON_BENCH_DATA="${CMAKE_BINARY_DIR}/data"
+                                                TRYON_BENCH_SCENES="${PROJECT_SOURCE_DIR}/examples/scenes")
+  add_dependencies(bench_cuda tryon_scene_data)
 endif()

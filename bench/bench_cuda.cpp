@@ -4,8 +4,11 @@
 #include <benchmark/benchmark.h>
 
 #include <chrono>
+#include <map>
+#include <memory>
 
 #include "bench_common.hpp"
+#include "bench_rumba.hpp"
 #include "tryon/cuda.hpp"
 
 using namespace tryon;
@@ -66,6 +69,102 @@ static void BM_CudaFrame(benchmark::State& state) {
   state.counters["iter_ms"] = it / n;
 }
 BENCHMARK(BM_CudaFrame)->Arg(7000)->Arg(100000)->UseManualTime()->Unit(benchmark::kMillisecond);
+
+// ---------------------------------------------------------------- the mannequin
+// range(0): the garment (RumbaGarment); range(1): the frame path (0
+// multi_kernel, 1 fused). A frame is timed from the host: step() and a
+// synchronize, so it includes the pose's conversion and upload and the
+// launch; `device_ms` is the frame's span between its first and last CUDA
+// event (inside the frame's graph).
+enum RumbaGarment { kSkirt7k, kDress, kSkirt100k, kSkirt1m, kSkirt2m };
+static const bench::RumbaCase& rumba(int garment) {
+  static std::map<int, std::unique_ptr<bench::RumbaCase>> cases;
+  std::unique_ptr<bench::RumbaCase>& c = cases[garment];
+  if (!c) {
+    const int frames = 60;
+    switch (garment) {
+      case kSkirt7k: c.reset(new bench::RumbaCase(bench::rumba_skirt(56, 128, frames))); break;
+      case kDress: c.reset(new bench::RumbaCase(bench::rumba_dress(frames))); break;
+      case kSkirt100k: c.reset(new bench::RumbaCase(bench::rumba_skirt(250, 400, frames))); break;
+      case kSkirt1m: c.reset(new bench::RumbaCase(bench::rumba_skirt(1000, 1000, frames))); break;
+      default: c.reset(new bench::RumbaCase(bench::rumba_skirt(1414, 1414, frames))); break;
+    }
+  }
+  return *c;
+}
+
+// Frames enough that each kind of frame (which trees it rebuilds) has run
+// twice, so that every graph is captured before the timing.
+static int warm_up_frames(const SimParams& p) { return 2 * std::max(p.dbvh_rebuild_interval, p.sbvh_rebuild_interval) + 2; }
+
+static void BM_RumbaFrame(benchmark::State& state) {
+  const bench::RumbaCase& c = rumba(static_cast<int>(state.range(0)));
+  SimParams p = c.params;
+  p.frame_path = state.range(1) ? FramePath::fused : FramePath::multi_kernel;
+  cuda::Simulator<Verlet, Lbvh> sim(c.garment, c.body, p);
+  std::size_t f = 0;
+  for (int k = 0; k < warm_up_frames(p); ++k) sim.step(c.poses[++f % c.poses.size()]);
+  sim.synchronize();
+  std::vector<double> device;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    sim.step(c.poses[++f % c.poses.size()]);
+    sim.synchronize();
+    const auto t1 = std::chrono::steady_clock::now();
+    state.SetIterationTime(std::chrono::duration<double>(t1 - t0).count());
+    device.push_back(sim.stats().total_ms);
+  }
+  std::sort(device.begin(), device.end());
+  state.counters["vertices"] = sim.num_vertices();
+  state.counters["device_ms"] = device.empty() ? 0.0 : device[device.size() / 2];
+  state.counters["fused"] = sim.frame_path() == FramePath::fused ? 1 : 0;
+}
+BENCHMARK(BM_RumbaFrame)
+    ->ArgNames({"garment", "fused"})
+    ->Args({kSkirt7k, 0})->Args({kSkirt7k, 1})->Args({kDress, 0})->Args({kDress, 1})
+    ->Args({kSkirt100k, 0})->Args({kSkirt1m, 0})->Args({kSkirt2m, 0})
+    ->UseManualTime()->Unit(benchmark::kMillisecond)->MinTime(0.5);
+
+// range(0) pairs of the 7K skirt on the mannequin in one BatchSimulator
+// (fused: one launch a frame, more on rebuild frames). `pairs_per_s`:
+// garment-frames a second from the host's time of a frame (the poses of
+// every body converted and uploaded from the host each frame); `device_pairs_per_s`
+// from the device time of the frame (BatchSimulator::last_frame_ms).
+static void BM_RumbaBatch(benchmark::State& state) {
+  const int pairs = static_cast<int>(state.range(0));
+  const bench::RumbaCase& c = rumba(kSkirt7k);
+  const std::vector<Garment> garments(pairs, c.garment);
+  const std::vector<Body> bodies(pairs, c.body);
+  cuda::BatchSimulator<Verlet> batch(garments, bodies, c.params);
+  std::size_t f = 0;
+  // Each pair dances its own part of the sequence.
+  auto poses = [&](std::size_t frame) {
+    std::vector<MatrixX3f> v;
+    v.reserve(pairs);
+    for (int k = 0; k < pairs; ++k) v.push_back(c.poses[(frame + 7 * k) % c.poses.size()]);
+    return v;
+  };
+  std::vector<std::vector<MatrixX3f>> ring;
+  for (std::size_t k = 0; k < c.poses.size(); ++k) ring.push_back(poses(k));
+  for (int k = 0; k < warm_up_frames(c.params); ++k) batch.step(ring[++f % ring.size()]);
+  batch.synchronize();
+  std::vector<double> device;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    batch.step(ring[++f % ring.size()]);
+    batch.synchronize();
+    const auto t1 = std::chrono::steady_clock::now();
+    state.SetIterationTime(std::chrono::duration<double>(t1 - t0).count());
+    device.push_back(batch.last_frame_ms());
+  }
+  std::sort(device.begin(), device.end());
+  const double device_ms = device.empty() ? 0.0 : device[device.size() / 2];
+  state.counters["fused"] = batch.fused() ? 1 : 0;
+  state.counters["device_ms"] = device_ms;
+  state.counters["device_pairs_per_s"] = device_ms > 0 ? pairs / (device_ms * 1e-3) : 0.0;
+  state.counters["pairs_per_s"] = benchmark::Counter(pairs, benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_RumbaBatch)->Arg(16)->Arg(132)->Arg(264)->Arg(528)->UseManualTime()->Unit(benchmark::kMillisecond)->MinTime(0.5);
 
 int main(int argc, char** argv) {
   std::string why;

@@ -5,6 +5,7 @@
 #include <benchmark/benchmark.h>
 
 #include "bench_common.hpp"
+#include "bench_rumba.hpp"
 #include "tryon/backends/cpu.hpp"
 
 using namespace tryon;
@@ -32,5 +33,16 @@ static void BM_CpuFrame(benchmark::State& state) {
   state.counters["iter_ms"] = it / n;
 }
 BENCHMARK(BM_CpuFrame)->Args({7000, 10})->Args({7000, 1})->Args({100000, 10})->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+
+// The CPU reference on the mannequin: the 7K skirt (range 0 = 0) or the
+// shipped dress (1), frames of the Rumba dance.
+static void BM_CpuRumbaFrame(benchmark::State& state) {
+  const bench::RumbaCase c = state.range(0) ? bench::rumba_dress(30) : bench::rumba_skirt(56, 128, 30);
+  Simulator<CpuBackend, Verlet, Lbvh> sim(c.garment, c.body, c.params);
+  std::size_t f = 0;
+  for (auto _ : state) sim.step(c.poses[++f % c.poses.size()]);
+  state.counters["vertices"] = sim.num_vertices();
+}
+BENCHMARK(BM_CpuRumbaFrame)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 
 BENCHMARK_MAIN();

@@ -20,6 +20,7 @@
 #include "tryon/io/gltf.hpp"
 #include "tryon/io/mesh.hpp"
 #include "tryon/io/scene.hpp"
+#include "tryon/io/scene_setup.hpp"
 #ifdef TRYON_HAVE_OSMESA
 #include "tryon/io/render.hpp"
 #endif
@@ -33,6 +34,9 @@
 #endif
 
 using namespace tryon;
+using io::BodyFrames;
+using io::ClothSetup;
+using io::build_cloth;
 
 namespace {
 
@@ -47,163 +51,6 @@ struct Options {
   bool write_body = false, require_quality = false, write_frames = true;
 };
 
-// The body, frame by frame: a mesh sequence or a skinned glTF.
-class BodyFrames {
- public:
-  BodyFrames(const io::Scene& s, int loop) : transform_(s.body_transform) {
-    if (!s.body_gltf.empty()) {
-      gltf_ = std::make_unique<io::GltfBody>(io::GltfBody::read(s.body_gltf, s.body_transform));
-      triangles_ = gltf_->triangles;
-      fps_ = s.fps > 0.f ? s.fps : static_cast<float>(gltf_->frame_rate);
-      if (!(fps_ > 0.f)) throw InputError(s.body_gltf + ": the animation has one keyframe; give body.fps");
-      if (std::fabs(fps_ - std::round(fps_)) < 0.01f) fps_ = std::round(fps_);  // keyframe times are rounded
-      available_ = static_cast<int>(std::floor(gltf_->duration * fps_ + 1e-3)) + 1;
-    } else {
-      files_ = io::sequence_files(s.body_sequence);
-      first_mesh_ = io::read_mesh(files_[0]);
-      triangles_ = first_mesh_.triangles;
-      fps_ = s.fps > 0.f ? s.fps : 25.f;
-      available_ = static_cast<int>(files_.size());
-    }
-    first_ = s.first_frame;
-    if (first_ >= available_)
-      throw InputError(s.path + ": frames.first is " + std::to_string(first_) + " but the body has " +
-                       std::to_string(available_) + " frames");
-    count_ = available_ - first_;
-    if (s.frame_count > 0) count_ = std::min(count_, s.frame_count);
-    if (loop > 0) count_ = loop;  // looped: the sequence back and forth, the glTF cycle over and over
-    if (count_ < 2) throw InputError(s.path + ": need at least two body frames");
-    if (loop > 0 && !gltf_)  // read every frame now, so that memory stays flat during the run
-      for (int k = 0; k < std::min(count_, 2 * available_); ++k) vertices(k);
-  }
-
-  int count() const { return count_; }
-  float fps() const { return fps_; }
-  bool skinned() const { return gltf_ != nullptr; }
-  const std::vector<Tri>& triangles() const { return triangles_; }
-  const io::GltfBody* gltf() const { return gltf_.get(); }
-
-  double time(int k) const {  // glTF: seconds into the animation
-    const double t = (first_ + k) / static_cast<double>(fps_);
-    return gltf_->duration > 0 ? std::fmod(t, gltf_->duration) : 0.0;
-  }
-  std::vector<JointTransform> joints(int k) const { return gltf_->joint_transforms(time(k)); }
-  std::vector<Vec3> vertices(int k) const {
-    if (gltf_) return gltf_->vertices_at(time(k));
-    const int n = available_ - first_, period = 2 * (n - 1);
-    int i = k;
-    if (i >= n && period > 0) {  // ping-pong, so that a loop has no jump
-      i %= period;
-      if (i >= n) i = period - i;
-    }
-    std::vector<Vec3>& cached = cache_[i];
-    if (cached.empty()) {  // read once: a looped run visits each frame many times
-      TriMesh m = i == 0 && first_ == 0 ? first_mesh_ : io::read_sequence_frame(files_[first_ + i], first_mesh_);
-      for (Vec3& p : m.vertices) p = transform_.apply(p);
-      cached = std::move(m.vertices);
-    }
-    return cached;
-  }
-
- private:
-  io::BodyTransform transform_;
-  std::unique_ptr<io::GltfBody> gltf_;
-  std::vector<std::string> files_;
-  TriMesh first_mesh_;
-  std::vector<Tri> triangles_;
-  mutable std::map<int, std::vector<Vec3>> cache_;
-  float fps_ = 25.f;
-  int first_ = 0, count_ = 0, available_ = 0;
-};
-
-// The garments of the scene, joined into one cloth on the body's first pose.
-struct ClothSetup {
-  TriMesh start;
-  std::vector<Vec3> rest;  // empty: the start shape
-  Garment garment;
-  int welded = 0, triangulated = 0;
-};
-
-ClothSetup build_cloth(const io::Scene& s, const std::vector<Vec3>& pose0, const std::vector<Tri>& body_tris) {
-  ClothSetup c;
-  const Body body{to_matrix(pose0), to_matrix(body_tris), {}};
-  std::vector<Stitch> stitches;
-  std::vector<int> attach, waistband;  // waistbands bind to the body triangles their skirt was fitted to
-  std::vector<char> waistband_triangles;
-  bool any_rest = false;
-  for (const io::GarmentSource& g : s.garments) {
-    TriMesh m;
-    int split = 0;
-    if (g.skirt) {
-      m = fit_skirt(pose0, g.skirt_spec);
-    } else {
-      m = io::read_mesh(g.mesh, &split);
-      c.triangulated += split;
-    }
-    if (g.vertices > 0) {
-      if (g.vertices > static_cast<int>(m.vertices.size()))
-        throw InputError(g.mesh + ": 'vertices' is " + std::to_string(g.vertices) + " but the mesh has " +
-                         std::to_string(m.vertices.size()));
-      m = io::take_vertices(m, g.vertices);
-    }
-    std::vector<Vec3> rest;
-    if (!g.rest_shape.empty()) {
-      TriMesh r = io::read_mesh(g.rest_shape);
-      if (g.vertices > 0) r = io::take_vertices(r, g.vertices);
-      if (r.vertices.size() != m.vertices.size() || r.triangles.size() != m.triangles.size())
-        throw InputError(g.rest_shape + ": the rest shape has " + std::to_string(r.vertices.size()) + " vertices and " +
-                         std::to_string(r.triangles.size()) + " triangles, the garment " +
-                         std::to_string(m.vertices.size()) + " and " + std::to_string(m.triangles.size()));
-      rest = r.vertices;
-      any_rest = true;
-    }
-    std::vector<Stitch> own;
-    if (!g.stitches.empty()) {
-      if (g.weld > 0.f) throw InputError(s.path + ": 'stitches' and 'weld' renumber differently: use one of them");
-      own = io::read_stitches(g.stitches, static_cast<int>(m.vertices.size()));
-    }
-    if (g.weld > 0.f) {
-      if (!rest.empty()) throw InputError(s.path + ": 'rest_shape' and 'weld' renumber differently: use one of them");
-      c.welded += io::weld(m, g.weld);
-    }
-    translate(m, g.offset);
-    const int base = static_cast<int>(c.start.vertices.size());
-    if (g.attach_within > 0.f) {
-      const MatrixX3f x = to_matrix(m.vertices);
-      for (int v : vertices_near_body(x, body, g.attach_within, g.attach_above)) attach.push_back(base + v);
-    }
-    if (g.attach_top_ring) {
-      const std::vector<char> mask = skirt_body_triangles(pose0, body_tris, g.skirt_spec);
-      if (waistband_triangles.empty()) waistband_triangles.assign(mask.size(), 0);
-      for (std::size_t t = 0; t < mask.size(); ++t) waistband_triangles[t] |= mask[t];
-      for (int v = 0; v < g.skirt_spec.segments; ++v) waistband.push_back(base + v);
-    }
-    for (Stitch st : own) {
-      st.a += base;
-      st.b += base;
-      st.c += base;
-      stitches.push_back(st);
-    }
-    if (rest.empty()) rest = m.vertices;
-    c.rest.insert(c.rest.end(), rest.begin(), rest.end());
-    for (const Tri& t : m.triangles) c.start.triangles.push_back({t.a + base, t.b + base, t.c + base});
-    c.start.vertices.insert(c.start.vertices.end(), m.vertices.begin(), m.vertices.end());
-  }
-  if (!any_rest) c.rest.clear();
-  c.garment = Garment{to_matrix(c.start.vertices), to_matrix(c.start.triangles),
-                      c.rest.empty() ? MatrixX3f() : to_matrix(c.rest), stitches, {}, {}};
-  std::sort(attach.begin(), attach.end());
-  attach.erase(std::unique(attach.begin(), attach.end()), attach.end());
-  if (!attach.empty()) c.garment.attachments = bind_to_body(c.garment.positions, attach, body);
-  waistband.erase(std::remove_if(waistband.begin(), waistband.end(),
-                                 [&](int v) { return std::binary_search(attach.begin(), attach.end(), v); }),
-                  waistband.end());
-  if (!waistband.empty()) {
-    const std::vector<Attachment> w = bind_to_body(c.garment.positions, waistband, body, &waistband_triangles);
-    c.garment.attachments.insert(c.garment.attachments.end(), w.begin(), w.end());
-  }
-  return c;
-}
 
 struct Totals {
   int frames = 0, worst_inside = 0;
@@ -322,7 +169,7 @@ int main(int argc, char** argv) {
   io::GarmentSource flag_garment;
   int frames = 0, iterations = 0, contact_refreshes = -1;
   float fps = 0.f, thickness = 0.f, relaxation = 0.f;
-  std::string material, integrator;
+  std::string material, integrator, frame_path;
   std::vector<float> garment_offset;
   bool resolve_initial = false, no_feature_points = false;
   CLI::App app{"Drape garments on an animated body with tryon"};
@@ -347,6 +194,8 @@ int main(int argc, char** argv) {
   app.add_option("--iterations", iterations, "Iterations per frame");
   app.add_option("--thickness", thickness, "Cloth-body distance kept (m)");
   app.add_option("--contact-refreshes", contact_refreshes, "Times the contact candidates are found again in a frame");
+  app.add_option("--frame-path", frame_path, "GPU frame path: automatic, multi_kernel or fused (SimParams::frame_path)")
+      ->check(CLI::IsMember({"automatic", "multi_kernel", "fused"}));
   app.add_option("--relaxation", relaxation, "Over-relaxation of the constraint projection, in (0, 2)");
   app.add_option("--material", material, "cotton, silk or denim");
   app.add_option("--integrator", integrator, "verlet or xpbd")->check(CLI::IsMember({"verlet", "xpbd"}));
@@ -398,6 +247,7 @@ int main(int argc, char** argv) {
     if (thickness > 0.f) scene.thickness = thickness;
     if (relaxation > 0.f) scene.relaxation = relaxation;
     if (contact_refreshes >= 0) scene.contact_refreshes = contact_refreshes;
+    if (!frame_path.empty()) scene.frame_path = frame_path;
     if (!material.empty()) scene.material = material;
     if (!integrator.empty()) scene.integrator = integrator;
     if (resolve_initial) scene.resolve_initial = true;
@@ -415,16 +265,7 @@ int main(int argc, char** argv) {
     const ClothSetup cloth = build_cloth(scene, pose0, body.triangles());
     std::filesystem::create_directories(o.out);
 
-    SimParams p;
-    p.frame_dt = 1.f / body.fps();
-    p.iterations = scene.iterations;
-    p.thickness = scene.thickness;
-    p.relaxation = scene.relaxation;
-    p.contact_refreshes = scene.contact_refreshes;
-    p.collision_radius = std::max(p.collision_radius, scene.thickness);
-    p.material = Material::by_name(scene.material);
-    p.resolve_initial_penetration = scene.resolve_initial;
-    p.feature_points = scene.feature_points;
+    const SimParams p = io::sim_params(scene, body.fps());
     Body b{to_matrix(pose0), to_matrix(body.triangles()), {}};
     if (body.skinned()) b.skin = body.gltf()->skin;
 
@@ -446,6 +287,7 @@ int main(int argc, char** argv) {
                 body.skinned() ? "skinned glTF" : "mesh sequence", body.count(), body.fps(), backend.c_str(),
                 scene.integrator.c_str(), scene.iterations, scene.thickness);
     Totals t;
+    std::string path_used;
     std::function<double()> device_mb = [] { return 0.0; };
 #ifdef TRYON_HAVE_CUDA
     if (backend == "cuda") device_mb = [] { return static_cast<double>(cuda::memory_in_use()) / (1024.0 * 1024.0); };
@@ -472,13 +314,13 @@ int main(int argc, char** argv) {
     const double n = std::max(1, t.frames);
     char summary[2400];
     std::snprintf(summary, sizeof summary,
-                  "device                             %s\n"
+                  "device                             %s (frame path: %s)\n"
                   "frames simulated                   %d\n"
                   "time per frame (ms)                %.3f  (wall, step + stats: %.3f)\n"
                   "  D-BVH                            %.3f\n"
                   "  feature points                   %.3f  (%.1f vertices a frame)\n"
-                  "  S-BVH + contacts                 %.3f\n"
-                  "  iterations                       %.3f\n"
+                  "  S-BVH                            %.3f\n"
+                  "  contacts + iterations            %.3f\n"
                   "vertices inside (worst frame)      %d\n"
                   "max penetration (mm)               %.3f\n"
                   "mean penetration (mm, worst frame) %.3f\n"
@@ -489,7 +331,7 @@ int main(int argc, char** argv) {
                   "fastest vertex (m/s)               %.2f\n"
                   "NaN/Inf                            %s\n"
                   "within body box + 0.5 m            %s\n",
-                  device.c_str(), t.frames, t.total / n, t.wall / n, t.dbvh / n, t.fp / n, t.feature_points / n,
+                  device.c_str(), path_used.c_str(), t.frames, t.total / n, t.wall / n, t.dbvh / n, t.fp / n, t.feature_points / n,
                   t.sbvh / n, t.iter / n, t.worst_inside, 1e3 * t.max_depth, 1e3 * t.mean_depth_max,
                   100 * t.max_strain, 100 * t.mean_strain_max, 100 * t.p50_max, 100 * t.p99_max, 1e3 * t.seam_gap,
                   t.max_speed, t.finite ? "none" : "FOUND", t.in_bounds ? "yes" : "NO");

@@ -309,4 +309,35 @@ void skinned_body() {
   REQUIRE_THROWS_WITH(Sim(garment_of(cloth), wrong, SimParams{}), Catch::Contains("the weights of vertex 3 sum to"));
 }
 
+// Pair k of a batch: a cloth of its own size lying on a sphere of its own
+// size, which rises into it fast enough to make feature points, and sways;
+// pins on one edge of every other pair. Rebuild intervals of 2 and 3 frames
+// give every kind of frame (which trees it rebuilds) within 20 frames.
+struct BatchPair {
+  Garment garment;
+  Body body;
+  TriMesh sphere;
+  MatrixX3f pose(int frame) const {
+    return moved(sphere, {0.01f * std::sin(0.7f * frame), 0.012f * frame, 0.f});
+  }
+};
+inline BatchPair batch_pair(int k) {
+  BatchPair p;
+  const float r = 0.25f + 0.02f * static_cast<float>(k % 5);
+  p.sphere = make_sphere({0.f, 0.f, 0.f}, r, 24 + 4 * (k % 3), 12 + 2 * (k % 3));
+  const int n = 20 + 6 * (k % 4);
+  const TriMesh cloth = make_grid(n, n, 0.9f, 0.9f, r + 0.006f);
+  p.garment = garment_of(cloth);
+  if (k % 2 == 1)
+    for (int i = 0; i < n; ++i) p.garment.pinned.push_back(i);
+  p.body = body_of(p.sphere);
+  return p;
+}
+inline SimParams batch_params() {
+  SimParams p;
+  p.dbvh_rebuild_interval = 2;
+  p.sbvh_rebuild_interval = 3;
+  return p;
+}
+
 }  // namespace scenarios

@@ -3,6 +3,7 @@
 // only on machines without a GPU.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <memory>
 #include <string>
 
 #include "tree_checks.hpp"
@@ -191,4 +192,109 @@ TEST_CASE("cuda: the GPU agrees with the CPU backend", "[cuda]") {
   const MatrixX3f a = cpu.positions(), b = gpu.positions();
   const double scale = 1.0;  // the garment is 1 m across
   REQUIRE((a - b).cwiseAbs().maxCoeff() <= 1e-5 * scale);
+}
+
+namespace {
+// Positions agree within 1e-5 of the garment's size (0.9 m).
+void require_close(const MatrixX3f& a, const MatrixX3f& b) {
+  REQUIRE(a.rows() == b.rows());
+  REQUIRE((a - b).cwiseAbs().maxCoeff() <= 1e-5 * 0.9);
+}
+SimParams with_path(SimParams p, FramePath path) {
+  p.frame_path = path;
+  return p;
+}
+}  // namespace
+
+// The fused path (one block runs the cloth stages) gives the frames of the
+// multi-kernel path: the same feature points and contacts every frame, over
+// every kind of frame (rebuilds of either tree, both, none), each replayed
+// from its CUDA graph.
+TEST_CASE("cuda: the fused and multi-kernel paths agree", "[cuda][fused]") {
+  require_device();
+  using namespace scenarios;
+  for (int k = 0; k < 4; ++k) {
+    INFO("pair " << k);
+    const BatchPair s = batch_pair(k);
+    GpuVerlet fused(s.garment, s.body, with_path(batch_params(), FramePath::fused));
+    GpuVerlet multi(s.garment, s.body, with_path(batch_params(), FramePath::multi_kernel));
+    REQUIRE(fused.frame_path() == FramePath::fused);
+    REQUIRE(multi.frame_path() == FramePath::multi_kernel);
+    int feature_points = 0;
+    for (int f = 1; f <= 20; ++f) {
+      fused.step(s.pose(f));
+      multi.step(s.pose(f));
+      REQUIRE(fused.feature_point_triangles() == multi.feature_point_triangles());
+      REQUIRE(fused.contact_triangles() == multi.contact_triangles());
+      REQUIRE(fused.stats().feature_points == multi.stats().feature_points);
+      REQUIRE(fused.stats().contacts == multi.stats().contacts);
+      feature_points += fused.stats().feature_points;
+      if (f == 10) require_close(fused.positions(), multi.positions());
+    }
+    REQUIRE(feature_points > 0);  // the stage was exercised
+    require_close(fused.positions(), multi.positions());
+    // Stage times come from events inside the replayed graphs.
+    REQUIRE(fused.stats().total_ms > 0.0);
+    REQUIRE(multi.stats().iterations_ms > 0.0);
+    REQUIRE(multi.stats().total_ms >= multi.stats().iterations_ms);
+  }
+}
+
+// A batch of N pairs, one launch a stage, gives the frames of N single runs.
+TEST_CASE("cuda: a batch equals single runs", "[cuda][batch]") {
+  require_device();
+  using namespace scenarios;
+  const int pairs = 6, frames = 20;
+  std::vector<BatchPair> scenes;
+  std::vector<Garment> garments;
+  std::vector<Body> bodies;
+  for (int k = 0; k < pairs; ++k) {
+    scenes.push_back(batch_pair(k));
+    garments.push_back(scenes.back().garment);
+    bodies.push_back(scenes.back().body);
+  }
+  cuda::BatchSimulator<Verlet> batch(garments, bodies, batch_params());
+  REQUIRE(batch.fused());
+  std::vector<std::unique_ptr<GpuVerlet>> singles;
+  for (int k = 0; k < pairs; ++k)
+    singles.emplace_back(new GpuVerlet(garments[k], bodies[k], with_path(batch_params(), FramePath::multi_kernel)));
+  int feature_points = 0;
+  for (int f = 1; f <= frames; ++f) {
+    std::vector<MatrixX3f> poses;
+    for (int k = 0; k < pairs; ++k) poses.push_back(scenes[k].pose(f));
+    batch.step(poses);
+    REQUIRE(batch.last_frame_ms() > 0.0);
+    for (int k = 0; k < pairs; ++k) {
+      INFO("frame " << f << " pair " << k);
+      singles[k]->step(poses[k]);
+      REQUIRE(batch.feature_point_triangles(k) == singles[k]->feature_point_triangles());
+      REQUIRE(batch.contact_triangles(k) == singles[k]->contact_triangles());
+      REQUIRE(batch.stats(k).feature_points == singles[k]->stats().feature_points);
+      feature_points += batch.stats(k).feature_points;
+    }
+  }
+  REQUIRE(feature_points > 0);
+  for (int k = 0; k < pairs; ++k) require_close(batch.positions(k), singles[k]->positions());
+  REQUIRE_THROWS_WITH(batch.step({scenes[0].pose(1)}), Catch::Contains("1 poses for 6 pairs"));
+}
+
+// A garment whose positions do not fit in a block's shared memory: an error
+// when the fused path is asked for, the multi-kernel path otherwise (single
+// runs and batches).
+TEST_CASE("cuda: a garment too large for the fused path", "[cuda][fused]") {
+  require_device();
+  using namespace scenarios;
+  const TriMesh sphere = make_sphere({0.f, 0.f, 0.f}, 0.3f, 24, 12);
+  const TriMesh big = make_grid(160, 160, 1.0f, 1.0f, 0.31f);  // 25,921 vertices: 311 KB of positions
+  REQUIRE_THROWS_WITH(GpuVerlet(garment_of(big), body_of(sphere), with_path(SimParams{}, FramePath::fused)),
+                      Catch::Contains("shared memory") && Catch::Contains("multi_kernel"));
+  GpuVerlet automatic(garment_of(big), body_of(sphere), SimParams{});
+  REQUIRE(automatic.frame_path() == FramePath::multi_kernel);
+  automatic.step(moved(sphere, {0.f, 0.002f, 0.f}));
+  REQUIRE(automatic.measure().finite);
+  const BatchPair small = batch_pair(0);
+  cuda::BatchSimulator<Verlet> batch({small.garment, garment_of(big)}, {small.body, body_of(sphere)}, SimParams{});
+  REQUIRE_FALSE(batch.fused());
+  batch.step({small.pose(1), moved(sphere, {0.f, 0.002f, 0.f})});
+  REQUIRE(batch.measure(1).finite);
 }

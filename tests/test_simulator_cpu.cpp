@@ -3,6 +3,7 @@
 #include "scenarios.hpp"
 #include "tryon/attach.hpp"
 #include "tryon/backends/cpu.hpp"
+#include "tryon/batch.hpp"
 
 using namespace tryon;
 using CpuVerlet = Simulator<CpuBackend, Verlet, Lbvh>;
@@ -114,4 +115,66 @@ TEST_CASE("cpu: constraints from the topology - stretch shear bend seam", "[sim]
         if (v >= 0) REQUIRE(used[v]++ == 0);
   }
   REQUIRE(t.colour_offsets.back() == static_cast<int>(t.constraints.size()));
+}
+
+// A batch of N pairs gives bitwise the same frames as N single runs.
+TEST_CASE("cpu: a batch equals single runs", "[sim][batch]") {
+  using namespace scenarios;
+  const int pairs = 4, frames = 20;
+  std::vector<BatchPair> scenes;
+  std::vector<Garment> garments;
+  std::vector<Body> bodies;
+  for (int k = 0; k < pairs; ++k) {
+    scenes.push_back(batch_pair(k));
+    garments.push_back(scenes.back().garment);
+    bodies.push_back(scenes.back().body);
+  }
+  BatchSimulator<CpuBackend, Verlet, Lbvh> batch(garments, bodies, batch_params());
+  REQUIRE(batch.size() == pairs);
+  REQUIRE_FALSE(batch.fused());  // no fused path on the CPU
+  std::vector<std::unique_ptr<CpuVerlet>> singles;
+  for (int k = 0; k < pairs; ++k) singles.emplace_back(new CpuVerlet(garments[k], bodies[k], batch_params()));
+  int feature_points = 0;
+  for (int f = 1; f <= frames; ++f) {
+    std::vector<MatrixX3f> poses;
+    for (int k = 0; k < pairs; ++k) poses.push_back(scenes[k].pose(f));
+    batch.step(poses);
+    for (int k = 0; k < pairs; ++k) {
+      singles[k]->step(poses[k]);
+      REQUIRE(batch[k].feature_point_triangles() == singles[k]->feature_point_triangles());
+      feature_points += batch[k].stats().feature_points;
+    }
+  }
+  REQUIRE(feature_points > 0);
+  for (int k = 0; k < pairs; ++k) {
+    const MatrixX3f a = batch[k].positions(), b = singles[k]->positions();
+    REQUIRE(std::memcmp(a.data(), b.data(), sizeof(float) * a.size()) == 0);
+  }
+}
+
+TEST_CASE("cpu: batch input errors", "[sim][batch]") {
+  using namespace scenarios;
+  const BatchPair a = batch_pair(0), b = batch_pair(1);
+  using Batch = BatchSimulator<CpuBackend, Verlet, Lbvh>;
+  REQUIRE_THROWS_WITH(Batch({a.garment, b.garment}, {a.body}, SimParams{}), Catch::Contains("2 garments for 1 bodies"));
+  REQUIRE_THROWS_WITH(Batch({}, {}, SimParams{}), Catch::Contains("empty batch"));
+  Garment broken = b.garment;
+  broken.triangles(0, 0) = 1 << 20;
+  REQUIRE_THROWS_WITH(Batch({a.garment, broken}, {a.body, b.body}, SimParams{}), Catch::Contains("pair 1"));
+  Batch batch({a.garment, b.garment}, {a.body, b.body}, SimParams{});
+  REQUIRE_THROWS_WITH(batch.step({a.pose(1)}), Catch::Contains("1 poses for 2 pairs"));
+  REQUIRE_THROWS_WITH(batch.step({a.pose(1), a.pose(1)}), Catch::Contains("vertices, expected"));
+}
+
+TEST_CASE("cpu: the fused frame path is an error on the CPU", "[sim]") {
+  using namespace scenarios;
+  const BatchPair a = batch_pair(0);
+  SimParams p;
+  p.frame_path = FramePath::fused;
+  REQUIRE_THROWS_WITH(CpuVerlet(a.garment, a.body, p), Catch::Contains("needs a GPU backend"));
+  p.frame_path = FramePath::multi_kernel;
+  CpuVerlet sim(a.garment, a.body, p);
+  REQUIRE(sim.frame_path() == FramePath::multi_kernel);
+  REQUIRE(frame_path_by_name("fused") == FramePath::fused);
+  REQUIRE_THROWS_WITH(frame_path_by_name("fast"), Catch::Contains("unknown frame path"));
 }

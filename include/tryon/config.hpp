@@ -13,6 +13,15 @@
 
 #define TRYON_INLINE TRYON_HD inline
 
+// Before a TRYON_HD template that calls its executor (tryon/cloth/frame.hpp):
+// instantiated with a host executor it launches kernels, with a device one it
+// runs in a kernel, and nvcc must not check the other side.
+#if defined(__CUDACC__)
+#define TRYON_EXEC_TEMPLATE _Pragma("nv_exec_check_disable")
+#else
+#define TRYON_EXEC_TEMPLATE
+#endif
+
 // For the per-element operator() of hot functions: the CPU backend's loops
 // call them through a template, and inlining lets iterations overlap.
 #if defined(__CUDA_ARCH__)
@@ -67,6 +76,14 @@ TRYON_INLINE void memory_fence() {
   __atomic_thread_fence(__ATOMIC_ACQ_REL);
 #endif
 }
+
+// dst[i] = value: the per-element function of a fill.
+template <class T>
+struct Fill {
+  T* dst;
+  T value;
+  TRYON_HD void operator()(int i) const { dst[i] = value; }
+};
 
 TRYON_INLINE int count_leading_zeros(std::uint32_t x) {
 #if defined(__CUDA_ARCH__)

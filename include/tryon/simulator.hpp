@@ -1,16 +1,16 @@
 // Simulator<Backend, Integrator, BVH>: a garment on a moving body, after
 // "GPU-based Real-time Cloth Simulation for Virtual Try-on" (Su et al.).
 //
-// The order of one frame, step(body at pose k), written down once:
+// The order of one frame, step(body at pose k), written down once (the
+// stages as per-element functions in tryon/cloth/frame.hpp):
 //   1. D-BVH    boxes swept by each body triangle from pose k-1 to pose k,
 //               inflated by the thickness; rebuilt or refitted.
-//   2. Feature  cloth vertices inside a swept prism are carried by the
+//   2. S-BVH    normals and boxes of the body at pose k; rebuilt or refitted.
+//   3. Feature  cloth vertices inside a swept prism are carried by the
 //      points   triangle that hits them (Eq. 1 and Eq. 2; FeaturePoints).
-//   3. S-BVH    normals and boxes of the body at pose k; rebuilt or refitted;
-//               then each cloth vertex's nearest triangle within the
-//               collision radius (ContactCandidates).
-//   4. Iterations, `iterations` times, each a substep of frame_dt/iterations
-//      (on a GPU backend, captured once into a CUDA graph and replayed):
+//   4. Contact  each cloth vertex's nearest triangle within the collision
+//               radius (ContactCandidates).
+//   5. Iterations, `iterations` times, each a substep of frame_dt/iterations:
 //               a. Integrate: Verlet prediction; pins and attachments placed.
 //               b. ProjectColour, one constraint colour after the other:
 //                  coloured Gauss-Seidel over stretch, shear, bend and seam
@@ -18,20 +18,25 @@
 //                  where the garment has pinned or attached vertices.
 //               c. Collide: per vertex, walk the candidate to the nearest
 //                  triangle around it, push out to the thickness, friction.
-//               The candidates of step 3 are found again
+//               The candidates of step 4 are found again
 //               `contact_refreshes` times: before the last iteration, and
 //               at even spacing back from it.
+// On a GPU backend the whole frame is one CUDA graph launch (captured the
+// second time a frame of its kind runs), and steps 3 to 5 run either as a
+// kernel per stage or fused into one kernel (SimParams::frame_path).
 #pragma once
 
 #include <Eigen/Core>
 #include <algorithm>
 #include <cfloat>
 #include <cmath>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "tryon/bvh/lbvh.hpp"
+#include "tryon/cloth/frame.hpp"
 #include "tryon/cloth/integrators.hpp"
 #include "tryon/cloth/kernels.hpp"
 #include "tryon/cloth/model.hpp"
@@ -107,14 +112,6 @@ inline std::vector<Tri> to_tris(const MatrixX3i& m) {
 }
 
 namespace sim_detail {
-struct MarkNonNegative {
-  const int* in;
-  int* out;
-  TRYON_HD void operator()(int i) const { out[i] = in[i] >= 0 ? 1 : 0; }
-};
-struct SumInts {
-  TRYON_HD int operator()(int a, int b) const { return a + b; }
-};
 // Pushes vertices that start inside the body out to the thickness.
 template <class View>
 struct ResolveInside {
@@ -136,15 +133,32 @@ struct ResolveInside {
 };
 }  // namespace sim_detail
 
+template <class Backend, class Integrator, template <class> class BVH>
+class BatchSimulator;
+
 template <class Backend, class Integrator = Verlet, template <class> class BVH = Lbvh>
 class Simulator {
  public:
   template <class T>
   using Buffer = typename Backend::template Buffer<T>;
   using BvhType = BVH<Backend>;
+  using View = typename BvhType::View;
+  using FusedProgram = FusedFrame<Integrator, View, typename BvhType::Refit>;
 
   Simulator(const Garment& garment, const Body& body, const SimParams& params)
-      : params_(params), dbvh_(backend_), sbvh_(backend_) {
+      : Simulator(garment, body, params, nullptr) {}
+  // On a backend that the caller owns and shares (one stream for a batch);
+  // it must outlive the simulator.
+  Simulator(const Garment& garment, const Body& body, const SimParams& params, Backend& shared)
+      : Simulator(garment, body, params, &shared) {}
+
+ private:
+  Simulator(const Garment& garment, const Body& body, const SimParams& params, Backend* shared)
+      : params_(params),
+        owned_backend_(shared ? nullptr : new Backend()),
+        backend_(shared ? shared : owned_backend_.get()),
+        dbvh_(*backend_),
+        sbvh_(*backend_) {
     params_.validate();
     const std::vector<Vec3> start = to_vec3(garment.positions);
     const std::vector<Tri> tris = to_tris(garment.triangles);
@@ -235,26 +249,27 @@ class Simulator {
     counters_.resize(4);
     scratch_.resize(std::max<std::size_t>(num_vertices_, topology_.constraints.size()));
 
-    backend_.fill(candidate_.data(), candidate_.size(), -1);
+    colour_offsets_.upload(topology_.colour_offsets);
+
+    backend_->fill(candidate_.data(), candidate_.size(), -1);
+    // Both trees exist from here on (the D-BVH over the rest pose, not yet
+    // swept), so every buffer that a frame reads has its final address.
+    body_pose_frame().swept_boxes(*backend_);
+    if (params_.feature_points) dbvh_.build(swept_boxes_.data(), num_body_tris_, false);
     update_body_pose(true);
     check_initial_penetration();
-    backend_.synchronize();
+    choose_frame_path();
+    backend_->synchronize();
   }
 
+ public:
   // Advances one body frame; `body_k` are the body's vertices at pose k.
   void step(const MatrixX3f& body_k) {
-    if (body_k.rows() != num_body_vertices_)
-      throw InputError("step: the body has " + std::to_string(body_k.rows()) + " vertices, expected " +
-                       std::to_string(num_body_vertices_) + " (its topology is fixed)");
-    for (Eigen::Index i = 0; i < body_k.rows(); ++i) {
-      body_vertices_host_[i] = {body_k(i, 0), body_k(i, 1), body_k(i, 2)};
-      if (!is_finite(body_vertices_host_[i]))
-        throw InputError("step: body vertex " + std::to_string(i) + " is NaN or Inf");
-    }
+    load_pose(body_k, "step");
     // Copy rather than swap: the buffers keep their addresses, which the
-    // captured iteration graph of a GPU backend refers to.
-    backend_.copy(body_prev_.data(), body_cur_.data(), body_cur_.size());
-    body_cur_.upload(body_vertices_host_);
+    // captured frame graphs of a GPU backend refer to.
+    backend_->copy(body_prev_.data(), body_cur_.data(), body_cur_.size());
+    backend_->upload_async(body_cur_.data(), body_vertices_host_.data(), body_vertices_host_.size());
     advance();
   }
 
@@ -263,64 +278,99 @@ class Simulator {
   void step_skinned(const std::vector<JointTransform>& joints) {
     if (num_joints_ == 0) throw InputError("step_skinned: the body was given without a skin");
     validate_joint_transforms(joints, num_joints_, "step_skinned");
-    joints_.upload(joints);
-    backend_.copy(body_prev_.data(), body_cur_.data(), body_cur_.size());
-    backend_.for_each(num_body_vertices_,
-                      SkinVertices{skin_bind_.data(), skin_influences_.data(), joints_.data(), body_cur_.data()});
+    backend_->upload_async(joints_.data(), joints.data(), joints.size());
+    backend_->copy(body_prev_.data(), body_cur_.data(), body_cur_.size());
+    backend_->for_each(num_body_vertices_,
+                       SkinVertices{skin_bind_.data(), skin_influences_.data(), joints_.data(), body_cur_.data()});
     advance();
   }
 
   // The body at the current pose, copied to the host.
   MatrixX3f body_positions() const { return to_matrix(body_cur_.to_host()); }
 
+  // The path that runs the cloth stages (never `automatic`).
+  FramePath frame_path() const { return fused_ ? FramePath::fused : FramePath::multi_kernel; }
+
  private:
-  // The frame, once the body's pose k is in body_cur_ and pose k-1 in body_prev_.
+  friend class BatchSimulator<Backend, Integrator, BVH>;
+
+  // Checks a pose and keeps it in body_vertices_host_.
+  void load_pose(const MatrixX3f& body_k, const char* where) {
+    if (body_k.rows() != num_body_vertices_)
+      throw InputError(std::string(where) + ": the body has " + std::to_string(body_k.rows()) +
+                       " vertices, expected " + std::to_string(num_body_vertices_) + " (its topology is fixed)");
+    for (Eigen::Index i = 0; i < body_k.rows(); ++i) {
+      body_vertices_host_[i] = {body_k(i, 0), body_k(i, 1), body_k(i, 2)};
+      if (!is_finite(body_vertices_host_[i]))
+        throw InputError(std::string(where) + ": body vertex " + std::to_string(i) + " is NaN or Inf");
+    }
+  }
+
+  // Which trees the frame about to run rebuilds (the others are refitted).
+  struct Rebuilds {
+    bool dbvh, sbvh;
+  };
+  Rebuilds rebuilds_for(int frame) const {
+    return {params_.feature_points && (frame - 1) % params_.dbvh_rebuild_interval == 0,
+            frame % params_.sbvh_rebuild_interval == 0};
+  }
+
+  // The frame, once the body's pose k is in body_cur_ and pose k-1 in
+  // body_prev_: one graph launch on a GPU backend, a graph for each kind of
+  // frame (which trees it rebuilds).
   void advance() {
     ++frame_;
-    const bool rebuild_dbvh = (frame_ - 1) % params_.dbvh_rebuild_interval == 0;
-    const bool rebuild_sbvh = frame_ % params_.sbvh_rebuild_interval == 0;
-
-    events_[0] = backend_.record();
-    if (params_.feature_points) {
-      backend_.for_each(num_body_tris_, SweptBoxes{body_prev_.data(), body_cur_.data(), body_tris_.data(),
-                                                   params_.thickness, swept_boxes_.data()});
-      if (rebuild_dbvh || !dbvh_built_)
-        dbvh_.build(swept_boxes_.data(), num_body_tris_, false);
-      else
-        dbvh_.refit(swept_boxes_.data(), num_body_tris_, false);
-      dbvh_built_ = true;
-    }
-    events_[1] = backend_.record();
-    if (params_.feature_points) {
-      backend_.for_each(num_vertices_, FeaturePoints<typename BvhType::View>{
-                                           x_.data(), x_prev_.data(), inv_mass_.data(), body_prev_.data(),
-                                           body_cur_.data(), body_tris_.data(), dbvh_.view(), params_.thickness,
-                                           hit_.data()});
-    } else {
-      backend_.fill(hit_.data(), hit_.size(), -1);
-    }
-    events_[2] = backend_.record();
-    update_body_pose(rebuild_sbvh);
-    find_candidates(params_.iterations);
-    events_[3] = backend_.record();
-    backend_.replay(iterations_graph_, [this] { run_iterations(); });
-    events_[4] = backend_.record();
-    count_into(hit_.data(), &counters_.data()[0]);
-    count_into(contact_.data(), &counters_.data()[1]);
+    const Rebuilds r = rebuilds_for(frame_);
+    backend_->replay(frame_graphs_[(r.dbvh ? 1 : 0) + (r.sbvh ? 2 : 0)], [&] {
+      backend_->record(events_[0]);
+      body_pose_frame().swept_boxes(*backend_);
+      if (params_.feature_points) update_tree(dbvh_, r.dbvh, swept_boxes_.data());
+      backend_->record(events_[1]);
+      update_body_pose(r.sbvh);
+      backend_->record(events_[2]);
+      run_cloth();
+      backend_->record(events_[4]);
+    });
     stats_valid_ = false;
+    stage_times_ = true;
+  }
+
+  void update_tree(BvhType& tree, bool rebuild, const Aabb* boxes) {
+    if (rebuild)
+      tree.build(boxes, num_body_tris_, false);
+    else
+      tree.refit(boxes, num_body_tris_, false);
+  }
+
+  // Steps 3 to 5 of the frame, fused or a launch per stage.
+  void run_cloth() {
+    if constexpr (Backend::has_fused_path) {
+      if (fused_) {
+        backend_->record(events_[3]);  // the fused kernel holds the feature points
+        backend_->run_fused(fused_program_.data(), 1, kFusedCloth, fused_shared_bytes_);
+        return;
+      }
+    }
+    LaunchExec<Backend> ex{*backend_, topology_.colour_offsets, flags_.data(), &events_[3]};
+    cloth_frame().run(ex);
   }
 
  public:
-  // Per-stage times and counts of the last frame (synchronizes with the backend).
+  // Per-stage times and counts of the last frame (synchronizes with the
+  // backend). On the fused path the feature points are timed with the
+  // iterations; in a fused batch, stage times are 0 (see
+  // BatchSimulator::last_frame_ms).
   const FrameStats& stats() {
     if (!stats_valid_ && frame_ > 0) {
       FrameStats s;
       s.frame = frame_;
-      s.dbvh_ms = backend_.elapsed_ms(events_[0], events_[1]);
-      s.feature_points_ms = backend_.elapsed_ms(events_[1], events_[2]);
-      s.sbvh_ms = backend_.elapsed_ms(events_[2], events_[3]);
-      s.iterations_ms = backend_.elapsed_ms(events_[3], events_[4]);
-      s.total_ms = backend_.elapsed_ms(events_[0], events_[4]);
+      if (stage_times_) {
+        s.dbvh_ms = backend_->elapsed_ms(events_[0], events_[1]);
+        s.sbvh_ms = backend_->elapsed_ms(events_[1], events_[2]);
+        s.feature_points_ms = backend_->elapsed_ms(events_[2], events_[3]);
+        s.iterations_ms = backend_->elapsed_ms(events_[3], events_[4]);
+        s.total_ms = backend_->elapsed_ms(events_[0], events_[4]);
+      }
       const std::vector<int> c = counters_.to_host();
       s.feature_points = c[0];
       s.contacts = c[1];
@@ -350,7 +400,7 @@ class Simulator {
   const MeshReport& garment_report() const { return garment_report_; }
   const MeshReport& body_report() const { return body_report_; }
   const SimParams& params() const { return params_; }
-  Backend& backend() { return backend_; }
+  Backend& backend() { return *backend_; }
 
   // Per-vertex driving triangle of the last frame's feature points (-1: none),
   // and per-vertex contact triangle after the last iteration.
@@ -359,8 +409,7 @@ class Simulator {
 
   // Signed distance of each cloth vertex to the body at the current pose.
   std::vector<float> signed_distances() {
-    backend_.for_each(num_vertices_, SignedDistances<typename BvhType::View>{x_.data(), body_view(), sbvh_.view(),
-                                                                             scratch_.data()});
+    backend_->for_each(num_vertices_, SignedDistances<View>{x_.data(), body_view(), sbvh_.view(), scratch_.data()});
     std::vector<float> d = scratch_.to_host();
     d.resize(num_vertices_);
     return d;
@@ -384,7 +433,7 @@ class Simulator {
     }
     q.mean_depth = q.inside ? depth_sum / q.inside : 0.0;
     const std::size_t nc = topology_.constraints.size();
-    backend_.for_each(nc, ConstraintStrain{x_.data(), constraints_.data(), scratch_.data()});
+    backend_->for_each(nc, ConstraintStrain{x_.data(), constraints_.data(), scratch_.data()});
     std::vector<float> strain = scratch_.to_host();
     double sum = 0;
     std::vector<float> edges;  // the strained constraints (stretch and shear)
@@ -406,7 +455,7 @@ class Simulator {
       q.strain_p50 = percentile(0.5);
       q.strain_p99 = percentile(0.99);
     }
-    backend_.for_each(nc, ConstraintGap{x_.data(), constraints_.data(), scratch_.data()});
+    backend_->for_each(nc, ConstraintGap{x_.data(), constraints_.data(), scratch_.data()});
     const std::vector<float> gap = scratch_.to_host();
     for (std::size_t c = 0; c < nc; ++c)
       if (topology_.constraints[c].type == kSeam) q.max_seam_gap = std::max(q.max_seam_gap, static_cast<double>(gap[c]));
@@ -429,66 +478,89 @@ class Simulator {
                     edge_normals_.data(), num_body_tris_};
   }
 
-  // Normals and the S-BVH of the body at the current pose.
+  // Normals, triangle boxes and the S-BVH of the body at the current pose.
   void update_body_pose(bool rebuild) {
-    backend_.for_each(num_body_tris_, FaceNormals{body_cur_.data(), body_tris_.data(), face_normals_.data()});
-    backend_.for_each(num_body_vertices_, VertexNormals{body_cur_.data(), body_tris_.data(), face_normals_.data(),
-                                                        vertex_offsets_.data(), vertex_corners_.data(),
-                                                        vertex_normals_.data()});
-    backend_.for_each(num_body_tris_, EdgeNormals{face_normals_.data(), edge_neighbor_.data(), edge_normals_.data()});
-    backend_.for_each(num_body_tris_, TriangleBoxes{body_cur_.data(), body_tris_.data(), tri_boxes_.data()});
-    if (rebuild || !sbvh_built_)
-      sbvh_.build(tri_boxes_.data(), num_body_tris_, false);
-    else
-      sbvh_.refit(tri_boxes_.data(), num_body_tris_, false);
-    sbvh_built_ = true;
+    body_pose_frame().pose(*backend_);
+    update_tree(sbvh_, rebuild, tri_boxes_.data());
   }
 
-  // Each cloth vertex's nearest body triangle within reach of the motion of
-  // the `substeps_left` substeps to come.
-  void find_candidates(int substeps_left) {
-    backend_.for_each(num_vertices_, ContactCandidates<typename BvhType::View>{
-                                         x_.data(), x_prev_.data(), inv_mass_.data(), attach_.data(), body_view(),
-                                         sbvh_.view(), params_.collision_radius,
-                                         static_cast<float>(substeps_left), candidate_.data()});
+  BodyPoseFrame body_pose_frame() {
+    return BodyPoseFrame{
+        SweptBoxes{body_prev_.data(), body_cur_.data(), body_tris_.data(), params_.thickness, swept_boxes_.data()},
+        FaceNormals{body_cur_.data(), body_tris_.data(), face_normals_.data()},
+        VertexNormals{body_cur_.data(), body_tris_.data(), face_normals_.data(), vertex_offsets_.data(),
+                      vertex_corners_.data(), vertex_normals_.data()},
+        EdgeNormals{face_normals_.data(), edge_neighbor_.data(), edge_normals_.data()},
+        TriangleBoxes{body_cur_.data(), body_tris_.data(), tri_boxes_.data()},
+        num_body_tris_,
+        num_body_vertices_,
+        params_.feature_points};
   }
 
-  void run_iterations() {
+  ClothFrame<Integrator, View> cloth_frame() {
     const float h = params_.frame_dt / static_cast<float>(params_.iterations);
     const float keep = fmaxf(0.f, 1.f - params_.material.damping * h);
-    const Integrate<Integrator> integrate{x_.data(), x_prev_.data(), inv_mass_.data(), pin_target_.data(),
-                                          attach_.data(), body_cur_.data(), body_tris_.data(),
-                                          face_normals_.data(), params_.gravity, h, keep};
-    const ProjectColour<Integrator> project{x_.data(), inv_mass_.data(), constraints_.data(),
-                                            type_stiffness_.data(), type_compliance_.data(), h, params_.relaxation};
-    const Collide collide{x_.data(),         x_prev_.data(),          inv_mass_.data(),  attach_.data(),
-                          body_view(),       edge_neighbor_.data(),   candidate_.data(),
-                          params_.thickness, params_.friction_static, params_.friction_kinetic,
-                          contact_.data()};
     const int n = params_.iterations, refreshes = std::min(params_.contact_refreshes, n - 1);
-    const int spacing = refreshes > 0 ? (n - 1 + refreshes - 1) / refreshes : 1;
-    for (int it = 0; it < n; ++it) {
-      // Refresh the candidates before the last iteration and every `spacing`
-      // iterations back from it: cloth pushed during the frame onto another
-      // body part (an arm closing on the torso) is then found there, where
-      // the walk from the old candidate cannot reach.
-      const int back = n - 1 - it;
-      if (refreshes > 0 && it > 0 && back % spacing == 0 && back / spacing < refreshes) find_candidates(n - it);
-      backend_.for_each(num_vertices_, integrate);
-      backend_.for_each_group(topology_.colour_offsets, project);
-      if (has_tethers_) backend_.for_each(num_vertices_, ApplyTethers{x_.data(), tethers_.data()});
-      backend_.for_each(num_vertices_, collide);
-    }
+    return ClothFrame<Integrator, View>{
+        FeaturePoints<View>{x_.data(), x_prev_.data(), inv_mass_.data(), body_prev_.data(), body_cur_.data(),
+                            body_tris_.data(), dbvh_.view(), params_.thickness, hit_.data()},
+        ContactCandidates<View>{x_.data(), x_prev_.data(), inv_mass_.data(), attach_.data(), body_view(),
+                                sbvh_.view(), params_.collision_radius, static_cast<float>(n), candidate_.data()},
+        Integrate<Integrator>{x_.data(), x_prev_.data(), inv_mass_.data(), pin_target_.data(), attach_.data(),
+                              body_cur_.data(), body_tris_.data(), face_normals_.data(), params_.gravity, h, keep},
+        ProjectColour<Integrator>{x_.data(), inv_mass_.data(), constraints_.data(), type_stiffness_.data(),
+                                  type_compliance_.data(), h, params_.relaxation},
+        ApplyTethers{x_.data(), tethers_.data()},
+        Collide{x_.data(), x_prev_.data(), inv_mass_.data(), attach_.data(), body_view(), edge_neighbor_.data(),
+                candidate_.data(), params_.thickness, params_.friction_static, params_.friction_kinetic,
+                contact_.data()},
+        colour_offsets_.data(),
+        counters_.data(),
+        static_cast<int>(topology_.colour_offsets.size()) - 1,
+        num_vertices_,
+        n,
+        refreshes,
+        refreshes > 0 ? (n - 1 + refreshes - 1) / refreshes : 1,
+        params_.feature_points,
+        has_tethers_};
   }
 
-  void count_into(const int* per_vertex, int* out) {
-    backend_.for_each(num_vertices_, sim_detail::MarkNonNegative{per_vertex, flags_.data()});
-    backend_.reduce(flags_.data(), num_vertices_, 0, sim_detail::SumInts{}, out);
+  // The whole frame as one program for the fused path; `input`: where a
+  // batch puts this body's next pose.
+  FusedProgram fused_program(const Vec3* input) {
+    return FusedProgram{NextPose{input, body_prev_.data(), body_cur_.data()}, body_pose_frame(),
+                        dbvh_.refit_program(swept_boxes_.data()), sbvh_.refit_program(tri_boxes_.data()),
+                        cloth_frame()};
+  }
+
+  // Fused where the backend has the path and the garment fits (or where the
+  // parameters ask for it: then a garment that does not fit is an error).
+  void choose_frame_path() {
+    const bool asked = params_.frame_path == FramePath::fused;
+    if constexpr (Backend::has_fused_path) {
+      const std::size_t bytes = static_cast<std::size_t>(num_vertices_) * sizeof(Vec3);
+      const std::size_t limit = backend_->fused_shared_limit();
+      if (asked && bytes > limit)
+        throw InputError("SimParams::frame_path = fused: the garment's " + std::to_string(num_vertices_) +
+                         " vertices need " + std::to_string(bytes) + " bytes of shared memory, the device allows " +
+                         std::to_string(limit) + " a block (about " + std::to_string(limit / sizeof(Vec3)) +
+                         " vertices); use automatic or multi_kernel");
+      fused_ = params_.frame_path != FramePath::multi_kernel && bytes <= limit && num_vertices_ > 0;
+      if (fused_) {
+        const FusedProgram program = fused_program(nullptr);
+        fused_program_.upload(&program, 1);
+        fused_shared_bytes_ = bytes;
+        backend_->template prepare_fused<FusedProgram>(bytes);
+      }
+    } else if (asked) {
+      throw InputError(std::string("SimParams::frame_path = fused needs a GPU backend; the ") + Backend::name +
+                       " backend runs a launch per stage (use automatic)");
+    }
   }
 
   void check_initial_penetration() {
     if (params_.resolve_initial_penetration) {
-      backend_.for_each(num_vertices_, sim_detail::ResolveInside<typename BvhType::View>{
+      backend_->for_each(num_vertices_, sim_detail::ResolveInside<View>{
                                            x_.data(), x_prev_.data(), body_view(), sbvh_.view(), params_.thickness,
                                            flags_.data()});
       return;
@@ -507,9 +579,9 @@ class Simulator {
   }
 
   SimParams params_;
-  Backend backend_;
+  std::unique_ptr<Backend> owned_backend_;  // null when the backend is shared
+  Backend* backend_;
   BvhType dbvh_, sbvh_;
-  bool dbvh_built_ = false, sbvh_built_ = false;
   int num_vertices_ = 0, num_body_vertices_ = 0, num_body_tris_ = 0;
   int frame_ = 0;
   ClothTopology topology_;
@@ -529,11 +601,15 @@ class Simulator {
   Buffer<int> edge_neighbor_, vertex_offsets_, vertex_corners_;
   Buffer<Vec3> body_prev_, body_cur_, face_normals_, vertex_normals_, edge_normals_;
   Buffer<Aabb> tri_boxes_, swept_boxes_;
-  Buffer<int> hit_, candidate_, contact_, flags_, counters_;
-  typename Backend::Event events_[5]{};
-  typename Backend::Graph iterations_graph_;
+  Buffer<int> hit_, candidate_, contact_, flags_, counters_, colour_offsets_;
+  typename Backend::Event events_[5];
+  typename Backend::Graph frame_graphs_[4];  // by the trees a frame rebuilds: D-BVH 1, S-BVH 2
+  bool fused_ = false;
+  Buffer<FusedProgram> fused_program_;
+  std::size_t fused_shared_bytes_ = 0;
   FrameStats stats_;
   bool stats_valid_ = false;
+  bool stage_times_ = false;  // events_ hold the last frame's stages
 };
 
 }  // namespace tryon

@@ -40,10 +40,11 @@ struct Lbvh::Impl {
   double median_ms(int repeats, F run) {
     run();  // warm-up
     std::vector<double> times;
+    CudaBackend::Event a, b;
     for (int r = 0; r < std::max(1, repeats); ++r) {
-      const auto a = backend.record();
+      backend.record(a);
       run();
-      const auto b = backend.record();
+      backend.record(b);
       times.push_back(backend.elapsed_ms(a, b));
     }
     std::sort(times.begin(), times.end());

@@ -73,6 +73,69 @@ void Simulator<I, B>::synchronize() {
   impl_->sim.backend().synchronize();
 }
 
+template <class I, template <class> class B>
+FramePath Simulator<I, B>::frame_path() const {
+  return impl_->sim.frame_path();
+}
+
+template <class Integrator>
+struct BatchSimulator<Integrator>::Impl {
+  tryon::BatchSimulator<CudaBackend, Integrator, tryon::Lbvh> batch;
+  Impl(const std::vector<Garment>& g, const std::vector<Body>& b, const SimParams& p) : batch(g, b, p) {}
+};
+template <class I>
+BatchSimulator<I>::BatchSimulator(const std::vector<Garment>& garments, const std::vector<Body>& bodies,
+                                  const SimParams& params)
+    : impl_(new Impl(garments, bodies, params)) {}
+template <class I>
+BatchSimulator<I>::~BatchSimulator() = default;
+template <class I>
+int BatchSimulator<I>::size() const {
+  return impl_->batch.size();
+}
+template <class I>
+bool BatchSimulator<I>::fused() const {
+  return impl_->batch.fused();
+}
+template <class I>
+void BatchSimulator<I>::step(const std::vector<MatrixX3f>& bodies_k) {
+  impl_->batch.step(bodies_k);
+}
+template <class I>
+void BatchSimulator<I>::step_skinned(const std::vector<std::vector<JointTransform>>& joints) {
+  impl_->batch.step_skinned(joints);
+}
+template <class I>
+MatrixX3f BatchSimulator<I>::positions(int i) const {
+  return impl_->batch[i].positions();
+}
+template <class I>
+std::vector<int> BatchSimulator<I>::feature_point_triangles(int i) const {
+  return impl_->batch[i].feature_point_triangles();
+}
+template <class I>
+std::vector<int> BatchSimulator<I>::contact_triangles(int i) const {
+  return impl_->batch[i].contact_triangles();
+}
+template <class I>
+const FrameStats& BatchSimulator<I>::stats(int i) {
+  return impl_->batch[i].stats();
+}
+template <class I>
+QualityMetrics BatchSimulator<I>::measure(int i) {
+  return impl_->batch[i].measure();
+}
+template <class I>
+double BatchSimulator<I>::last_frame_ms() {
+  return impl_->batch.last_frame_ms();
+}
+template <class I>
+void BatchSimulator<I>::synchronize() {
+  impl_->batch.backend().synchronize();
+}
+
+template class BatchSimulator<Verlet>;
+template class BatchSimulator<Xpbd>;
 template class Simulator<Verlet, tryon::Lbvh>;
 template class Simulator<Xpbd, tryon::Lbvh>;
 template class Simulator<Verlet, tryon::BruteForce>;

@@ -132,6 +132,24 @@ struct RefitBoxes {
 
 }  // namespace lbvh_detail
 
+// A refit as a sequence of per-element stages, for any executor
+// (tryon/cloth/frame.hpp): the backend's launches, or one GPU block of the
+// fused path.
+struct LbvhRefit {
+  Fill<int> clear_arrivals;  // n-1 counters
+  Fill<int> clear_status;    // 2 entries
+  lbvh_detail::RefitBoxes boxes;
+  TRYON_EXEC_TEMPLATE
+  template <class Exec>
+  TRYON_HD void run(Exec& ex) const {
+    const int n = boxes.n;
+    if (n == 0) return;
+    if (n > 1) ex.for_each(n - 1, clear_arrivals);
+    ex.for_each(2, clear_status);
+    ex.for_each(n, boxes);
+  }
+};
+
 // Build and refit status, read back from the backend.
 struct BvhStatus {
   int depth = 0;               // edges from the root to the deepest leaf
@@ -142,6 +160,7 @@ template <class Backend>
 class Lbvh {
  public:
   using View = LbvhView;
+  using Refit = LbvhRefit;
 
   explicit Lbvh(Backend& backend) : backend_(&backend) {}
 
@@ -167,13 +186,16 @@ class Lbvh {
     if (n != n_) throw InputError("tryon::Lbvh::refit: primitive count " + std::to_string(n) +
                                   " differs from the built tree's " + std::to_string(n_));
     if (n == 0) return;
-    Backend& be = *backend_;
-    if (n > 1) be.fill(arrivals_.data(), arrivals_.size(), 0);
-    be.fill(status_.data(), 2, 0);
-    be.for_each(n, lbvh_detail::RefitBoxes{prim_boxes, leaf_prim_.data(), left_.data(), right_.data(),
-                                           parent_.data(), boxes_.data(), height_.data(), arrivals_.data(),
-                                           status_.data(), n});
+    refit_program(prim_boxes).run(*backend_);
     if (check) throw_if_invalid();
+  }
+
+  // The refit over `prim_boxes` on the topology of the last build, to run
+  // later; valid until the next build with another primitive count.
+  Refit refit_program(const Aabb* prim_boxes) {
+    return Refit{Fill<int>{arrivals_.data(), 0}, Fill<int>{status_.data(), 0},
+                 lbvh_detail::RefitBoxes{prim_boxes, leaf_prim_.data(), left_.data(), right_.data(), parent_.data(),
+                                         boxes_.data(), height_.data(), arrivals_.data(), status_.data(), n_}};
   }
 
   // Synchronizes and reads the last build's status.
@@ -251,12 +273,19 @@ template <class Backend>
 class BruteForce {
  public:
   using View = BruteForceView;
+  // Nothing to refit: the view reads the primitive boxes directly.
+  struct Refit {
+    TRYON_EXEC_TEMPLATE
+    template <class Exec>
+    TRYON_HD void run(Exec&) const {}
+  };
   explicit BruteForce(Backend& backend) : backend_(&backend) {}
   void build(const Aabb* prim_boxes, int n, bool = true) {
     prim_boxes_ = prim_boxes;
     n_ = n;
   }
   void refit(const Aabb* prim_boxes, int n, bool = true) { build(prim_boxes, n); }
+  Refit refit_program(const Aabb*) const { return Refit{}; }
   View view() const { return View{prim_boxes_, n_}; }
   int size() const { return n_; }
   BvhStatus status() { return BvhStatus{}; }

@@ -49,6 +49,17 @@ struct Material {
   static Material by_name(const std::string& name);
 };
 
+// How a GPU backend runs a frame's cloth stages (the CPU backend has one way;
+// there, `fused` is an error).
+//  - multi_kernel: a kernel launch per stage, the whole frame captured into
+//    a CUDA graph; any garment size.
+//  - fused: the cloth stages of a frame in one kernel, one thread block per
+//    garment, with the positions in shared memory; garments whose positions
+//    fit in a block's shared memory (about 19K vertices on an H100).
+//    Construction throws if the garment does not fit.
+//  - automatic: fused where the garment fits, else multi_kernel.
+enum class FramePath { automatic, multi_kernel, fused };
+
 struct SimParams {
   float frame_dt = 0.04f;  // seconds between body frames
   int iterations = 25;     // iterations of the static simulation per frame (each is a substep)
@@ -75,6 +86,7 @@ struct SimParams {
   // A garment that starts inside the body is an error unless this is set; then
   // its inside vertices are pushed out at construction.
   bool resolve_initial_penetration = false;
+  FramePath frame_path = FramePath::automatic;
   Material material;
 
   void validate() const;

@@ -16,6 +16,16 @@ inline Material Material::by_name(const std::string& name) {
   throw InputError("tryon: unknown material preset '" + name + "' (known: cotton, silk, denim)");
 }
 
+inline FramePath frame_path_by_name(const std::string& name) {
+  if (name == "automatic") return FramePath::automatic;
+  if (name == "multi_kernel") return FramePath::multi_kernel;
+  if (name == "fused") return FramePath::fused;
+  throw InputError("tryon: unknown frame path '" + name + "' (known: automatic, multi_kernel, fused)");
+}
+inline const char* frame_path_name(FramePath p) {
+  return p == FramePath::fused ? "fused" : p == FramePath::multi_kernel ? "multi_kernel" : "automatic";
+}
+
 inline void SimParams::validate() const {
   auto fail = [](const std::string& what) { throw InputError("tryon::SimParams: " + what); };
   if (!(frame_dt > 0.f) || !std::isfinite(frame_dt)) fail("frame_dt must be positive and finite");

@@ -46,6 +46,7 @@ struct Scene {
   float thickness = 0.004f;
   float relaxation = 1.f;  // over-relaxation of the constraint projection (SimParams::relaxation)
   int contact_refreshes = SimParams{}.contact_refreshes;
+  std::string frame_path = "automatic";  // SimParams::frame_path, by name
   std::string material = "cotton", integrator = "verlet";
   bool feature_points = true, resolve_initial = false;
 };
@@ -109,7 +110,7 @@ inline Scene parse_scene(const std::string& text, const std::string& path, const
   Scene s;
   s.path = path;
   expect_keys(j, {"body", "garments", "frames", "iterations", "thickness", "material", "integrator",
-                  "feature_points", "resolve_initial_penetration", "relaxation", "contact_refreshes", "comment"},
+                  "feature_points", "resolve_initial_penetration", "relaxation", "contact_refreshes", "frame_path", "comment"},
               "the scene", path);
   if (!j.contains("body")) throw InputError(path + ": the scene has no body");
   if (!j.contains("garments")) throw InputError(path + ": the scene has no garments");
@@ -184,6 +185,12 @@ inline Scene parse_scene(const std::string& text, const std::string& path, const
   get(j, "thickness", s.thickness, "the scene", path);
   get(j, "relaxation", s.relaxation, "the scene", path);
   get(j, "contact_refreshes", s.contact_refreshes, "the scene", path);
+  get(j, "frame_path", s.frame_path, "the scene", path);
+  try {
+    frame_path_by_name(s.frame_path);
+  } catch (const InputError& e) {
+    throw InputError(path + ": " + e.what());
+  }
   get(j, "material", s.material, "the scene", path);
   get(j, "integrator", s.integrator, "the scene", path);
   if (s.integrator != "verlet" && s.integrator != "xpbd")

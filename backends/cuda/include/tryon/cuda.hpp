@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "tryon/batch.hpp"
 #include "tryon/bvh/lbvh.hpp"
 #include "tryon/simulator.hpp"
 
@@ -100,12 +101,45 @@ class Simulator {
   QualityMetrics measure();
   // Waits for the queued work of the frame (for timing from the host).
   void synchronize();
+  // The path the cloth stages take: fused or multi_kernel (SimParams::frame_path).
+  FramePath frame_path() const;
 
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
 
+// Many (garment, body) pairs on the GPU: tryon::BatchSimulator with
+// CudaBackend. Pair i is read through the accessors taking i.
+template <class Integrator>
+class BatchSimulator {
+ public:
+  BatchSimulator(const std::vector<Garment>& garments, const std::vector<Body>& bodies, const SimParams& params);
+  ~BatchSimulator();
+  BatchSimulator(const BatchSimulator&) = delete;
+  BatchSimulator& operator=(const BatchSimulator&) = delete;
+
+  int size() const;
+  // Whether a frame of the batch is one launch a stage (else pair by pair).
+  bool fused() const;
+  void step(const std::vector<MatrixX3f>& bodies_k);
+  void step_skinned(const std::vector<std::vector<JointTransform>>& joints);
+  MatrixX3f positions(int i) const;
+  std::vector<int> feature_point_triangles(int i) const;
+  std::vector<int> contact_triangles(int i) const;
+  const FrameStats& stats(int i);
+  QualityMetrics measure(int i);
+  // Device time of the last fused frame of the whole batch (synchronizes).
+  double last_frame_ms();
+  void synchronize();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+extern template class BatchSimulator<Verlet>;
+extern template class BatchSimulator<Xpbd>;
 extern template class Simulator<Verlet, tryon::Lbvh>;
 extern template class Simulator<Xpbd, tryon::Lbvh>;
 extern template class Simulator<Verlet, tryon::BruteForce>;

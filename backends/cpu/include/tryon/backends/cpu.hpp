@@ -18,6 +18,7 @@ class CpuBackend {
  public:
   static constexpr const char* name = "cpu";
   static constexpr bool is_device = false;
+  static constexpr bool has_fused_path = false;  // see SimParams::frame_path
 
   // Owning storage; data() is the view that per-element functions receive.
   template <class T>
@@ -74,6 +75,12 @@ class CpuBackend {
   template <class T>
   void copy(T* dst, const T* src, std::size_t n) {
     if (n) std::memcpy(dst, src, n * sizeof(T));
+  }
+  // Host memory to backend memory, in queue order; `host` may change once
+  // the call returns.
+  template <class T>
+  void upload_async(T* dst, const T* host, std::size_t n) {
+    copy(dst, host, n);
   }
 
   // Stable LSD radix sort of (key, value) pairs on bits [0, key_bits), in place.
@@ -175,11 +182,13 @@ class CpuBackend {
     enqueue();
   }
 
-  // Stage timing: record() marks a point in the work queue.
-  using Event = std::chrono::steady_clock::time_point;
-  Event record() { return std::chrono::steady_clock::now(); }
+  // Stage timing: record(e) marks a point in the work queue.
+  struct Event {
+    std::chrono::steady_clock::time_point at{};
+  };
+  void record(Event& e) { e.at = std::chrono::steady_clock::now(); }
   double elapsed_ms(const Event& a, const Event& b) {
-    return std::chrono::duration<double, std::milli>(b - a).count();
+    return std::chrono::duration<double, std::milli>(b.at - a.at).count();
   }
 
  private:

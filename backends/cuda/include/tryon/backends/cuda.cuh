@@ -10,9 +10,11 @@
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <string>
 #include <vector>
 
+#include "tryon/cloth/frame.hpp"
 #include "tryon/error.hpp"
 
 namespace tryon {
@@ -66,18 +68,69 @@ __global__ void for_each_offset_kernel(int begin, int n, F f) {
   const int i = blockIdx.x * blockDim.x + threadIdx.x;
   if (i < n) f(begin + i);
 }
-template <class T>
-struct FillOp {
-  T* dst;
-  T value;
-  __device__ void operator()(int i) const { dst[i] = value; }
+// ---------------------------------------------------------------- fused path
+// One block runs a garment's whole program (tryon/cloth/frame.hpp): every
+// stage as a block-strided loop, a barrier after each. A vertex i is always
+// handled by thread i % blockDim.x, so per-vertex state (x_prev, candidates)
+// needs no barrier of its own; the barriers order the stages that read other
+// vertices (constraints, body normals) and make their writes visible.
+constexpr int kFusedThreads = 512;
+
+struct BlockExec {
+  template <class F>
+  __device__ void for_each(int n, const F& f) {
+    for (int i = threadIdx.x; i < n; i += blockDim.x) f(i);
+    __syncthreads();
+  }
+  template <class F>
+  __device__ void for_each_colour(const int* offsets, int colours, const F& f) {
+    for (int c = 0; c < colours; ++c) {
+      const int end = offsets[c + 1];
+      for (int i = offsets[c] + threadIdx.x; i < end; i += blockDim.x) f(i);
+      __syncthreads();
+    }
+  }
+  // *out = the number of i in [0, n) with per_vertex[i] >= 0.
+  __device__ void count(int n, const int* per_vertex, int* out) {
+    __shared__ int total;
+    if (threadIdx.x == 0) total = 0;
+    __syncthreads();
+    int mine = 0;
+    for (int i = threadIdx.x; i < n; i += blockDim.x) mine += per_vertex[i] >= 0 ? 1 : 0;
+    atomicAdd(&total, mine);  // integers: the sum does not depend on the order
+    __syncthreads();
+    if (threadIdx.x == 0) *out = total;
+    __syncthreads();
+  }
+  __device__ void mark(FrameMark) {}
 };
+
+// Block b runs programs[b]; the cloth phase keeps the positions in dynamic
+// shared memory (num_vertices() of them).
+template <class Program>
+__global__ void __launch_bounds__(kFusedThreads) fused_kernel(const Program* programs, int phases) {
+  extern __shared__ float fused_shared[];
+  Vec3* x_fast = reinterpret_cast<Vec3*>(fused_shared);
+  const Program& p = programs[blockIdx.x];
+  const bool cloth = (phases & kFusedCloth) != 0;
+  const int n = p.num_vertices();
+  Vec3* x = p.positions();
+  if (cloth) {
+    for (int i = threadIdx.x; i < n; i += blockDim.x) x_fast[i] = x[i];
+    __syncthreads();
+  }
+  BlockExec ex;
+  p.run(ex, phases, x_fast);
+  if (cloth)
+    for (int i = threadIdx.x; i < n; i += blockDim.x) x[i] = x_fast[i];
+}
 }  // namespace cuda_detail
 
 class CudaBackend {
  public:
   static constexpr const char* name = "cuda";
   static constexpr bool is_device = true;
+  static constexpr bool has_fused_path = true;  // see SimParams::frame_path
 
   template <class T>
   class Buffer {
@@ -148,12 +201,17 @@ class CudaBackend {
     }
     // A blocking stream: synchronous copies on the legacy stream order after its work.
     TRYON_CUDA_CHECK(cudaStreamCreate(&stream_));
+    int device = 0, shared = 0;
+    TRYON_CUDA_CHECK(cudaGetDevice(&device));
+    TRYON_CUDA_CHECK(cudaDeviceGetAttribute(&shared, cudaDevAttrMaxSharedMemoryPerBlockOptin, device));
+    // Less what the kernel's own shared variables take (BlockExec::count).
+    fused_shared_limit_ = shared > 1024 ? static_cast<std::size_t>(shared) - 1024 : 0;
   }
   CudaBackend(const CudaBackend&) = delete;
   CudaBackend& operator=(const CudaBackend&) = delete;
   ~CudaBackend() {
-    for (cudaEvent_t e : events_)
-      if (e) cudaEventDestroy(e);
+    if (staging_event_) cudaEventDestroy(staging_event_);
+    if (staging_) cudaFreeHost(staging_);
     if (stream_) cudaStreamDestroy(stream_);
   }
 
@@ -183,12 +241,54 @@ class CudaBackend {
 
   template <class T>
   void fill(T* dst, std::size_t n, T value) {
-    for_each(n, cuda_detail::FillOp<T>{dst, value});
+    for_each(n, Fill<T>{dst, value});
   }
 
   template <class T>
   void copy(T* dst, const T* src, std::size_t n) {
     if (n) TRYON_CUDA_CHECK(cudaMemcpyAsync(dst, src, n * sizeof(T), cudaMemcpyDeviceToDevice, stream_));
+  }
+
+  // Host memory to device memory, in stream order, without waiting for the
+  // copy: `host` is copied into a pinned staging buffer first, so it may
+  // change once the call returns. Waits only until the previous upload's
+  // copy has left the staging buffer.
+  template <class T>
+  void upload_async(T* dst, const T* host, std::size_t n) {
+    if (n == 0) return;
+    const std::size_t bytes = n * sizeof(T);
+    if (staging_event_) TRYON_CUDA_CHECK(cudaEventSynchronize(staging_event_));
+    else TRYON_CUDA_CHECK(cudaEventCreateWithFlags(&staging_event_, cudaEventDisableTiming));
+    if (bytes > staging_bytes_) {
+      if (staging_) TRYON_CUDA_CHECK(cudaFreeHost(staging_));
+      staging_ = nullptr;
+      staging_bytes_ = 0;
+      TRYON_CUDA_CHECK(cudaMallocHost(&staging_, bytes));
+      staging_bytes_ = bytes;
+    }
+    std::memcpy(staging_, host, bytes);
+    TRYON_CUDA_CHECK(cudaMemcpyAsync(dst, staging_, bytes, cudaMemcpyHostToDevice, stream_));
+    TRYON_CUDA_CHECK(cudaEventRecord(staging_event_, stream_));
+  }
+
+  // The fused path (cuda_detail::fused_kernel): the shared memory a block
+  // may hold, and the launch of `count` programs, one block each.
+  std::size_t fused_shared_limit() const { return fused_shared_limit_; }
+  template <class Program>
+  void prepare_fused(std::size_t shared_bytes) {
+    if (shared_bytes > fused_shared_limit_)
+      throw BackendError("tryon: the fused path needs " + std::to_string(shared_bytes) +
+                         " bytes of shared memory a block; the device allows " + std::to_string(fused_shared_limit_));
+    TRYON_CUDA_CHECK(cudaFuncSetAttribute(cuda_detail::fused_kernel<Program>,
+                                          cudaFuncAttributeMaxDynamicSharedMemorySize,
+                                          static_cast<int>(fused_shared_limit_)));
+  }
+  template <class Program>
+  void run_fused(const Program* programs, int count, int phases, std::size_t shared_bytes) {
+    if (count == 0) return;
+    cuda_detail::fused_kernel<Program>
+        <<<count, cuda_detail::kFusedThreads, shared_bytes, stream_>>>(programs, phases);
+    TRYON_CUDA_CHECK(cudaGetLastError());
   }
 
   // Stable radix sort of (key, value) pairs on bits [0, key_bits), in place.
@@ -256,9 +356,18 @@ class CudaBackend {
    private:
     friend class CudaBackend;
     cudaGraphExec_t exec_ = nullptr;
+    bool ran_ = false;
   };
+  // The first call runs the work directly, which sizes any scratch buffer it
+  // needs (no allocation may happen during a capture); the second captures
+  // it; later calls replay the graph.
   template <class Enqueue>
   void replay(Graph& g, Enqueue&& enqueue) {
+    if (!g.ran_) {
+      g.ran_ = true;
+      enqueue();
+      return;
+    }
     if (!g.exec_) {
       cudaGraph_t graph = nullptr;
       TRYON_CUDA_CHECK(cudaStreamBeginCapture(stream_, cudaStreamCaptureModeThreadLocal));
@@ -277,29 +386,45 @@ class CudaBackend {
     TRYON_CUDA_CHECK(cudaGraphLaunch(g.exec_, stream_));
   }
 
-  // Stage timing with CUDA events from a fixed ring (no allocation per frame).
-  // A recorded event stays valid until kEvents more have been recorded.
-  using Event = int;
-  static constexpr int kEvents = 32;
-  Event record() {
-    if (!events_[0])
-      for (cudaEvent_t& e : events_) TRYON_CUDA_CHECK(cudaEventCreate(&e));
-    const int id = next_event_;
-    next_event_ = (next_event_ + 1) % kEvents;
-    TRYON_CUDA_CHECK(cudaEventRecord(events_[id], stream_));
-    return id;
+  // Stage timing with CUDA events, created on first use. An event recorded
+  // while the stream is captured becomes a node of the graph (an external
+  // event), so the graph's replays record it again.
+  class Event {
+   public:
+    Event() = default;
+    Event(const Event&) = delete;
+    Event& operator=(const Event&) = delete;
+    ~Event() {
+      if (event_) cudaEventDestroy(event_);
+    }
+
+   private:
+    friend class CudaBackend;
+    cudaEvent_t event_ = nullptr;
+  };
+  void record(Event& e) {
+    if (!e.event_) TRYON_CUDA_CHECK(cudaEventCreate(&e.event_));
+    cudaStreamCaptureStatus capture = cudaStreamCaptureStatusNone;
+    TRYON_CUDA_CHECK(cudaStreamIsCapturing(stream_, &capture));
+    if (capture == cudaStreamCaptureStatusActive)
+      TRYON_CUDA_CHECK(cudaEventRecordWithFlags(e.event_, stream_, cudaEventRecordExternal));
+    else
+      TRYON_CUDA_CHECK(cudaEventRecord(e.event_, stream_));
   }
-  double elapsed_ms(Event a, Event b) {
-    TRYON_CUDA_CHECK(cudaEventSynchronize(events_[b]));
+  double elapsed_ms(const Event& a, const Event& b) {
+    if (!a.event_ || !b.event_) throw Error("tryon: elapsed_ms of an event never recorded");
+    TRYON_CUDA_CHECK(cudaEventSynchronize(b.event_));
     float ms = 0.f;
-    TRYON_CUDA_CHECK(cudaEventElapsedTime(&ms, events_[a], events_[b]));
+    TRYON_CUDA_CHECK(cudaEventElapsedTime(&ms, a.event_, b.event_));
     return ms;
   }
 
  private:
   cudaStream_t stream_ = nullptr;
-  cudaEvent_t events_[kEvents] = {};
-  int next_event_ = 0;
+  std::size_t fused_shared_limit_ = 0;
+  void* staging_ = nullptr;  // pinned, for upload_async
+  std::size_t staging_bytes_ = 0;
+  cudaEvent_t staging_event_ = nullptr;
   Buffer<std::uint32_t> scratch_keys_, scratch_values_;
   Buffer<unsigned char> temp_;
 };

@@ -1,0 +1,203 @@
+// The stages of one frame as sequences of per-element functions, written once
+// and run by an executor. Two executors exist:
+//  - LaunchExec (here): each stage is one Backend::for_each over its elements
+//    (the CPU backend's loops; on the GPU, one kernel launch per stage).
+//  - the CUDA backend's BlockExec (backends/cuda): one GPU thread block runs
+//    every stage of a garment, with a barrier between stages, and the cloth
+//    positions in shared memory (the fused path).
+// An executor provides for_each(n, f), for_each_colour(offsets, colours, f),
+// count(n, per_vertex, out) and mark(stage).
+#pragma once
+
+#include <vector>
+
+#include "tryon/cloth/kernels.hpp"
+
+namespace tryon {
+
+// Where a frame's stage timings are taken (LaunchExec records an event).
+enum class FrameMark { feature_points_done = 0, count };
+
+namespace frame_detail {
+struct MarkNonNegative {
+  const int* in;
+  int* out;
+  TRYON_HD void operator()(int i) const { out[i] = in[i] >= 0 ? 1 : 0; }
+};
+struct SumInts {
+  TRYON_HD int operator()(int a, int b) const { return a + b; }
+};
+}  // namespace frame_detail
+
+// Runs each stage as one Backend::for_each.
+template <class Backend>
+struct LaunchExec {
+  Backend& backend;
+  const std::vector<int>& colour_offsets;  // host copy, for the launch sizes
+  int* flags;                              // per-vertex scratch for count()
+  typename Backend::Event* marks;          // FrameMark::count events, or null
+
+  template <class F>
+  void for_each(int n, const F& f) {
+    backend.for_each(static_cast<std::size_t>(n), f);
+  }
+  template <class F>
+  void for_each_colour(const int*, int, const F& f) {
+    backend.for_each_group(colour_offsets, f);
+  }
+  // *out = the number of i in [0, n) with per_vertex[i] >= 0.
+  void count(int n, const int* per_vertex, int* out) {
+    backend.for_each(static_cast<std::size_t>(n), frame_detail::MarkNonNegative{per_vertex, flags});
+    backend.reduce(flags, static_cast<std::size_t>(n), 0, frame_detail::SumInts{}, out);
+  }
+  void mark(FrameMark m) {
+    if (marks) backend.record(marks[static_cast<int>(m)]);
+  }
+};
+
+// The body at pose k (in `cur`, pose k-1 in `prev`): the swept boxes of the
+// D-BVH, then normals and triangle boxes for the S-BVH. The trees themselves
+// are built or refitted by the BVH policy afterwards.
+struct BodyPoseFrame {
+  SweptBoxes swept;  // skipped when feature points are off
+  FaceNormals face_normals;
+  VertexNormals vertex_normals;
+  EdgeNormals edge_normals;
+  TriangleBoxes boxes;
+  int num_tris, num_vertices;
+  bool feature_points;
+
+  TRYON_EXEC_TEMPLATE
+  template <class Exec>
+  TRYON_HD void swept_boxes(Exec& ex) const {
+    if (feature_points) ex.for_each(num_tris, swept);
+  }
+  TRYON_EXEC_TEMPLATE
+  template <class Exec>
+  TRYON_HD void pose(Exec& ex) const {
+    ex.for_each(num_tris, face_normals);
+    ex.for_each(num_vertices, vertex_normals);
+    ex.for_each(num_tris, edge_normals);
+    ex.for_each(num_tris, boxes);
+  }
+};
+
+// The cloth part of a frame, after both trees are up to date:
+//   1. feature points (FeaturePoints on the D-BVH), or none;
+//   2. each vertex's contact candidate on the S-BVH;
+//   3. `iterations` substeps: Integrate, the constraint colours
+//      (ProjectColour), ApplyTethers, Collide; the candidates are found again
+//      `refreshes` times, before the last iteration and every `spacing` back;
+//   4. the counts of feature points and contacts into counters[0] and [1].
+template <class Integrator, class View>
+struct ClothFrame {
+  FeaturePoints<View> features;
+  ContactCandidates<View> candidates;
+  Integrate<Integrator> integrate;
+  ProjectColour<Integrator> project;
+  ApplyTethers tethers;
+  Collide collide;
+  const int* colour_offsets;  // backend memory, num_colours + 1 entries
+  int* counters;
+  int num_colours, num_vertices, iterations, refreshes, spacing;
+  bool feature_points, has_tethers;
+
+  // The same frame with the positions read and written at `x` (the fused
+  // path points it at shared memory).
+  TRYON_HD ClothFrame with_positions(Vec3* x) const {
+    ClothFrame f = *this;
+    f.features.x = f.integrate.x = f.project.x = f.tethers.x = f.collide.x = x;
+    f.candidates.x = x;
+    return f;
+  }
+
+  // Whether the candidates are found again before iteration `it`: cloth
+  // pushed during the frame onto another body part (an arm closing on the
+  // torso) is then found there, where the walk from the old candidate
+  // cannot reach.
+  TRYON_HD bool refresh_before(int it) const {
+    const int back = iterations - 1 - it;
+    return refreshes > 0 && it > 0 && back % spacing == 0 && back / spacing < refreshes;
+  }
+
+  TRYON_EXEC_TEMPLATE
+  template <class Exec>
+  TRYON_HD void run(Exec& ex) const {
+    if (feature_points)
+      ex.for_each(num_vertices, features);
+    else
+      ex.for_each(num_vertices, Fill<int>{features.hit_triangle, -1});
+    ex.mark(FrameMark::feature_points_done);
+    find_candidates(ex, iterations);
+    for (int it = 0; it < iterations; ++it) {
+      if (refresh_before(it)) find_candidates(ex, iterations - it);
+      ex.for_each(num_vertices, integrate);
+      ex.for_each_colour(colour_offsets, num_colours, project);
+      if (has_tethers) ex.for_each(num_vertices, tethers);
+      ex.for_each(num_vertices, collide);
+    }
+    ex.count(num_vertices, features.hit_triangle, &counters[0]);
+    ex.count(num_vertices, collide.contact, &counters[1]);
+  }
+
+ private:
+  // Each vertex's nearest body triangle within reach of the motion of the
+  // `substeps_left` substeps to come.
+  TRYON_EXEC_TEMPLATE
+  template <class Exec>
+  TRYON_HD void find_candidates(Exec& ex, int substeps_left) const {
+    ContactCandidates<View> c = candidates;
+    c.substeps = static_cast<float>(substeps_left);
+    ex.for_each(num_vertices, c);
+  }
+};
+
+// The body's next pose from a packed input (the batch uploads every body in
+// one copy): pose k becomes k-1, the input becomes pose k.
+struct NextPose {
+  const Vec3* input;
+  Vec3* prev;
+  Vec3* cur;
+  TRYON_HD void operator()(int i) const {
+    prev[i] = cur[i];
+    cur[i] = input[i];
+  }
+};
+
+// What the fused path runs, phase by phase, for one garment on one body: a
+// whole frame when both trees are refitted, or the part before and the part
+// after the trees' rebuild.
+enum FusedPhase : int {
+  kFusedBodyInput = 1,  // NextPose (batches)
+  kFusedBodyPose = 2,   // swept boxes, normals, triangle boxes
+  kFusedRefitDbvh = 4,
+  kFusedRefitSbvh = 8,
+  kFusedCloth = 16,     // ClothFrame
+};
+
+template <class Integrator, class View, class Refit>
+struct FusedFrame {
+  NextPose input;
+  BodyPoseFrame body;
+  Refit dbvh_refit, sbvh_refit;
+  ClothFrame<Integrator, View> cloth;
+
+  // x_fast: where the cloth phase keeps the positions (shared memory); the
+  // caller copies them in before and out after.
+  TRYON_EXEC_TEMPLATE
+  template <class Exec>
+  TRYON_HD void run(Exec& ex, int phases, Vec3* x_fast) const {
+    if (phases & kFusedBodyInput) ex.for_each(body.num_vertices, input);
+    if (phases & kFusedBodyPose) {
+      body.swept_boxes(ex);
+      if (phases & kFusedRefitDbvh) dbvh_refit.run(ex);
+      body.pose(ex);
+      if (phases & kFusedRefitSbvh) sbvh_refit.run(ex);
+    }
+    if (phases & kFusedCloth) cloth.with_positions(x_fast).run(ex);
+  }
+  TRYON_HD Vec3* positions() const { return cloth.integrate.x; }
+  TRYON_HD int num_vertices() const { return cloth.num_vertices; }
+};
+
+}  // namespace tryon

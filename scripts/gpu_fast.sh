@@ -1,0 +1,54 @@
+#!/usr/bin/env bash
+# The GPU fast path's checks in one device call (fill .deps/ first:
+# scripts/fetch_gpu_deps.sh, and carry it). STEPS picks and orders them
+# (default "build test bench scenes"); each is bounded by a timeout and logs
+# to $OUT:
+#   build     test_cuda, bench_cuda and tryon-drape for sm_90
+#   test      every cuda test case
+#   bench     bench_cuda: frames on the mannequin (fused and multi-kernel),
+#             batches, LBVH builds (BENCH_FILTER), medians of 3 repetitions
+#   scenes    the Rumba dress on the GPU, fused and multi-kernel, with quality
+#   sanitize  compute-sanitizer memcheck and racecheck on SANITIZE_CASES
+set -uo pipefail
+OUT=${OUT:-/tmp/tryon-gpu-out}
+STEPS=${STEPS:-build test bench scenes}
+mkdir -p "$OUT" /tmp/deps
+for f in .deps/*.deb; do dpkg -x "$f" /tmp/deps; done
+export CMAKE_PREFIX_PATH=/tmp/deps/usr
+export LD_LIBRARY_PATH=/tmp/deps/usr/lib/x86_64-linux-gnu:${LD_LIBRARY_PATH:-}
+export CPATH=/tmp/deps/usr/include:${CPATH:-}
+nvidia-smi --query-gpu=name,driver_version --format=csv,noheader | tee "$OUT/gpu.txt"
+T=build-gpu/tests/test_cuda
+D=build-gpu/examples/tryon-drape
+for step in $STEPS; do
+  start=$(date +%s)
+  case $step in
+    build)
+      cmake -S . -B build-gpu -DCMAKE_BUILD_TYPE=Release -DTRYON_CUDA=ON -DTRYON_CUDA_ARCHITECTURES=90 \
+        -DTRYON_BENCH_EMBREE=OFF > "$OUT/configure.log" 2>&1 || { tail -20 "$OUT/configure.log"; exit 1; }
+      timeout 300 cmake --build build-gpu -j16 --target test_cuda bench_cuda tryon-drape > "$OUT/build.log" 2>&1 ||
+        { grep -E "error" -A3 "$OUT/build.log" | head -40; exit 1; }
+      echo "build: ok" ;;
+    test)
+      timeout "${TEST_TIMEOUT:-120}" $T "${TEST_CASES:-[cuda]}" > "$OUT/test_cuda.log" 2>&1
+      echo "test_cuda: exit $?"; grep -E "FAILED|REQUIRE|with expansion|^  [a-z]" "$OUT/test_cuda.log" | head -30
+      tail -3 "$OUT/test_cuda.log" ;;
+    bench)
+      timeout "${BENCH_TIMEOUT:-240}" build-gpu/bench/bench_cuda --benchmark_filter="${BENCH_FILTER:-Rumba|LbvhBuild/1000000}" \
+        --benchmark_repetitions=3 --benchmark_report_aggregates_only=true > "$OUT/bench_cuda.txt" 2>&1
+      echo "bench_cuda: exit $?"; grep -E "median|device|what|rror" "$OUT/bench_cuda.txt" ;;
+    scenes)
+      for path in fused multi_kernel; do
+        timeout 90 $D --scene examples/scenes/rumba_dress.json --backend cuda --frame-path $path --no-frames \
+          --out /tmp/out-$path > "$OUT/rumba_$path.txt" 2>&1
+        echo "== rumba_dress, $path: exit $?"; grep -vE '^\[' "$OUT/rumba_$path.txt" | grep -E "device|time|D-BVH|feature|S-BVH|iterations|inside|penetration|strain|gap|fastest|NaN|within|check"
+      done ;;
+    sanitize)
+      for tool in ${SANITIZE_TOOLS:-memcheck racecheck}; do
+        timeout "${SANITIZE_TIMEOUT:-120}" compute-sanitizer --tool $tool --error-exitcode 9 $T "${SANITIZE_CASES:-[fused],[batch]}" \
+          > "$OUT/sanitizer-$tool.log" 2>&1
+        echo "compute-sanitizer $tool: exit $? ($(grep -E 'ERROR SUMMARY|RACECHECK SUMMARY' "$OUT/sanitizer-$tool.log" | tail -1); $(grep -E '^(All tests passed|test cases)' "$OUT/sanitizer-$tool.log" | tail -1))"
+      done ;;
+  esac
+  echo "($step: $(( $(date +%s) - start )) s)"
+done
