@@ -164,7 +164,42 @@ static void BM_RumbaBatch(benchmark::State& state) {
   state.counters["device_pairs_per_s"] = device_ms > 0 ? pairs / (device_ms * 1e-3) : 0.0;
   state.counters["pairs_per_s"] = benchmark::Counter(pairs, benchmark::Counter::kIsIterationInvariantRate);
 }
-BENCHMARK(BM_RumbaBatch)->Arg(16)->Arg(132)->Arg(264)->Arg(528)->UseManualTime()->Unit(benchmark::kMillisecond)->MinTime(0.5);
+BENCHMARK(BM_RumbaBatch)->Arg(16)->Arg(132)->Arg(264)->UseManualTime()->Unit(benchmark::kMillisecond)->MinTime(0.5);
+
+// range(0) pairs of CesiumMan (skinned glTF, 3,273 vertices) wearing a 7K
+// skirt (56 x 128 vertices): only the joint transforms go to the GPU each
+// frame (BatchSimulator::step_skinned), every body is skinned in its block.
+static void BM_CesiumBatch(benchmark::State& state) {
+  static const bench::RumbaCase c = bench::cesium_skirt(56, 128, 48);
+  const int pairs = static_cast<int>(state.range(0));
+  cuda::BatchSimulator<Verlet> batch(std::vector<Garment>(pairs, c.garment), std::vector<Body>(pairs, c.body),
+                                     c.params);
+  std::vector<std::vector<std::vector<JointTransform>>> ring;
+  for (std::size_t k = 0; k < c.joints.size(); ++k) {
+    std::vector<std::vector<JointTransform>> v;
+    for (int p = 0; p < pairs; ++p) v.push_back(c.joints[(k + 5 * p) % c.joints.size()]);
+    ring.push_back(v);
+  }
+  std::size_t f = 0;
+  for (int k = 0; k < warm_up_frames(c.params); ++k) batch.step_skinned(ring[++f % ring.size()]);
+  batch.synchronize();
+  std::vector<double> device;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    batch.step_skinned(ring[++f % ring.size()]);
+    batch.synchronize();
+    const auto t1 = std::chrono::steady_clock::now();
+    state.SetIterationTime(std::chrono::duration<double>(t1 - t0).count());
+    device.push_back(batch.last_frame_ms());
+  }
+  std::sort(device.begin(), device.end());
+  const double device_ms = device.empty() ? 0.0 : device[device.size() / 2];
+  state.counters["fused"] = batch.fused() ? 1 : 0;
+  state.counters["device_ms"] = device_ms;
+  state.counters["device_pairs_per_s"] = device_ms > 0 ? pairs / (device_ms * 1e-3) : 0.0;
+  state.counters["pairs_per_s"] = benchmark::Counter(pairs, benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_CesiumBatch)->Arg(132)->Arg(264)->Arg(1000)->UseManualTime()->Unit(benchmark::kMillisecond)->MinTime(0.5);
 
 int main(int argc, char** argv) {
   std::string why;

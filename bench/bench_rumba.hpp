@@ -1,4 +1,4 @@
-// The shipped mannequin (the Rumba dance: 12,811 vertices, 25,472 triangles)
+// The shipped bodies with garments, for the benchmarks. The mannequin (the Rumba dance: 12,811 vertices, 25,472 triangles)
 // wearing the shipped dress, or a skirt generated around it (fit_skirt, its
 // top ring bound to the waist) of a chosen size. The scene data is unpacked
 // into the build folder (TRYON_BENCH_DATA).
@@ -24,6 +24,7 @@ struct RumbaCase {
   Body body;
   SimParams params;
   std::vector<MatrixX3f> poses;  // the body's first `frames` poses, then back (a loop without a jump)
+  std::vector<std::vector<JointTransform>> joints;  // skinned bodies: the same frames as joint transforms
 };
 
 inline RumbaCase rumba_case(const io::Scene& scene, int frames) {
@@ -32,10 +33,17 @@ inline RumbaCase rumba_case(const io::Scene& scene, int frames) {
   RumbaCase c;
   c.garment = io::build_cloth(scene, pose0, body.triangles()).garment;
   c.body = Body{to_matrix(pose0), to_matrix(body.triangles()), {}};
+  if (body.skinned()) c.body.skin = body.gltf()->skin;
   c.params = io::sim_params(scene, body.fps());
   const int n = std::min(frames, body.count());
-  for (int k = 0; k < n; ++k) c.poses.push_back(to_matrix(body.vertices(k)));
-  for (int k = n - 2; k > 0; --k) c.poses.push_back(c.poses[static_cast<std::size_t>(k)]);
+  for (int k = 0; k < n; ++k) {
+    c.poses.push_back(to_matrix(body.vertices(k)));
+    if (body.skinned()) c.joints.push_back(body.joints(k));
+  }
+  for (int k = n - 2; k > 0; --k) {
+    c.poses.push_back(c.poses[static_cast<std::size_t>(k)]);
+    if (body.skinned()) c.joints.push_back(c.joints[static_cast<std::size_t>(k)]);
+  }
   return c;
 }
 
@@ -60,6 +68,15 @@ inline RumbaCase rumba_skirt(int rings, int segments, int frames) {
   skirt.attach_top_ring = true;
   scene.garments = {skirt};
   scene.resolve_initial = true;
+  return rumba_case(scene, frames);
+}
+
+// CesiumMan's skinned walk (glTF) with its generated skirt at rings x
+// segments vertices (the shipped scene has 30 x 96).
+inline RumbaCase cesium_skirt(int rings, int segments, int frames) {
+  io::Scene scene = io::load_scene(std::string(TRYON_BENCH_SCENES) + "/cesiumman_skirt.json", TRYON_BENCH_DATA);
+  scene.garments.at(0).skirt_spec.rings = rings;
+  scene.garments.at(0).skirt_spec.segments = segments;
   return rumba_case(scene, frames);
 }
 

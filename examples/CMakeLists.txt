@@ -1,5 +1,11 @@
 add_executable(example_drape_sphere drape_sphere.cpp)
 target_link_libraries(example_drape_sphere PRIVATE tryon::tryon)
+add_executable(example_drape_batch drape_batch.cpp)
+target_link_libraries(example_drape_batch PRIVATE tryon::tryon)
+if(TRYON_HAVE_CUDA)
+  target_compile_definitions(example_drape_batch PRIVATE TRYON_HAVE_CUDA)
+  target_link_libraries(example_drape_batch PRIVATE tryon::cuda)
+endif()
 
 find_package(CLI11 CONFIG REQUIRED)
 # PNG previews need OSMesa and stb (Debian: libosmesa6-dev, libstb-dev); without
@@ -44,6 +50,20 @@ if(TRYON_BUILD_TESTS)
             --metrics-csv ${CMAKE_CURRENT_BINARY_DIR}/test-out/metrics.csv
             --check-inside 0 --check-depth 0.002 --check-seam-gap 0.008 --check-mean-strain 0.05)
   set_tests_properties(drape_rumba_first_frames PROPERTIES LABELS cpu PASS_REGULAR_EXPRESSION "checks: passed")
+  # The batch example: on the CPU where there is no GPU (CI), on the GPU otherwise.
+  add_test(NAME example_drape_batch COMMAND example_drape_batch 3 10)
+  set_tests_properties(example_drape_batch PROPERTIES PASS_REGULAR_EXPRESSION "3 pairs x 10 frames.*pair 2: inside 0")
+  if(TRYON_HAVE_CUDA)
+    # The shipped scene on the GPU by each frame path, with the CPU test's checks.
+    foreach(path fused multi_kernel)
+      add_test(NAME drape_rumba_gpu_${path}
+        COMMAND ${drape} --scene ${scenes}/rumba_dress.json --backend cuda --frame-path ${path} --frames 11
+                --no-frames --out ${CMAKE_CURRENT_BINARY_DIR}/gpu-out-${path}
+                --check-inside 0 --check-depth 0.002 --check-seam-gap 0.008 --check-mean-strain 0.05)
+      set_tests_properties(drape_rumba_gpu_${path} PROPERTIES LABELS cuda
+                           PASS_REGULAR_EXPRESSION "frame path: ${path}.*checks: passed")
+    endforeach()
+  endif()
   # The same scene given by flags instead of the scene file, written as PLY.
   add_test(NAME drape_rumba_flags
     COMMAND ${drape} --body-sequence ${TRYON_SCENE_DIR}/rumba/shell*.obj --garment ${TRYON_SCENE_DIR}/dress_knife_drape.obj

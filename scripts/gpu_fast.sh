@@ -26,7 +26,7 @@ for step in $STEPS; do
     build)
       cmake -S . -B build-gpu -DCMAKE_BUILD_TYPE=Release -DTRYON_CUDA=ON -DTRYON_CUDA_ARCHITECTURES=90 \
         -DTRYON_BENCH_EMBREE=OFF > "$OUT/configure.log" 2>&1 || { tail -20 "$OUT/configure.log"; exit 1; }
-      timeout 300 cmake --build build-gpu -j16 --target test_cuda bench_cuda tryon-drape > "$OUT/build.log" 2>&1 ||
+      timeout 300 cmake --build build-gpu -j16 --target test_cuda bench_cuda tryon-drape example_drape_batch > "$OUT/build.log" 2>&1 ||
         { grep -E "error" -A3 "$OUT/build.log" | head -40; exit 1; }
       echo "build: ok" ;;
     test)
@@ -34,7 +34,7 @@ for step in $STEPS; do
       echo "test_cuda: exit $?"; grep -E "FAILED|REQUIRE|with expansion|^  [a-z]" "$OUT/test_cuda.log" | head -30
       tail -3 "$OUT/test_cuda.log" ;;
     bench)
-      timeout "${BENCH_TIMEOUT:-240}" build-gpu/bench/bench_cuda --benchmark_filter="${BENCH_FILTER:-Rumba|LbvhBuild/1000000}" \
+      timeout "${BENCH_TIMEOUT:-240}" build-gpu/bench/bench_cuda --benchmark_filter="${BENCH_FILTER:-Rumba|Cesium|LbvhBuild/1000000}" \
         --benchmark_repetitions=3 --benchmark_report_aggregates_only=true > "$OUT/bench_cuda.txt" 2>&1
       echo "bench_cuda: exit $?"; grep -E "median|device|what|rror" "$OUT/bench_cuda.txt" ;;
     scenes)

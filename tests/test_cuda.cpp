@@ -298,3 +298,37 @@ TEST_CASE("cuda: a garment too large for the fused path", "[cuda][fused]") {
   batch.step({small.pose(1), moved(sphere, {0.f, 0.002f, 0.f})});
   REQUIRE(batch.measure(1).finite);
 }
+
+// Skinned bodies in a batch: every pair's joints in one upload, each body
+// skinned in its block; the same frames as single runs of step_skinned.
+TEST_CASE("cuda: a batch of skinned bodies equals single runs", "[cuda][batch]") {
+  require_device();
+  using namespace scenarios;
+  const TriMesh box = make_box({-0.2f, -0.2f, -0.2f}, {0.2f, 0.2f, 0.2f}, 8);
+  Body body = body_of(box);
+  body.skin = box_skin(box);
+  const int pairs = 3, frames = 12;
+  std::vector<Garment> garments;
+  for (int k = 0; k < pairs; ++k) garments.push_back(garment_of(make_grid(12 + 4 * k, 12 + 4 * k, 0.3f, 0.3f, 0.21f)));
+  const std::vector<Body> bodies(pairs, body);
+  cuda::BatchSimulator<Verlet> batch(garments, bodies, batch_params());
+  REQUIRE(batch.fused());
+  std::vector<std::unique_ptr<GpuVerlet>> singles;
+  for (int k = 0; k < pairs; ++k)
+    singles.emplace_back(new GpuVerlet(garments[k], body, with_path(batch_params(), FramePath::multi_kernel)));
+  for (int f = 1; f <= frames; ++f) {
+    std::vector<std::vector<JointTransform>> joints;
+    for (int k = 0; k < pairs; ++k) joints.push_back(box_pose(f * (k + 1)));
+    batch.step_skinned(joints);
+    for (int k = 0; k < pairs; ++k) {
+      INFO("frame " << f << " pair " << k);
+      singles[k]->step_skinned(joints[k]);
+      REQUIRE(batch.feature_point_triangles(k) == singles[k]->feature_point_triangles());
+      REQUIRE(batch.contact_triangles(k) == singles[k]->contact_triangles());
+    }
+  }
+  for (int k = 0; k < pairs; ++k) require_close(batch.positions(k), singles[k]->positions());
+  std::vector<std::vector<JointTransform>> wrong(pairs, box_pose(1));
+  wrong[2].pop_back();
+  REQUIRE_THROWS_WITH(batch.step_skinned(wrong), Catch::Contains("1 joint transforms for a skin of 2 joints"));
+}

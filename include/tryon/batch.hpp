@@ -11,6 +11,8 @@
 // garment too large for a block) each pair runs its own frame in turn.
 #pragma once
 
+#include <cstdint>
+#include <exception>
 #include <memory>
 #include <string>
 #include <vector>
@@ -40,16 +42,23 @@ class BatchSimulator {
       }
     }
     input_offsets_.push_back(0);
-    for (const auto& s : instances_) input_offsets_.push_back(input_offsets_.back() + s->num_body_vertices_);
+    joint_offsets_.push_back(0);
+    for (const auto& s : instances_) {
+      input_offsets_.push_back(input_offsets_.back() + s->num_body_vertices_);
+      joint_offsets_.push_back(joint_offsets_.back() + s->num_joints_);
+    }
     packed_host_.resize(input_offsets_.back());
     packed_.resize(input_offsets_.back());
+    packed_joints_host_.resize(joint_offsets_.back());
+    packed_joints_.resize(joint_offsets_.back());
     fused_ = true;
     for (const auto& s : instances_) fused_ = fused_ && s->fused_;
     if constexpr (Backend::has_fused_path) {
       if (fused_) {
         std::vector<FusedProgram> programs;
         for (std::size_t i = 0; i < instances_.size(); ++i) {
-          programs.push_back(instances_[i]->fused_program(packed_.data() + input_offsets_[i]));
+          programs.push_back(instances_[i]->fused_program(packed_.data() + input_offsets_[i],
+                                                          packed_joints_.data() + joint_offsets_[i]));
           shared_bytes_ = std::max(shared_bytes_, instances_[i]->fused_shared_bytes_);
         }
         programs_.upload(programs);
@@ -74,46 +83,80 @@ class BatchSimulator {
       for (std::size_t i = 0; i < instances_.size(); ++i) instances_[i]->step(bodies_k[i]);
       return;
     }
-    for (std::size_t i = 0; i < instances_.size(); ++i) {
-      Instance& s = *instances_[i];
-      s.load_pose(bodies_k[i], "BatchSimulator::step");
-      std::copy(s.body_vertices_host_.begin(), s.body_vertices_host_.end(),
-                packed_host_.begin() + input_offsets_[i]);
-    }
+    // Pairs in parallel on the host: the conversion of every pose is the
+    // batch's largest host cost.
+    run_on_host_for_each_pair([&](std::size_t i) {
+      instances_[i]->load_pose(bodies_k[i], "BatchSimulator::step", packed_host_.data() + input_offsets_[i]);
+    });
     backend_.record(frame_events_[0]);
     backend_.upload_async(packed_.data(), packed_host_.data(), packed_host_.size());
+    advance_fused(kFusedBodyInput);
+  }
+
+  // Advances every pair of skinned bodies (Body::skin) by one frame;
+  // joints[i] are body i's joint transforms at pose k. A fused batch
+  // uploads them all in one copy and skins every body in its block.
+  void step_skinned(const std::vector<std::vector<JointTransform>>& joints) {
+    if (joints.size() != instances_.size())
+      throw InputError("BatchSimulator::step_skinned: " + std::to_string(joints.size()) + " joint sets for " +
+                       std::to_string(instances_.size()) + " pairs");
+    if (!fused_) {
+      for (std::size_t i = 0; i < instances_.size(); ++i) instances_[i]->step_skinned(joints[i]);
+      return;
+    }
+    run_on_host_for_each_pair([&](std::size_t i) {
+      const Instance& s = *instances_[i];
+      if (s.num_joints_ == 0) throw InputError("BatchSimulator::step_skinned: pair " + std::to_string(i) +
+                                               ": the body was given without a skin");
+      validate_joint_transforms(joints[i], s.num_joints_, "BatchSimulator::step_skinned");
+      std::copy(joints[i].begin(), joints[i].end(), packed_joints_host_.begin() + joint_offsets_[i]);
+    });
+    backend_.record(frame_events_[0]);
+    backend_.upload_async(packed_joints_.data(), packed_joints_host_.data(), packed_joints_host_.size());
+    advance_fused(kFusedBodySkin);
+  }
+
+  // Device time of the last fused frame of the whole batch, from the input's
+  // upload to the end (synchronizes); 0 when the batch runs pair by pair.
+  double last_frame_ms() { return timed_ ? backend_.elapsed_ms(frame_events_[0], frame_events_[1]) : 0.0; }
+
+ private:
+  // f(i) for every pair, on the host's threads; the first error is thrown
+  // once all have run.
+  template <class F>
+  void run_on_host_for_each_pair(F&& f) {
+    const std::int64_t n = static_cast<std::int64_t>(instances_.size());
+    std::string first_error;
+#pragma omp parallel for schedule(dynamic, 4)
+    for (std::int64_t i = 0; i < n; ++i) {
+      try {
+        f(static_cast<std::size_t>(i));
+      } catch (const std::exception& e) {
+#pragma omp critical(tryon_batch_error)
+        if (first_error.empty()) first_error = e.what();
+      }
+    }
+    if (!first_error.empty()) throw InputError(first_error);
+  }
+
+  // The frame, once the input (kFusedBodyInput: the poses; kFusedBodySkin:
+  // the joints) is uploaded.
+  void advance_fused(int input_phase) {
     for (auto& s : instances_) {
       ++s->frame_;
       s->stats_valid_ = false;
       s->stage_times_ = false;  // the batch's launches time no pair's stages
     }
-    advance_fused();
-    backend_.record(frame_events_[1]);
-    timed_ = true;
-  }
-
-  // Device time of the last fused frame of the whole batch, from the pose
-  // upload to the end (synchronizes); 0 when the batch runs pair by pair.
-  double last_frame_ms() { return timed_ ? backend_.elapsed_ms(frame_events_[0], frame_events_[1]) : 0.0; }
-
-  // Advances every pair of skinned bodies by one frame (pair by pair).
-  void step_skinned(const std::vector<std::vector<JointTransform>>& joints) {
-    if (joints.size() != instances_.size())
-      throw InputError("BatchSimulator::step_skinned: " + std::to_string(joints.size()) + " joint sets for " +
-                       std::to_string(instances_.size()) + " pairs");
-    for (std::size_t i = 0; i < instances_.size(); ++i) instances_[i]->step_skinned(joints[i]);
-  }
-
- private:
-  void advance_fused() {
     if constexpr (Backend::has_fused_path) {
       const auto r = instances_.front()->rebuilds_for(instances_.front()->frame_);
       const bool feature_points = instances_.front()->params_.feature_points;
-      int before = kFusedBodyInput | kFusedBodyPose;
+      int before = input_phase | kFusedBodyPose;
       if (feature_points && !r.dbvh) before |= kFusedRefitDbvh;
       if (!r.sbvh) before |= kFusedRefitSbvh;
       const int n = size();
-      backend_.replay(graphs_[(r.dbvh ? 1 : 0) + (r.sbvh ? 2 : 0)], [&] {
+      // A graph for each kind of frame and input.
+      const int kind = (r.dbvh ? 1 : 0) + (r.sbvh ? 2 : 0) + (input_phase == kFusedBodySkin ? 4 : 0);
+      backend_.replay(graphs_[kind], [&] {
         if (!r.dbvh && !r.sbvh) {
           backend_.run_fused(programs_.data(), n, before | kFusedCloth, shared_bytes_);
           return;
@@ -126,18 +169,22 @@ class BatchSimulator {
         backend_.run_fused(programs_.data(), n, kFusedCloth, shared_bytes_);
       });
     }
+    backend_.record(frame_events_[1]);
+    timed_ = true;
   }
 
   Backend backend_;  // shared by the pairs: declared first, destroyed last
   std::vector<std::unique_ptr<Instance>> instances_;
-  std::vector<int> input_offsets_;  // pair i's body vertices in the packed input
+  std::vector<int> input_offsets_, joint_offsets_;  // pair i's body vertices and joints in the packed inputs
   std::vector<Vec3> packed_host_;
+  std::vector<JointTransform> packed_joints_host_;
   typename Backend::template Buffer<Vec3> packed_;
+  typename Backend::template Buffer<JointTransform> packed_joints_;
   typename Backend::template Buffer<FusedProgram> programs_;
   std::size_t shared_bytes_ = 0;
   bool fused_ = false, timed_ = false;
   typename Backend::Event frame_events_[2];
-  typename Backend::Graph graphs_[4];  // by the trees a frame rebuilds, as in Simulator
+  typename Backend::Graph graphs_[8];  // by the trees a frame rebuilds (1, 2) and the input (4)
 };
 
 }  // namespace tryon

@@ -294,15 +294,15 @@ class Simulator {
  private:
   friend class BatchSimulator<Backend, Integrator, BVH>;
 
-  // Checks a pose and keeps it in body_vertices_host_.
-  void load_pose(const MatrixX3f& body_k, const char* where) {
+  // Checks a pose and keeps it in `out` (default: body_vertices_host_).
+  void load_pose(const MatrixX3f& body_k, const char* where, Vec3* out = nullptr) {
     if (body_k.rows() != num_body_vertices_)
       throw InputError(std::string(where) + ": the body has " + std::to_string(body_k.rows()) +
                        " vertices, expected " + std::to_string(num_body_vertices_) + " (its topology is fixed)");
+    if (!out) out = body_vertices_host_.data();
     for (Eigen::Index i = 0; i < body_k.rows(); ++i) {
-      body_vertices_host_[i] = {body_k(i, 0), body_k(i, 1), body_k(i, 2)};
-      if (!is_finite(body_vertices_host_[i]))
-        throw InputError(std::string(where) + ": body vertex " + std::to_string(i) + " is NaN or Inf");
+      out[i] = {body_k(i, 0), body_k(i, 1), body_k(i, 2)};
+      if (!is_finite(out[i])) throw InputError(std::string(where) + ": body vertex " + std::to_string(i) + " is NaN or Inf");
     }
   }
 
@@ -525,10 +525,13 @@ class Simulator {
         has_tethers_};
   }
 
-  // The whole frame as one program for the fused path; `input`: where a
-  // batch puts this body's next pose.
-  FusedProgram fused_program(const Vec3* input) {
-    return FusedProgram{NextPose{input, body_prev_.data(), body_cur_.data()}, body_pose_frame(),
+  // The whole frame as one program for the fused path; `input` and
+  // `joints`: where a batch puts this body's next pose, or its joints.
+  FusedProgram fused_program(const Vec3* input, const JointTransform* joints) {
+    return FusedProgram{NextPose{input, body_prev_.data(), body_cur_.data()},
+                        SkinNextPose{SkinVertices{skin_bind_.data(), skin_influences_.data(), joints, body_cur_.data()},
+                                     body_prev_.data()},
+                        body_pose_frame(),
                         dbvh_.refit_program(swept_boxes_.data()), sbvh_.refit_program(tri_boxes_.data()),
                         cloth_frame()};
   }
@@ -547,7 +550,7 @@ class Simulator {
                          " vertices); use automatic or multi_kernel");
       fused_ = params_.frame_path != FramePath::multi_kernel && bytes <= limit && num_vertices_ > 0;
       if (fused_) {
-        const FusedProgram program = fused_program(nullptr);
+        const FusedProgram program = fused_program(nullptr, nullptr);
         fused_program_.upload(&program, 1);
         fused_shared_bytes_ = bytes;
         backend_->template prepare_fused<FusedProgram>(bytes);

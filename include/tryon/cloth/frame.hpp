@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "tryon/cloth/kernels.hpp"
+#include "tryon/skinning.hpp"
 
 namespace tryon {
 
@@ -164,6 +165,17 @@ struct NextPose {
   }
 };
 
+// The body's next pose skinned from joint transforms (the batch uploads
+// every body's joints in one copy): pose k becomes k-1, skin.out pose k.
+struct SkinNextPose {
+  SkinVertices skin;
+  Vec3* prev;
+  TRYON_HD void operator()(int i) const {
+    prev[i] = skin.out[i];
+    skin(i);
+  }
+};
+
 // What the fused path runs, phase by phase, for one garment on one body: a
 // whole frame when both trees are refitted, or the part before and the part
 // after the trees' rebuild.
@@ -173,11 +185,13 @@ enum FusedPhase : int {
   kFusedRefitDbvh = 4,
   kFusedRefitSbvh = 8,
   kFusedCloth = 16,     // ClothFrame
+  kFusedBodySkin = 32,  // SkinNextPose (batches of skinned bodies)
 };
 
 template <class Integrator, class View, class Refit>
 struct FusedFrame {
   NextPose input;
+  SkinNextPose skinned;  // skin.bind null: the body has no skin
   BodyPoseFrame body;
   Refit dbvh_refit, sbvh_refit;
   ClothFrame<Integrator, View> cloth;
@@ -188,6 +202,7 @@ struct FusedFrame {
   template <class Exec>
   TRYON_HD void run(Exec& ex, int phases, Vec3* x_fast) const {
     if (phases & kFusedBodyInput) ex.for_each(body.num_vertices, input);
+    if (phases & kFusedBodySkin) ex.for_each(body.num_vertices, skinned);
     if (phases & kFusedBodyPose) {
       body.swept_boxes(ex);
       if (phases & kFusedRefitDbvh) dbvh_refit.run(ex);
