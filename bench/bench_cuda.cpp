@@ -93,6 +93,15 @@ static const bench::RumbaCase& rumba(int garment) {
   return *c;
 }
 
+// Simulators are built once and kept across repetitions (a batch of
+// hundreds takes seconds to build on the host).
+template <class T, class Make>
+static T& cached(std::map<long, std::unique_ptr<T>>& cache, long key, Make make) {
+  std::unique_ptr<T>& p = cache[key];
+  if (!p) p.reset(make());
+  return *p;
+}
+
 // Frames enough that each kind of frame (which trees it rebuilds) has run
 // twice, so that every graph is captured before the timing.
 static int warm_up_frames(const SimParams& p) { return 2 * std::max(p.dbvh_rebuild_interval, p.sbvh_rebuild_interval) + 2; }
@@ -101,8 +110,10 @@ static void BM_RumbaFrame(benchmark::State& state) {
   const bench::RumbaCase& c = rumba(static_cast<int>(state.range(0)));
   SimParams p = c.params;
   p.frame_path = state.range(1) ? FramePath::fused : FramePath::multi_kernel;
-  cuda::Simulator<Verlet, Lbvh> sim(c.garment, c.body, p);
-  std::size_t f = 0;
+  static std::map<long, std::unique_ptr<cuda::Simulator<Verlet, Lbvh>>> sims;
+  auto& sim = cached(sims, 2 * state.range(0) + state.range(1),
+                     [&] { return new cuda::Simulator<Verlet, Lbvh>(c.garment, c.body, p); });
+  std::size_t f = static_cast<std::size_t>(sim.frame());
   for (int k = 0; k < warm_up_frames(p); ++k) sim.step(c.poses[++f % c.poses.size()]);
   sim.synchronize();
   std::vector<double> device;
@@ -133,25 +144,28 @@ BENCHMARK(BM_RumbaFrame)
 static void BM_RumbaBatch(benchmark::State& state) {
   const int pairs = static_cast<int>(state.range(0));
   const bench::RumbaCase& c = rumba(kSkirt7k);
-  const std::vector<Garment> garments(pairs, c.garment);
-  const std::vector<Body> bodies(pairs, c.body);
-  cuda::BatchSimulator<Verlet> batch(garments, bodies, c.params);
+  static std::map<long, std::unique_ptr<cuda::BatchSimulator<Verlet>>> batches;
+  auto& batch = cached(batches, pairs, [&] {
+    return new cuda::BatchSimulator<Verlet>(std::vector<Garment>(pairs, c.garment), std::vector<Body>(pairs, c.body),
+                                            c.params);
+  });
   std::size_t f = 0;
-  // Each pair dances its own part of the sequence.
-  auto poses = [&](std::size_t frame) {
-    std::vector<MatrixX3f> v;
-    v.reserve(pairs);
-    for (int k = 0; k < pairs; ++k) v.push_back(c.poses[(frame + 7 * k) % c.poses.size()]);
-    return v;
+  // Each pair dances its own part of the sequence; the poses of a frame are
+  // gathered before its timing starts.
+  std::vector<MatrixX3f> poses(pairs);
+  auto gather = [&](std::size_t frame) {
+    for (int k = 0; k < pairs; ++k) poses[k] = c.poses[(frame + 7 * k) % c.poses.size()];
   };
-  std::vector<std::vector<MatrixX3f>> ring;
-  for (std::size_t k = 0; k < c.poses.size(); ++k) ring.push_back(poses(k));
-  for (int k = 0; k < warm_up_frames(c.params); ++k) batch.step(ring[++f % ring.size()]);
+  for (int k = 0; k < warm_up_frames(c.params); ++k) {
+    gather(++f);
+    batch.step(poses);
+  }
   batch.synchronize();
   std::vector<double> device;
   for (auto _ : state) {
+    gather(++f);
     const auto t0 = std::chrono::steady_clock::now();
-    batch.step(ring[++f % ring.size()]);
+    batch.step(poses);
     batch.synchronize();
     const auto t1 = std::chrono::steady_clock::now();
     state.SetIterationTime(std::chrono::duration<double>(t1 - t0).count());
@@ -172,8 +186,11 @@ BENCHMARK(BM_RumbaBatch)->Arg(16)->Arg(132)->Arg(264)->UseManualTime()->Unit(ben
 static void BM_CesiumBatch(benchmark::State& state) {
   static const bench::RumbaCase c = bench::cesium_skirt(56, 128, 48);
   const int pairs = static_cast<int>(state.range(0));
-  cuda::BatchSimulator<Verlet> batch(std::vector<Garment>(pairs, c.garment), std::vector<Body>(pairs, c.body),
-                                     c.params);
+  static std::map<long, std::unique_ptr<cuda::BatchSimulator<Verlet>>> batches;
+  auto& batch = cached(batches, pairs, [&] {
+    return new cuda::BatchSimulator<Verlet>(std::vector<Garment>(pairs, c.garment), std::vector<Body>(pairs, c.body),
+                                            c.params);
+  });
   std::vector<std::vector<std::vector<JointTransform>>> ring;
   for (std::size_t k = 0; k < c.joints.size(); ++k) {
     std::vector<std::vector<JointTransform>> v;
@@ -199,7 +216,7 @@ static void BM_CesiumBatch(benchmark::State& state) {
   state.counters["device_pairs_per_s"] = device_ms > 0 ? pairs / (device_ms * 1e-3) : 0.0;
   state.counters["pairs_per_s"] = benchmark::Counter(pairs, benchmark::Counter::kIsIterationInvariantRate);
 }
-BENCHMARK(BM_CesiumBatch)->Arg(132)->Arg(264)->Arg(1000)->UseManualTime()->Unit(benchmark::kMillisecond)->MinTime(0.5);
+BENCHMARK(BM_CesiumBatch)->Arg(132)->Arg(264)->Arg(528)->UseManualTime()->Unit(benchmark::kMillisecond)->MinTime(0.5);
 
 int main(int argc, char** argv) {
   std::string why;
