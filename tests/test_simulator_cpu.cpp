@@ -163,7 +163,10 @@ TEST_CASE("cpu: batch input errors", "[sim][batch]") {
   REQUIRE_THROWS_WITH(Batch({a.garment, broken}, {a.body, b.body}, SimParams{}), Catch::Contains("pair 1"));
   Batch batch({a.garment, b.garment}, {a.body, b.body}, SimParams{});
   REQUIRE_THROWS_WITH(batch.step({a.pose(1)}), Catch::Contains("1 poses for 2 pairs"));
-  REQUIRE_THROWS_WITH(batch.step({a.pose(1), a.pose(1)}), Catch::Contains("vertices, expected"));
+  REQUIRE_THROWS_WITH(batch.step({a.pose(1), a.pose(1)}),
+                      Catch::Contains("pair 1: BatchSimulator::step") && Catch::Contains("vertices, expected"));
+  REQUIRE(batch.frame() == 0);  // checked before any pair stepped
+  REQUIRE(batch[0].frame() == 0);
 }
 
 TEST_CASE("cpu: the fused frame path is an error on the CPU", "[sim]") {

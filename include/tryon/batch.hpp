@@ -79,15 +79,16 @@ class BatchSimulator {
     if (bodies_k.size() != instances_.size())
       throw InputError("BatchSimulator::step: " + std::to_string(bodies_k.size()) + " poses for " +
                        std::to_string(instances_.size()) + " pairs");
+    // Every pose is checked before any frame is queued. Pairs in parallel on
+    // the host: the conversion of every pose is the batch's largest host cost.
+    run_on_host_for_each_pair([&](std::size_t i) {
+      instances_[i]->load_pose(bodies_k[i], "BatchSimulator::step",
+                               fused_ ? packed_host_.data() + input_offsets_[i] : nullptr);
+    });
     if (!fused_) {
-      for (std::size_t i = 0; i < instances_.size(); ++i) instances_[i]->step(bodies_k[i]);
+      for (auto& s : instances_) s->step_loaded_pose();
       return;
     }
-    // Pairs in parallel on the host: the conversion of every pose is the
-    // batch's largest host cost.
-    run_on_host_for_each_pair([&](std::size_t i) {
-      instances_[i]->load_pose(bodies_k[i], "BatchSimulator::step", packed_host_.data() + input_offsets_[i]);
-    });
     backend_.record(frame_events_[0]);
     backend_.upload_async(packed_.data(), packed_host_.data(), packed_host_.size());
     advance_fused(kFusedBodyInput);
@@ -100,17 +101,17 @@ class BatchSimulator {
     if (joints.size() != instances_.size())
       throw InputError("BatchSimulator::step_skinned: " + std::to_string(joints.size()) + " joint sets for " +
                        std::to_string(instances_.size()) + " pairs");
-    if (!fused_) {
-      for (std::size_t i = 0; i < instances_.size(); ++i) instances_[i]->step_skinned(joints[i]);
-      return;
-    }
     run_on_host_for_each_pair([&](std::size_t i) {
       const Instance& s = *instances_[i];
       if (s.num_joints_ == 0) throw InputError("BatchSimulator::step_skinned: pair " + std::to_string(i) +
                                                ": the body was given without a skin");
       validate_joint_transforms(joints[i], s.num_joints_, "BatchSimulator::step_skinned");
-      std::copy(joints[i].begin(), joints[i].end(), packed_joints_host_.begin() + joint_offsets_[i]);
+      if (fused_) std::copy(joints[i].begin(), joints[i].end(), packed_joints_host_.begin() + joint_offsets_[i]);
     });
+    if (!fused_) {
+      for (std::size_t i = 0; i < instances_.size(); ++i) instances_[i]->step_skinned(joints[i]);
+      return;
+    }
     backend_.record(frame_events_[0]);
     backend_.upload_async(packed_joints_.data(), packed_joints_host_.data(), packed_joints_host_.size());
     advance_fused(kFusedBodySkin);
@@ -121,22 +122,26 @@ class BatchSimulator {
   double last_frame_ms() { return timed_ ? backend_.elapsed_ms(frame_events_[0], frame_events_[1]) : 0.0; }
 
  private:
-  // f(i) for every pair, on the host's threads; the first error is thrown
-  // once all have run.
+  // f(i) for every pair, on the host's threads; the error of the lowest
+  // failing pair is thrown once all have run.
   template <class F>
   void run_on_host_for_each_pair(F&& f) {
     const std::int64_t n = static_cast<std::int64_t>(instances_.size());
-    std::string first_error;
+    std::int64_t failed = n;
+    std::string error;
 #pragma omp parallel for schedule(dynamic, 4)
     for (std::int64_t i = 0; i < n; ++i) {
       try {
         f(static_cast<std::size_t>(i));
       } catch (const std::exception& e) {
 #pragma omp critical(tryon_batch_error)
-        if (first_error.empty()) first_error = e.what();
+        if (i < failed) {
+          failed = i;
+          error = e.what();
+        }
       }
     }
-    if (!first_error.empty()) throw InputError(first_error);
+    if (failed < n) throw InputError("pair " + std::to_string(failed) + ": " + error);
   }
 
   // The frame, once the input (kFusedBodyInput: the poses; kFusedBodySkin:

@@ -266,11 +266,7 @@ class Simulator {
   // Advances one body frame; `body_k` are the body's vertices at pose k.
   void step(const MatrixX3f& body_k) {
     load_pose(body_k, "step");
-    // Copy rather than swap: the buffers keep their addresses, which the
-    // captured frame graphs of a GPU backend refer to.
-    backend_->copy(body_prev_.data(), body_cur_.data(), body_cur_.size());
-    backend_->upload_async(body_cur_.data(), body_vertices_host_.data(), body_vertices_host_.size());
-    advance();
+    step_loaded_pose();
   }
 
   // Advances one body frame of a skinned body (Body::skin): the pose is
@@ -304,6 +300,15 @@ class Simulator {
       out[i] = {body_k(i, 0), body_k(i, 1), body_k(i, 2)};
       if (!is_finite(out[i])) throw InputError(std::string(where) + ": body vertex " + std::to_string(i) + " is NaN or Inf");
     }
+  }
+
+  // The frame on the pose that load_pose kept.
+  void step_loaded_pose() {
+    // Copy rather than swap: the buffers keep their addresses, which the
+    // captured frame graphs of a GPU backend refer to.
+    backend_->copy(body_prev_.data(), body_cur_.data(), body_cur_.size());
+    backend_->upload_async(body_cur_.data(), body_vertices_host_.data(), body_vertices_host_.size());
+    advance();
   }
 
   // Which trees the frame about to run rebuilds (the others are refitted).
