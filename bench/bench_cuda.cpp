@@ -76,7 +76,7 @@ BENCHMARK(BM_CudaFrame)->Arg(7000)->Arg(100000)->UseManualTime()->Unit(benchmark
 // synchronize, so it includes the pose's conversion and upload and the
 // launch; `device_ms` is the frame's span between its first and last CUDA
 // event (inside the frame's graph).
-enum RumbaGarment { kSkirt7k, kDress, kSkirt100k, kSkirt1m, kSkirt2m };
+enum RumbaGarment { kSkirt7k, kDress, kSkirt100k, kSkirt1m, kSkirt1m5, kSkirt2m };
 static const bench::RumbaCase& rumba(int garment) {
   static std::map<int, std::unique_ptr<bench::RumbaCase>> cases;
   std::unique_ptr<bench::RumbaCase>& c = cases[garment];
@@ -87,6 +87,7 @@ static const bench::RumbaCase& rumba(int garment) {
       case kDress: c.reset(new bench::RumbaCase(bench::rumba_dress(frames))); break;
       case kSkirt100k: c.reset(new bench::RumbaCase(bench::rumba_skirt(250, 400, frames))); break;
       case kSkirt1m: c.reset(new bench::RumbaCase(bench::rumba_skirt(1000, 1000, frames))); break;
+      case kSkirt1m5: c.reset(new bench::RumbaCase(bench::rumba_skirt(1225, 1225, frames))); break;
       default: c.reset(new bench::RumbaCase(bench::rumba_skirt(1414, 1414, frames))); break;
     }
   }
@@ -133,7 +134,7 @@ static void BM_RumbaFrame(benchmark::State& state) {
 BENCHMARK(BM_RumbaFrame)
     ->ArgNames({"garment", "fused"})
     ->Args({kSkirt7k, 0})->Args({kSkirt7k, 1})->Args({kDress, 0})->Args({kDress, 1})
-    ->Args({kSkirt100k, 0})->Args({kSkirt1m, 0})->Args({kSkirt2m, 0})
+    ->Args({kSkirt100k, 0})->Args({kSkirt100k, 1})->Args({kSkirt1m, 0})->Args({kSkirt1m5, 0})->Args({kSkirt2m, 0})
     ->UseManualTime()->Unit(benchmark::kMillisecond)->MinTime(0.5);
 
 // range(0) pairs of the 7K skirt on the mannequin in one BatchSimulator
@@ -178,18 +179,20 @@ static void BM_RumbaBatch(benchmark::State& state) {
   state.counters["device_pairs_per_s"] = device_ms > 0 ? pairs / (device_ms * 1e-3) : 0.0;
   state.counters["pairs_per_s"] = benchmark::Counter(pairs, benchmark::Counter::kIsIterationInvariantRate);
 }
-BENCHMARK(BM_RumbaBatch)->Arg(16)->Arg(132)->Arg(264)->UseManualTime()->Unit(benchmark::kMillisecond)->MinTime(0.5);
+BENCHMARK(BM_RumbaBatch)->Arg(132)->Arg(264)->UseManualTime()->Unit(benchmark::kMillisecond)->MinTime(0.5);
 
 // range(0) pairs of CesiumMan (skinned glTF, 3,273 vertices) wearing a 7K
 // skirt (56 x 128 vertices): only the joint transforms go to the GPU each
 // frame (BatchSimulator::step_skinned), every body is skinned in its block.
 static void BM_CesiumBatch(benchmark::State& state) {
   static const bench::RumbaCase c = bench::cesium_skirt(56, 128, 48);
-  const int pairs = static_cast<int>(state.range(0));
+  const int pairs = static_cast<int>(state.range(0)), blocks_per_sm = static_cast<int>(state.range(1));
   static std::map<long, std::unique_ptr<cuda::BatchSimulator<Verlet>>> batches;
-  auto& batch = cached(batches, pairs, [&] {
-    return new cuda::BatchSimulator<Verlet>(std::vector<Garment>(pairs, c.garment), std::vector<Body>(pairs, c.body),
-                                            c.params);
+  auto& batch = cached(batches, 4 * pairs + blocks_per_sm, [&] {
+    auto* b = new cuda::BatchSimulator<Verlet>(std::vector<Garment>(pairs, c.garment),
+                                               std::vector<Body>(pairs, c.body), c.params);
+    b->set_blocks_per_sm(blocks_per_sm);
+    return b;
   });
   std::vector<std::vector<std::vector<JointTransform>>> ring;
   for (std::size_t k = 0; k < c.joints.size(); ++k) {
@@ -216,7 +219,8 @@ static void BM_CesiumBatch(benchmark::State& state) {
   state.counters["device_pairs_per_s"] = device_ms > 0 ? pairs / (device_ms * 1e-3) : 0.0;
   state.counters["pairs_per_s"] = benchmark::Counter(pairs, benchmark::Counter::kIsIterationInvariantRate);
 }
-BENCHMARK(BM_CesiumBatch)->Arg(132)->Arg(264)->Arg(528)->UseManualTime()->Unit(benchmark::kMillisecond)->MinTime(0.5);
+BENCHMARK(BM_CesiumBatch)->ArgNames({"pairs", "blocks_per_sm"})
+    ->Args({264, 1})->Args({264, 2})->Args({528, 1})->Args({528, 2})->Args({1056, 2})->UseManualTime()->Unit(benchmark::kMillisecond)->MinTime(0.5);
 
 int main(int argc, char** argv) {
   std::string why;

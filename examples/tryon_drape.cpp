@@ -296,6 +296,7 @@ int main(int argc, char** argv) {
     auto simulate = [&](auto* policies) {
       using Sim = std::remove_pointer_t<decltype(policies)>;
       Sim sim(cloth.garment, b, p);
+      path_used = frame_path_name(sim.frame_path());
       const std::string warnings = sim.garment_report().warnings("garment");
       if (!warnings.empty()) std::printf("warning: %s", warnings.c_str());
       t = run(sim, o, body, cloth.start, pose0, device_mb);

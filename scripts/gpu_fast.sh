@@ -8,7 +8,9 @@
 #   bench     bench_cuda: frames on the mannequin (fused and multi-kernel),
 #             batches, LBVH builds (BENCH_FILTER), medians of 3 repetitions
 #   scenes    the Rumba dress on the GPU, fused and multi-kernel, with quality
-#   sanitize  compute-sanitizer memcheck and racecheck on SANITIZE_CASES
+#   sanitize  compute-sanitizer memcheck on MEMCHECK_CASES (default: the fused
+#             and batch tests) and racecheck on RACECHECK_CASES (default: the
+#             skinned batch, which runs every phase of the block kernel)
 set -uo pipefail
 OUT=${OUT:-/tmp/tryon-gpu-out}
 STEPS=${STEPS:-build test bench scenes}
@@ -44,8 +46,10 @@ for step in $STEPS; do
         echo "== rumba_dress, $path: exit $?"; grep -vE '^\[' "$OUT/rumba_$path.txt" | grep -E "device|time|D-BVH|feature|S-BVH|iterations|inside|penetration|strain|gap|fastest|NaN|within|check"
       done ;;
     sanitize)
-      for tool in ${SANITIZE_TOOLS:-memcheck racecheck}; do
-        timeout "${SANITIZE_TIMEOUT:-120}" compute-sanitizer --tool $tool --error-exitcode 9 $T "${SANITIZE_CASES:-[fused],[batch]}" \
+      for tool in memcheck racecheck; do
+        if [ $tool = memcheck ]; then cases=${MEMCHECK_CASES:-[fused],[batch]}; else
+          cases=${RACECHECK_CASES:-cuda: a batch of skinned bodies equals single runs}; fi
+        timeout "${SANITIZE_TIMEOUT:-150}" compute-sanitizer --tool $tool --error-exitcode 9 $T "$cases" \
           > "$OUT/sanitizer-$tool.log" 2>&1
         echo "compute-sanitizer $tool: exit $? ($(grep -E 'ERROR SUMMARY|RACECHECK SUMMARY' "$OUT/sanitizer-$tool.log" | tail -1); $(grep -E '^(All tests passed|test cases)' "$OUT/sanitizer-$tool.log" | tail -1))"
       done ;;

@@ -253,8 +253,11 @@ TEST_CASE("cuda: a batch equals single runs", "[cuda][batch]") {
     garments.push_back(scenes.back().garment);
     bodies.push_back(scenes.back().body);
   }
+  const int blocks_per_sm = GENERATE(1, 2);
+  INFO("blocks per multiprocessor " << blocks_per_sm);
   cuda::BatchSimulator<Verlet> batch(garments, bodies, batch_params());
   REQUIRE(batch.fused());
+  REQUIRE(batch.set_blocks_per_sm(blocks_per_sm) == blocks_per_sm);
   std::vector<std::unique_ptr<GpuVerlet>> singles;
   for (int k = 0; k < pairs; ++k)
     singles.emplace_back(new GpuVerlet(garments[k], bodies[k], with_path(batch_params(), FramePath::multi_kernel)));
@@ -276,24 +279,32 @@ TEST_CASE("cuda: a batch equals single runs", "[cuda][batch]") {
   REQUIRE(feature_points > 0);
   for (int k = 0; k < pairs; ++k) require_close(batch.positions(k), singles[k]->positions());
   REQUIRE_THROWS_WITH(batch.step({scenes[0].pose(1)}), Catch::Contains("1 poses for 6 pairs"));
+  REQUIRE_THROWS_WITH(batch.set_blocks_per_sm(1), Catch::Contains("before the first step"));
 }
 
-// A garment whose positions do not fit in a block's shared memory: an error
-// when the fused path is asked for, the multi-kernel path otherwise (single
-// runs and batches).
-TEST_CASE("cuda: a garment too large for the fused path", "[cuda][fused]") {
+// A garment whose positions do not fit in a block's shared memory: a single
+// garment's fused path (a cluster, positions in global memory) takes it; a
+// batch asked to fuse it is an error, and otherwise runs pair by pair.
+TEST_CASE("cuda: a garment too large for a block", "[cuda][fused]") {
   require_device();
   using namespace scenarios;
   const TriMesh sphere = make_sphere({0.f, 0.f, 0.f}, 0.3f, 24, 12);
   const TriMesh big = make_grid(160, 160, 1.0f, 1.0f, 0.31f);  // 25,921 vertices: 311 KB of positions
-  REQUIRE_THROWS_WITH(GpuVerlet(garment_of(big), body_of(sphere), with_path(SimParams{}, FramePath::fused)),
-                      Catch::Contains("shared memory") && Catch::Contains("multi_kernel"));
-  GpuVerlet automatic(garment_of(big), body_of(sphere), SimParams{});
-  REQUIRE(automatic.frame_path() == FramePath::multi_kernel);
-  automatic.step(moved(sphere, {0.f, 0.002f, 0.f}));
-  REQUIRE(automatic.measure().finite);
+  GpuVerlet single(garment_of(big), body_of(sphere), with_path(SimParams{}, FramePath::fused));
+  REQUIRE(single.frame_path() == FramePath::fused);
+  GpuVerlet multi(garment_of(big), body_of(sphere), with_path(SimParams{}, FramePath::multi_kernel));
+  for (int f = 1; f <= 10; ++f) {
+    single.step(moved(sphere, {0.f, 0.002f * f, 0.f}));
+    multi.step(moved(sphere, {0.f, 0.002f * f, 0.f}));
+  }
+  REQUIRE(single.feature_point_triangles() == multi.feature_point_triangles());
+  REQUIRE((single.positions() - multi.positions()).cwiseAbs().maxCoeff() <= 1e-5);
   const BatchPair small = batch_pair(0);
-  cuda::BatchSimulator<Verlet> batch({small.garment, garment_of(big)}, {small.body, body_of(sphere)}, SimParams{});
+  const std::vector<Garment> garments{small.garment, garment_of(big)};
+  const std::vector<Body> bodies{small.body, body_of(sphere)};
+  REQUIRE_THROWS_WITH(cuda::BatchSimulator<Verlet>(garments, bodies, with_path(SimParams{}, FramePath::fused)),
+                      Catch::Contains("pair 1") && Catch::Contains("shared memory") && Catch::Contains("multi_kernel"));
+  cuda::BatchSimulator<Verlet> batch(garments, bodies, SimParams{});
   REQUIRE_FALSE(batch.fused());
   batch.step({small.pose(1), moved(sphere, {0.f, 0.002f, 0.f})});
   REQUIRE(batch.measure(1).finite);

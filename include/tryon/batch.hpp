@@ -51,19 +51,7 @@ class BatchSimulator {
     packed_.resize(input_offsets_.back());
     packed_joints_host_.resize(joint_offsets_.back());
     packed_joints_.resize(joint_offsets_.back());
-    fused_ = true;
-    for (const auto& s : instances_) fused_ = fused_ && s->fused_;
-    if constexpr (Backend::has_fused_path) {
-      if (fused_) {
-        std::vector<FusedProgram> programs;
-        for (std::size_t i = 0; i < instances_.size(); ++i) {
-          programs.push_back(instances_[i]->fused_program(packed_.data() + input_offsets_[i],
-                                                          packed_joints_.data() + joint_offsets_[i]));
-          shared_bytes_ = std::max(shared_bytes_, instances_[i]->fused_shared_bytes_);
-        }
-        programs_.upload(programs);
-      }
-    }
+    choose_path(params.frame_path);
   }
 
   int size() const { return static_cast<int>(instances_.size()); }
@@ -71,6 +59,21 @@ class BatchSimulator {
   const Instance& operator[](int i) const { return *instances_.at(static_cast<std::size_t>(i)); }
   // Whether the batch runs as one launch a stage (else pair by pair).
   bool fused() const { return fused_; }
+
+  // Tuning of the fused kernel: blocks a multiprocessor holds, 1 (128
+  // registers a thread) or 2 (64 registers, twice the warps to hide memory
+  // latency; needs two blocks' shared memory on one multiprocessor); 0
+  // (the default): 2 where it fits. Returns the setting in effect.
+  int set_blocks_per_sm(int blocks) {
+    if (blocks < 0 || blocks > 2) throw InputError("BatchSimulator::set_blocks_per_sm: 0, 1 or 2, not " + std::to_string(blocks));
+    // The frames' graphs hold the kernel they were captured with.
+    if (frame() > 0) throw InputError("BatchSimulator::set_blocks_per_sm: call it before the first step");
+    if constexpr (Backend::has_fused_path) {
+      const bool two_fit = 2 * (shared_bytes_ + 1024) <= backend_.fused_shared_limit();
+      blocks_per_sm_ = blocks == 1 || !two_fit ? 1 : 2;
+    }
+    return blocks_per_sm_;
+  }
   int frame() const { return instances_.front()->frame(); }
   Backend& backend() { return backend_; }
 
@@ -122,6 +125,40 @@ class BatchSimulator {
   double last_frame_ms() { return timed_ ? backend_.elapsed_ms(frame_events_[0], frame_events_[1]) : 0.0; }
 
  private:
+  // One block a pair where the backend has the fused path and every pair's
+  // positions fit in a block's shared memory; else pair by pair (or an
+  // error, when the parameters ask for the fused path).
+  void choose_path(FramePath path) {
+    if constexpr (Backend::has_fused_path) {
+      if (path == FramePath::multi_kernel) return;
+      const std::size_t limit = backend_.fused_shared_limit();
+      for (std::size_t i = 0; i < instances_.size(); ++i) {
+        const std::size_t bytes = static_cast<std::size_t>(instances_[i]->num_vertices()) * sizeof(Vec3);
+        if (bytes > limit) {
+          if (path == FramePath::fused)
+            throw InputError("BatchSimulator: SimParams::frame_path = fused: pair " + std::to_string(i) + "'s " +
+                             std::to_string(instances_[i]->num_vertices()) + " vertices need " +
+                             std::to_string(bytes) + " bytes of shared memory, the device allows " +
+                             std::to_string(limit) + " a block (about " + std::to_string(limit / sizeof(Vec3)) +
+                             " vertices); use automatic or multi_kernel");
+          return;
+        }
+        shared_bytes_ = std::max(shared_bytes_, bytes);
+      }
+      std::vector<FusedProgram> programs;
+      for (std::size_t i = 0; i < instances_.size(); ++i)
+        programs.push_back(instances_[i]->fused_program(packed_.data() + input_offsets_[i],
+                                                        packed_joints_.data() + joint_offsets_[i]));
+      programs_.upload(programs);
+      backend_.template prepare_fused<FusedProgram>(shared_bytes_);
+      fused_ = true;
+      set_blocks_per_sm(0);
+    } else if (path == FramePath::fused) {
+      throw InputError(std::string("BatchSimulator: SimParams::frame_path = fused needs a GPU backend; the ") +
+                       Backend::name + " backend runs the pairs in turn (use automatic)");
+    }
+  }
+
   // f(i) for every pair, on the host's threads; the error of the lowest
   // failing pair is thrown once all have run.
   template <class F>
@@ -163,15 +200,15 @@ class BatchSimulator {
       const int kind = (r.dbvh ? 1 : 0) + (r.sbvh ? 2 : 0) + (input_phase == kFusedBodySkin ? 4 : 0);
       backend_.replay(graphs_[kind], [&] {
         if (!r.dbvh && !r.sbvh) {
-          backend_.run_fused(programs_.data(), n, before | kFusedCloth, shared_bytes_);
+          backend_.run_fused(programs_.data(), n, before | kFusedCloth, shared_bytes_, blocks_per_sm_);
           return;
         }
-        backend_.run_fused(programs_.data(), n, before, shared_bytes_);
+        backend_.run_fused(programs_.data(), n, before, shared_bytes_, blocks_per_sm_);
         for (auto& s : instances_) {
           if (r.dbvh) s->update_tree(s->dbvh_, true, s->swept_boxes_.data());
           if (r.sbvh) s->update_tree(s->sbvh_, true, s->tri_boxes_.data());
         }
-        backend_.run_fused(programs_.data(), n, kFusedCloth, shared_bytes_);
+        backend_.run_fused(programs_.data(), n, kFusedCloth, shared_bytes_, blocks_per_sm_);
       });
     }
     backend_.record(frame_events_[1]);
@@ -187,6 +224,7 @@ class BatchSimulator {
   typename Backend::template Buffer<JointTransform> packed_joints_;
   typename Backend::template Buffer<FusedProgram> programs_;
   std::size_t shared_bytes_ = 0;
+  int blocks_per_sm_ = 1;
   bool fused_ = false, timed_ = false;
   typename Backend::Event frame_events_[2];
   typename Backend::Graph graphs_[8];  // by the trees a frame rebuilds (1, 2) and the input (4)

@@ -136,6 +136,10 @@ struct ResolveInside {
 template <class Backend, class Integrator, template <class> class BVH>
 class BatchSimulator;
 
+// FramePath::automatic fuses a single garment's cloth stages up to this size
+// (docs/gpu-fast-path.md has the measurements behind it).
+constexpr int kFusedAutomaticMaxVertices = 50000;
+
 template <class Backend, class Integrator = Verlet, template <class> class BVH = Lbvh>
 class Simulator {
  public:
@@ -352,7 +356,7 @@ class Simulator {
     if constexpr (Backend::has_fused_path) {
       if (fused_) {
         backend_->record(events_[3]);  // the fused kernel holds the feature points
-        backend_->run_fused(fused_program_.data(), 1, kFusedCloth, fused_shared_bytes_);
+        backend_->run_cluster(fused_program_.data(), kFusedCloth, cluster_blocks_);
         return;
       }
     }
@@ -541,24 +545,17 @@ class Simulator {
                         cloth_frame()};
   }
 
-  // Fused where the backend has the path and the garment fits (or where the
-  // parameters ask for it: then a garment that does not fit is an error).
+  // The cluster path where the backend has it and the parameters ask for
+  // it, or leave it to us and the garment is small enough to gain from it.
   void choose_frame_path() {
     const bool asked = params_.frame_path == FramePath::fused;
     if constexpr (Backend::has_fused_path) {
-      const std::size_t bytes = static_cast<std::size_t>(num_vertices_) * sizeof(Vec3);
-      const std::size_t limit = backend_->fused_shared_limit();
-      if (asked && bytes > limit)
-        throw InputError("SimParams::frame_path = fused: the garment's " + std::to_string(num_vertices_) +
-                         " vertices need " + std::to_string(bytes) + " bytes of shared memory, the device allows " +
-                         std::to_string(limit) + " a block (about " + std::to_string(limit / sizeof(Vec3)) +
-                         " vertices); use automatic or multi_kernel");
-      fused_ = params_.frame_path != FramePath::multi_kernel && bytes <= limit && num_vertices_ > 0;
+      fused_ = num_vertices_ > 0 &&
+               (asked || (params_.frame_path == FramePath::automatic && num_vertices_ <= kFusedAutomaticMaxVertices));
       if (fused_) {
         const FusedProgram program = fused_program(nullptr, nullptr);
         fused_program_.upload(&program, 1);
-        fused_shared_bytes_ = bytes;
-        backend_->template prepare_fused<FusedProgram>(bytes);
+        cluster_blocks_ = backend_->template prepare_cluster<FusedProgram>();
       }
     } else if (asked) {
       throw InputError(std::string("SimParams::frame_path = fused needs a GPU backend; the ") + Backend::name +
@@ -614,7 +611,7 @@ class Simulator {
   typename Backend::Graph frame_graphs_[4];  // by the trees a frame rebuilds: D-BVH 1, S-BVH 2
   bool fused_ = false;
   Buffer<FusedProgram> fused_program_;
-  std::size_t fused_shared_bytes_ = 0;
+  int cluster_blocks_ = 0;
   FrameStats stats_;
   bool stats_valid_ = false;
   bool stage_times_ = false;  // events_ hold the last frame's stages

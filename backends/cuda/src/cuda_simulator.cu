@@ -98,6 +98,10 @@ bool BatchSimulator<I>::fused() const {
   return impl_->batch.fused();
 }
 template <class I>
+int BatchSimulator<I>::set_blocks_per_sm(int blocks) {
+  return impl_->batch.set_blocks_per_sm(blocks);
+}
+template <class I>
 void BatchSimulator<I>::step(const std::vector<MatrixX3f>& bodies_k) {
   impl_->batch.step(bodies_k);
 }

@@ -122,6 +122,8 @@ class BatchSimulator {
   int size() const;
   // Whether a frame of the batch is one launch a stage (else pair by pair).
   bool fused() const;
+  // Tuning of the fused kernel (tryon::BatchSimulator::set_blocks_per_sm).
+  int set_blocks_per_sm(int blocks);
   void step(const std::vector<MatrixX3f>& bodies_k);
   void step_skinned(const std::vector<std::vector<JointTransform>>& joints);
   MatrixX3f positions(int i) const;

@@ -4,6 +4,8 @@
 
 #include <cuda_runtime.h>
 
+#include <cooperative_groups.h>
+
 #include <cub/device/device_radix_sort.cuh>
 #include <cub/device/device_reduce.cuh>
 #include <cub/device/device_scan.cuh>
@@ -68,12 +70,17 @@ __global__ void for_each_offset_kernel(int begin, int n, F f) {
   const int i = blockIdx.x * blockDim.x + threadIdx.x;
   if (i < n) f(begin + i);
 }
-// ---------------------------------------------------------------- fused path
-// One block runs a garment's whole program (tryon/cloth/frame.hpp): every
-// stage as a block-strided loop, a barrier after each. A vertex i is always
-// handled by thread i % blockDim.x, so per-vertex state (x_prev, candidates)
-// needs no barrier of its own; the barriers order the stages that read other
-// vertices (constraints, body normals) and make their writes visible.
+// ---------------------------------------------------------------- fused paths
+// Both run a program of tryon/cloth/frame.hpp in one kernel, every stage as
+// a strided loop with a barrier after it. A vertex i is always handled by
+// the same thread, so per-vertex state (x_prev, candidates) needs no barrier
+// of its own; the barriers order the stages that read other vertices
+// (constraints, body normals) and make their writes visible.
+//  - one block a program (batches): BlockExec, __syncthreads(), the
+//    positions in shared memory;
+//  - one thread-block cluster a program (a single garment): ClusterExec, the
+//    cluster's hardware barrier, the positions in global memory (the
+//    barrier's acquire and release order them across the cluster's blocks).
 constexpr int kFusedThreads = 512;
 
 struct BlockExec {
@@ -105,10 +112,43 @@ struct BlockExec {
   __device__ void mark(FrameMark) {}
 };
 
+struct ClusterExec {
+  int rank, threads;  // this thread's index in the cluster, and the cluster's threads
+  __device__ static void barrier() { cooperative_groups::this_cluster().sync(); }
+  template <class F>
+  __device__ void for_each(int n, const F& f) {
+    for (int i = rank; i < n; i += threads) f(i);
+    barrier();
+  }
+  template <class F>
+  __device__ void for_each_colour(const int* offsets, int colours, const F& f) {
+    for (int c = 0; c < colours; ++c) {
+      const int end = offsets[c + 1];
+      for (int i = offsets[c] + rank; i < end; i += threads) f(i);
+      barrier();
+    }
+  }
+  __device__ void count(int n, const int* per_vertex, int* out) {
+    __shared__ int total;
+    if (threadIdx.x == 0) total = 0;
+    if (rank == 0) *out = 0;
+    barrier();
+    int mine = 0;
+    for (int i = rank; i < n; i += threads) mine += per_vertex[i] >= 0 ? 1 : 0;
+    atomicAdd(&total, mine);
+    __syncthreads();
+    if (threadIdx.x == 0) atomicAdd(out, total);
+    barrier();
+  }
+  __device__ void mark(FrameMark) {}
+};
+
 // Block b runs programs[b]; the cloth phase keeps the positions in dynamic
-// shared memory (num_vertices() of them).
-template <class Program>
-__global__ void __launch_bounds__(kFusedThreads) fused_kernel(const Program* programs, int phases) {
+// shared memory (num_vertices() of them). MinBlocks: blocks a multiprocessor
+// must hold (2 halves the registers a thread may use, and doubles the warps
+// that hide memory latency).
+template <class Program, int MinBlocks>
+__global__ void __launch_bounds__(kFusedThreads, MinBlocks) fused_kernel(const Program* programs, int phases) {
   extern __shared__ float fused_shared[];
   Vec3* x_fast = reinterpret_cast<Vec3*>(fused_shared);
   const Program& p = programs[blockIdx.x];
@@ -123,6 +163,15 @@ __global__ void __launch_bounds__(kFusedThreads) fused_kernel(const Program* pro
   p.run(ex, phases, x_fast);
   if (cloth)
     for (int i = threadIdx.x; i < n; i += blockDim.x) x[i] = x_fast[i];
+}
+
+// The cluster runs *program (one per launch).
+template <class Program>
+__global__ void __launch_bounds__(kFusedThreads) cluster_kernel(const Program* program, int phases) {
+  const cooperative_groups::cluster_group cluster = cooperative_groups::this_cluster();
+  ClusterExec ex{static_cast<int>(cluster.block_rank() * blockDim.x + threadIdx.x),
+                 static_cast<int>(cluster.num_blocks() * blockDim.x)};
+  program->run(ex, phases, program->positions());
 }
 }  // namespace cuda_detail
 
@@ -271,24 +320,61 @@ class CudaBackend {
     TRYON_CUDA_CHECK(cudaEventRecord(staging_event_, stream_));
   }
 
-  // The fused path (cuda_detail::fused_kernel): the shared memory a block
-  // may hold, and the launch of `count` programs, one block each.
+  // The batch's fused path (cuda_detail::fused_kernel): the shared memory
+  // a block may hold, and the launch of `count` programs, one block each.
   std::size_t fused_shared_limit() const { return fused_shared_limit_; }
   template <class Program>
   void prepare_fused(std::size_t shared_bytes) {
     if (shared_bytes > fused_shared_limit_)
       throw BackendError("tryon: the fused path needs " + std::to_string(shared_bytes) +
                          " bytes of shared memory a block; the device allows " + std::to_string(fused_shared_limit_));
-    TRYON_CUDA_CHECK(cudaFuncSetAttribute(cuda_detail::fused_kernel<Program>,
-                                          cudaFuncAttributeMaxDynamicSharedMemorySize,
-                                          static_cast<int>(fused_shared_limit_)));
+    const int limit = static_cast<int>(fused_shared_limit_);
+    TRYON_CUDA_CHECK(cudaFuncSetAttribute(cuda_detail::fused_kernel<Program, 1>,
+                                          cudaFuncAttributeMaxDynamicSharedMemorySize, limit));
+    TRYON_CUDA_CHECK(cudaFuncSetAttribute(cuda_detail::fused_kernel<Program, 2>,
+                                          cudaFuncAttributeMaxDynamicSharedMemorySize, limit));
+  }
+  // blocks_per_sm: 1 or 2 (see fused_kernel); 2 needs two blocks' shared memory on one multiprocessor.
+  template <class Program>
+  void run_fused(const Program* programs, int count, int phases, std::size_t shared_bytes, int blocks_per_sm) {
+    if (count == 0) return;
+    if (blocks_per_sm == 2)
+      cuda_detail::fused_kernel<Program, 2>
+          <<<count, cuda_detail::kFusedThreads, shared_bytes, stream_>>>(programs, phases);
+    else
+      cuda_detail::fused_kernel<Program, 1>
+          <<<count, cuda_detail::kFusedThreads, shared_bytes, stream_>>>(programs, phases);
+    TRYON_CUDA_CHECK(cudaGetLastError());
+  }
+
+  // A single garment's fused path (cuda_detail::cluster_kernel): the
+  // largest cluster the device runs (up to 16 blocks), found once.
+  template <class Program>
+  int prepare_cluster() {
+    auto kernel = cuda_detail::cluster_kernel<Program>;
+    TRYON_CUDA_CHECK(cudaFuncSetAttribute(kernel, cudaFuncAttributeNonPortableClusterSizeAllowed, 1));
+    cudaLaunchConfig_t config = {};
+    config.gridDim = dim3(16);
+    config.blockDim = dim3(cuda_detail::kFusedThreads);
+    int blocks = 0;
+    TRYON_CUDA_CHECK(cudaOccupancyMaxPotentialClusterSize(&blocks, kernel, &config));
+    if (blocks < 1) throw BackendError("tryon: the device runs no thread-block cluster of the fused kernel");
+    return blocks;
   }
   template <class Program>
-  void run_fused(const Program* programs, int count, int phases, std::size_t shared_bytes) {
-    if (count == 0) return;
-    cuda_detail::fused_kernel<Program>
-        <<<count, cuda_detail::kFusedThreads, shared_bytes, stream_>>>(programs, phases);
-    TRYON_CUDA_CHECK(cudaGetLastError());
+  void run_cluster(const Program* program, int phases, int cluster_blocks) {
+    cudaLaunchAttribute attribute[1];
+    attribute[0].id = cudaLaunchAttributeClusterDimension;
+    attribute[0].val.clusterDim.x = static_cast<unsigned>(cluster_blocks);
+    attribute[0].val.clusterDim.y = 1;
+    attribute[0].val.clusterDim.z = 1;
+    cudaLaunchConfig_t config = {};
+    config.gridDim = dim3(static_cast<unsigned>(cluster_blocks));
+    config.blockDim = dim3(cuda_detail::kFusedThreads);
+    config.stream = stream_;
+    config.attrs = attribute;
+    config.numAttrs = 1;
+    TRYON_CUDA_CHECK(cudaLaunchKernelEx(&config, cuda_detail::cluster_kernel<Program>, program, phases));
   }
 
   // Stable radix sort of (key, value) pairs on bits [0, key_bits), in place.
