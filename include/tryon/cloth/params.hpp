@@ -50,14 +50,16 @@ struct Material {
 };
 
 // How a GPU backend runs a frame's cloth stages (the CPU backend has one way;
-// there, `fused` is an error).
+// there, `fused` is an error). docs/gpu-fast-path.md has the details.
 //  - multi_kernel: a kernel launch per stage, the whole frame captured into
 //    a CUDA graph; any garment size.
-//  - fused: the cloth stages of a frame in one kernel, one thread block per
-//    garment, with the positions in shared memory; garments whose positions
-//    fit in a block's shared memory (about 19K vertices on an H100).
-//    Construction throws if the garment does not fit.
-//  - automatic: fused where the garment fits, else multi_kernel.
+//  - fused: the cloth stages of a frame in one kernel: a single garment on
+//    one thread-block cluster (any size); in a BatchSimulator one thread
+//    block a pair, the positions in shared memory (garments of up to about
+//    19K vertices on an H100; a batch asked to fuse a larger one throws).
+//  - automatic: fused for single garments of up to
+//    kFusedAutomaticMaxVertices (simulator.hpp) and for batches whose
+//    garments fit; else multi_kernel.
 enum class FramePath { automatic, multi_kernel, fused };
 
 struct SimParams {
