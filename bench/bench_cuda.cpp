@@ -134,8 +134,8 @@ static void BM_RumbaFrame(benchmark::State& state) {
 BENCHMARK(BM_RumbaFrame)
     ->ArgNames({"garment", "fused"})
     ->Args({kSkirt7k, 0})->Args({kSkirt7k, 1})->Args({kDress, 0})->Args({kDress, 1})
-    ->Args({kSkirt100k, 0})->Args({kSkirt100k, 1})->Args({kSkirt1m, 0})->Args({kSkirt1m5, 0})->Args({kSkirt2m, 0})
-    ->UseManualTime()->Unit(benchmark::kMillisecond)->MinTime(0.5);
+    ->Args({kSkirt100k, 0})->Args({kSkirt100k, 1})->Args({kSkirt1m, 0})->Args({kSkirt1m5, 0})
+    ->UseManualTime()->Unit(benchmark::kMillisecond)->MinTime(0.3);
 
 // range(0) pairs of the 7K skirt on the mannequin in one BatchSimulator
 // (fused: one launch a frame, more on rebuild frames). `pairs_per_s`:
@@ -179,7 +179,7 @@ static void BM_RumbaBatch(benchmark::State& state) {
   state.counters["device_pairs_per_s"] = device_ms > 0 ? pairs / (device_ms * 1e-3) : 0.0;
   state.counters["pairs_per_s"] = benchmark::Counter(pairs, benchmark::Counter::kIsIterationInvariantRate);
 }
-BENCHMARK(BM_RumbaBatch)->Arg(132)->Arg(264)->UseManualTime()->Unit(benchmark::kMillisecond)->MinTime(0.5);
+BENCHMARK(BM_RumbaBatch)->Arg(132)->UseManualTime()->Unit(benchmark::kMillisecond)->MinTime(0.3);
 
 // range(0) pairs of CesiumMan (skinned glTF, 3,273 vertices) wearing a 7K
 // skirt (56 x 128 vertices): only the joint transforms go to the GPU each
@@ -220,7 +220,7 @@ static void BM_CesiumBatch(benchmark::State& state) {
   state.counters["pairs_per_s"] = benchmark::Counter(pairs, benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_CesiumBatch)->ArgNames({"pairs", "blocks_per_sm"})
-    ->Args({264, 1})->Args({264, 2})->Args({528, 1})->Args({528, 2})->Args({1056, 2})->UseManualTime()->Unit(benchmark::kMillisecond)->MinTime(0.5);
+    ->Args({528, 1})->Args({528, 2})->Args({1056, 2})->UseManualTime()->Unit(benchmark::kMillisecond)->MinTime(0.3);
 
 int main(int argc, char** argv) {
   std::string why;
