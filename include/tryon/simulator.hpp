@@ -136,10 +136,6 @@ struct ResolveInside {
 template <class Backend, class Integrator, template <class> class BVH>
 class BatchSimulator;
 
-// FramePath::automatic fuses a single garment's cloth stages up to this size
-// (docs/gpu-fast-path.md has the measurements behind it).
-constexpr int kFusedAutomaticMaxVertices = 50000;
-
 template <class Backend, class Integrator = Verlet, template <class> class BVH = Lbvh>
 class Simulator {
  public:
@@ -546,12 +542,12 @@ class Simulator {
   }
 
   // The cluster path where the backend has it and the parameters ask for
-  // it, or leave it to us and the garment is small enough to gain from it.
+  // it. `automatic` runs a launch per stage: on an H100 that was faster than
+  // the cluster at every size measured (docs/gpu-fast-path.md).
   void choose_frame_path() {
     const bool asked = params_.frame_path == FramePath::fused;
     if constexpr (Backend::has_fused_path) {
-      fused_ = num_vertices_ > 0 &&
-               (asked || (params_.frame_path == FramePath::automatic && num_vertices_ <= kFusedAutomaticMaxVertices));
+      fused_ = asked && num_vertices_ > 0;
       if (fused_) {
         const FusedProgram program = fused_program(nullptr, nullptr);
         fused_program_.upload(&program, 1);

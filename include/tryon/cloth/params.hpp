@@ -57,9 +57,9 @@ struct Material {
 //    one thread-block cluster (any size); in a BatchSimulator one thread
 //    block a pair, the positions in shared memory (garments of up to about
 //    19K vertices on an H100; a batch asked to fuse a larger one throws).
-//  - automatic: fused for single garments of up to
-//    kFusedAutomaticMaxVertices (simulator.hpp) and for batches whose
-//    garments fit; else multi_kernel.
+//  - automatic: multi_kernel for single garments (faster than the cluster
+//    at every size measured on an H100), fused for batches whose garments
+//    fit, else multi_kernel.
 enum class FramePath { automatic, multi_kernel, fused };
 
 struct SimParams {
