@@ -137,6 +137,35 @@ BENCHMARK(BM_RumbaFrame)
     ->Args({kSkirt100k, 0})->Args({kSkirt100k, 1})->Args({kSkirt1m, 0})->Args({kSkirt1m5, 0})
     ->UseManualTime()->Unit(benchmark::kMillisecond)->MinTime(0.3);
 
+// Times frames of a batch: prepare(f) readies frame f's input outside the
+// timing, step(f) runs it; counters for both rates.
+template <class Prepare, class Step>
+static void time_batch(benchmark::State& state, cuda::BatchSimulator<Verlet>& batch, int pairs, int warm_up,
+                       Prepare prepare, Step step) {
+  std::size_t f = 0;
+  for (int k = 0; k < warm_up; ++k) {
+    prepare(++f);
+    step(f);
+  }
+  batch.synchronize();
+  std::vector<double> device;
+  for (auto _ : state) {
+    prepare(++f);
+    const auto t0 = std::chrono::steady_clock::now();
+    step(f);
+    batch.synchronize();
+    const auto t1 = std::chrono::steady_clock::now();
+    state.SetIterationTime(std::chrono::duration<double>(t1 - t0).count());
+    device.push_back(batch.last_frame_ms());
+  }
+  std::sort(device.begin(), device.end());
+  const double device_ms = device.empty() ? 0.0 : device[device.size() / 2];
+  state.counters["fused"] = batch.fused() ? 1 : 0;
+  state.counters["device_ms"] = device_ms;
+  state.counters["device_pairs_per_s"] = device_ms > 0 ? pairs / (device_ms * 1e-3) : 0.0;
+  state.counters["pairs_per_s"] = benchmark::Counter(pairs, benchmark::Counter::kIsIterationInvariantRate);
+}
+
 // range(0) pairs of the 7K skirt on the mannequin in one BatchSimulator
 // (fused: one launch a frame, more on rebuild frames). `pairs_per_s`:
 // garment-frames a second from the host's time of a frame (the poses of
@@ -150,34 +179,15 @@ static void BM_RumbaBatch(benchmark::State& state) {
     return new cuda::BatchSimulator<Verlet>(std::vector<Garment>(pairs, c.garment), std::vector<Body>(pairs, c.body),
                                             c.params);
   });
-  std::size_t f = 0;
   // Each pair dances its own part of the sequence; the poses of a frame are
   // gathered before its timing starts.
   std::vector<MatrixX3f> poses(pairs);
-  auto gather = [&](std::size_t frame) {
-    for (int k = 0; k < pairs; ++k) poses[k] = c.poses[(frame + 7 * k) % c.poses.size()];
-  };
-  for (int k = 0; k < warm_up_frames(c.params); ++k) {
-    gather(++f);
-    batch.step(poses);
-  }
-  batch.synchronize();
-  std::vector<double> device;
-  for (auto _ : state) {
-    gather(++f);
-    const auto t0 = std::chrono::steady_clock::now();
-    batch.step(poses);
-    batch.synchronize();
-    const auto t1 = std::chrono::steady_clock::now();
-    state.SetIterationTime(std::chrono::duration<double>(t1 - t0).count());
-    device.push_back(batch.last_frame_ms());
-  }
-  std::sort(device.begin(), device.end());
-  const double device_ms = device.empty() ? 0.0 : device[device.size() / 2];
-  state.counters["fused"] = batch.fused() ? 1 : 0;
-  state.counters["device_ms"] = device_ms;
-  state.counters["device_pairs_per_s"] = device_ms > 0 ? pairs / (device_ms * 1e-3) : 0.0;
-  state.counters["pairs_per_s"] = benchmark::Counter(pairs, benchmark::Counter::kIsIterationInvariantRate);
+  time_batch(
+      state, batch, pairs, warm_up_frames(c.params),
+      [&](std::size_t frame) {
+        for (int k = 0; k < pairs; ++k) poses[k] = c.poses[(frame + 7 * k) % c.poses.size()];
+      },
+      [&](std::size_t) { batch.step(poses); });
 }
 BENCHMARK(BM_RumbaBatch)->Arg(132)->UseManualTime()->Unit(benchmark::kMillisecond)->MinTime(0.3);
 
@@ -200,24 +210,9 @@ static void BM_CesiumBatch(benchmark::State& state) {
     for (int p = 0; p < pairs; ++p) v.push_back(c.joints[(k + 5 * p) % c.joints.size()]);
     ring.push_back(v);
   }
-  std::size_t f = 0;
-  for (int k = 0; k < warm_up_frames(c.params); ++k) batch.step_skinned(ring[++f % ring.size()]);
-  batch.synchronize();
-  std::vector<double> device;
-  for (auto _ : state) {
-    const auto t0 = std::chrono::steady_clock::now();
-    batch.step_skinned(ring[++f % ring.size()]);
-    batch.synchronize();
-    const auto t1 = std::chrono::steady_clock::now();
-    state.SetIterationTime(std::chrono::duration<double>(t1 - t0).count());
-    device.push_back(batch.last_frame_ms());
-  }
-  std::sort(device.begin(), device.end());
-  const double device_ms = device.empty() ? 0.0 : device[device.size() / 2];
-  state.counters["fused"] = batch.fused() ? 1 : 0;
-  state.counters["device_ms"] = device_ms;
-  state.counters["device_pairs_per_s"] = device_ms > 0 ? pairs / (device_ms * 1e-3) : 0.0;
-  state.counters["pairs_per_s"] = benchmark::Counter(pairs, benchmark::Counter::kIsIterationInvariantRate);
+  time_batch(
+      state, batch, pairs, warm_up_frames(c.params), [](std::size_t) {},
+      [&](std::size_t frame) { batch.step_skinned(ring[frame % ring.size()]); });
 }
 BENCHMARK(BM_CesiumBatch)->ArgNames({"pairs", "blocks_per_sm"})
     ->Args({528, 1})->Args({528, 2})->Args({1056, 2})->UseManualTime()->Unit(benchmark::kMillisecond)->MinTime(0.3);

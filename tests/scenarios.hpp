@@ -333,6 +333,20 @@ inline BatchPair batch_pair(int k) {
   p.body = body_of(p.sphere);
   return p;
 }
+struct BatchScenes {
+  std::vector<BatchPair> pairs;
+  std::vector<Garment> garments;
+  std::vector<Body> bodies;
+};
+inline BatchScenes batch_scenes(int pairs) {
+  BatchScenes b;
+  for (int k = 0; k < pairs; ++k) {
+    b.pairs.push_back(batch_pair(k));
+    b.garments.push_back(b.pairs.back().garment);
+    b.bodies.push_back(b.pairs.back().body);
+  }
+  return b;
+}
 inline SimParams batch_params() {
   SimParams p;
   p.dbvh_rebuild_interval = 2;

@@ -245,14 +245,10 @@ TEST_CASE("cuda: a batch equals single runs", "[cuda][batch]") {
   require_device();
   using namespace scenarios;
   const int pairs = 6, frames = 20;
-  std::vector<BatchPair> scenes;
-  std::vector<Garment> garments;
-  std::vector<Body> bodies;
-  for (int k = 0; k < pairs; ++k) {
-    scenes.push_back(batch_pair(k));
-    garments.push_back(scenes.back().garment);
-    bodies.push_back(scenes.back().body);
-  }
+  const BatchScenes b = batch_scenes(pairs);
+  const std::vector<BatchPair>& scenes = b.pairs;
+  const std::vector<Garment>& garments = b.garments;
+  const std::vector<Body>& bodies = b.bodies;
   const int blocks_per_sm = GENERATE(1, 2);
   INFO("blocks per multiprocessor " << blocks_per_sm);
   cuda::BatchSimulator<Verlet> batch(garments, bodies, batch_params());

@@ -121,14 +121,10 @@ TEST_CASE("cpu: constraints from the topology - stretch shear bend seam", "[sim]
 TEST_CASE("cpu: a batch equals single runs", "[sim][batch]") {
   using namespace scenarios;
   const int pairs = 4, frames = 20;
-  std::vector<BatchPair> scenes;
-  std::vector<Garment> garments;
-  std::vector<Body> bodies;
-  for (int k = 0; k < pairs; ++k) {
-    scenes.push_back(batch_pair(k));
-    garments.push_back(scenes.back().garment);
-    bodies.push_back(scenes.back().body);
-  }
+  const BatchScenes b = batch_scenes(pairs);
+  const std::vector<BatchPair>& scenes = b.pairs;
+  const std::vector<Garment>& garments = b.garments;
+  const std::vector<Body>& bodies = b.bodies;
   BatchSimulator<CpuBackend, Verlet, Lbvh> batch(garments, bodies, batch_params());
   REQUIRE(batch.size() == pairs);
   REQUIRE_FALSE(batch.fused());  // no fused path on the CPU
