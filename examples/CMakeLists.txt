@@ -122,6 +122,8 @@ if(TRYON_BUILD_TESTS)
   tryon_bad_input(drape_missing_file "/nonexistent.obj: no such file" ${rumba} --garment /nonexistent.obj)
   tryon_bad_input(drape_bad_index "bad_index.obj: .*vertex 99" ${rumba} --garment ${data}/bad_index.obj)
   tryon_bad_input(drape_bad_ply "bad_index.ply: face 0 refers to vertex 5" ${rumba} --garment ${data}/bad_index.ply)
+  tryon_bad_input(drape_fused_on_cpu "frame_path = fused needs a GPU backend" --scene ${scenes}/rumba_dress.json
+                  --backend cpu --frame-path fused --frames 2 --no-frames --out ${CMAKE_CURRENT_BINARY_DIR}/fused-cpu-out)
   tryon_bad_input(drape_nan_vertex "nan_vertex.obj: vertex 3 is NaN or Inf" ${rumba} --garment ${data}/nan_vertex.obj)
   tryon_bad_input(drape_not_obj "not_obj.obj: the OBJ has no vertices" ${rumba} --garment ${data}/not_obj.obj)
   tryon_bad_input(drape_changing_body "body1.obj: the body has 3 vertices and 1 triangles, frame 0 has 4 and 4"

@@ -231,6 +231,12 @@ TEST_CASE("scene: keys are checked and paths resolved", "[io]") {
                                       "c.json", "/d"),
                       Catch::Contains("unknown key 'scael' in body.transform"));
   REQUIRE_THROWS_WITH(io::parse_scene("[1, 2", "j.json", "/d"), Catch::Contains("j.json: not valid JSON"));
+  REQUIRE(s.frame_path == "automatic");
+  REQUIRE(io::parse_scene(R"({"body": {"sequence": "x"}, "garments": [{"mesh": "a.obj"}], "frame_path": "fused"})",
+                          "f.json", "/d").frame_path == "fused");
+  REQUIRE_THROWS_WITH(io::parse_scene(R"({"body": {"sequence": "x"}, "garments": [{"mesh": "a.obj"}], "frame_path": "fast"})",
+                                      "p.json", "/d"),
+                      Catch::Contains("p.json: tryon: unknown frame path 'fast'"));
   REQUIRE_THROWS_WITH(io::load_scene("/nonexistent.json", "/d"), Catch::Contains("/nonexistent.json: no such file"));
 }
 

@@ -154,6 +154,9 @@ TEST_CASE("cpu: batch input errors", "[sim][batch]") {
   using Batch = BatchSimulator<CpuBackend, Verlet, Lbvh>;
   REQUIRE_THROWS_WITH(Batch({a.garment, b.garment}, {a.body}, SimParams{}), Catch::Contains("2 garments for 1 bodies"));
   REQUIRE_THROWS_WITH(Batch({}, {}, SimParams{}), Catch::Contains("empty batch"));
+  SimParams fused;
+  fused.frame_path = FramePath::fused;
+  REQUIRE_THROWS_WITH(Batch({a.garment}, {a.body}, fused), Catch::Contains("pair 0") && Catch::Contains("needs a GPU backend"));
   Garment broken = b.garment;
   broken.triangles(0, 0) = 1 << 20;
   REQUIRE_THROWS_WITH(Batch({a.garment, broken}, {a.body, b.body}, SimParams{}), Catch::Contains("pair 1"));

@@ -127,7 +127,8 @@ class BatchSimulator {
  private:
   // One block a pair where the backend has the fused path and every pair's
   // positions fit in a block's shared memory; else pair by pair (or an
-  // error, when the parameters ask for the fused path).
+  // error, when the parameters ask for the fused path; on a backend without
+  // one, each pair's Simulator has refused it already).
   void choose_path(FramePath path) {
     if constexpr (Backend::has_fused_path) {
       if (path == FramePath::multi_kernel) return;
@@ -153,9 +154,6 @@ class BatchSimulator {
       backend_.template prepare_fused<FusedProgram>(shared_bytes_);
       fused_ = true;
       set_blocks_per_sm(0);
-    } else if (path == FramePath::fused) {
-      throw InputError(std::string("BatchSimulator: SimParams::frame_path = fused needs a GPU backend; the ") +
-                       Backend::name + " backend runs the pairs in turn (use automatic)");
     }
   }
 

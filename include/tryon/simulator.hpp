@@ -160,6 +160,9 @@ class Simulator {
         dbvh_(*backend_),
         sbvh_(*backend_) {
     params_.validate();
+    if (!Backend::has_fused_path && params_.frame_path == FramePath::fused)
+      throw InputError(std::string("SimParams::frame_path = fused needs a GPU backend; the ") + Backend::name +
+                       " backend runs a launch per stage (use automatic)");
     const std::vector<Vec3> start = to_vec3(garment.positions);
     const std::vector<Tri> tris = to_tris(garment.triangles);
     garment_report_ = validate_mesh(start, tris, "garment");
@@ -545,17 +548,13 @@ class Simulator {
   // it. `automatic` runs a launch per stage: on an H100 that was faster than
   // the cluster at every size measured (docs/gpu-fast-path.md).
   void choose_frame_path() {
-    const bool asked = params_.frame_path == FramePath::fused;
     if constexpr (Backend::has_fused_path) {
-      fused_ = asked && num_vertices_ > 0;
+      fused_ = params_.frame_path == FramePath::fused && num_vertices_ > 0;
       if (fused_) {
         const FusedProgram program = fused_program(nullptr, nullptr);
         fused_program_.upload(&program, 1);
         cluster_blocks_ = backend_->template prepare_cluster<FusedProgram>();
       }
-    } else if (asked) {
-      throw InputError(std::string("SimParams::frame_path = fused needs a GPU backend; the ") + Backend::name +
-                       " backend runs a launch per stage (use automatic)");
     }
   }
 
