@@ -10,7 +10,8 @@
 #   scenes    the Rumba dress on the GPU, fused and multi-kernel, with quality
 #   sanitize  compute-sanitizer memcheck on MEMCHECK_CASES (default: the fused
 #             and batch tests) and racecheck on RACECHECK_CASES (default: the
-#             skinned batch, which runs every phase of the block kernel)
+#             small skinned batch, every phase of the block kernel), with
+#             TRYON_CUDA_GRAPHS=0 for racecheck (plain launches)
 set -uo pipefail
 OUT=${OUT:-/tmp/tryon-gpu-out}
 STEPS=${STEPS:-build test bench scenes}
@@ -48,8 +49,9 @@ for step in $STEPS; do
     sanitize)
       for tool in memcheck racecheck; do
         if [ $tool = memcheck ]; then cases=${MEMCHECK_CASES:-[fused],[batch]}; else
-          cases=${RACECHECK_CASES:-cuda: a batch of skinned bodies equals single runs}; fi
-        timeout "${SANITIZE_TIMEOUT:-150}" compute-sanitizer --tool $tool --error-exitcode 9 $T "$cases" \
+          cases=${RACECHECK_CASES:-[racecheck]}; fi
+        graphs=1; [ $tool = racecheck ] && graphs=${RACECHECK_GRAPHS:-0}
+        TRYON_CUDA_GRAPHS=$graphs timeout "${SANITIZE_TIMEOUT:-150}" compute-sanitizer --tool $tool --error-exitcode 9 $T "$cases" \
           > "$OUT/sanitizer-$tool.log" 2>&1
         echo "compute-sanitizer $tool: exit $? ($(grep -E 'ERROR SUMMARY|RACECHECK SUMMARY' "$OUT/sanitizer-$tool.log" | tail -1); $(grep -E '^(All tests passed|test cases)' "$OUT/sanitizer-$tool.log" | tail -1))"
       done ;;

@@ -339,3 +339,32 @@ TEST_CASE("cuda: a batch of skinned bodies equals single runs", "[cuda][batch]")
   wrong[2].pop_back();
   REQUIRE_THROWS_WITH(batch.step_skinned(wrong), Catch::Contains("1 joint transforms for a skin of 2 joints"));
 }
+
+// Small enough for compute-sanitizer's racecheck: two skinned pairs, every
+// phase of the batch kernel (skinning, both refits, both rebuilds, the cloth
+// in shared memory) within 6 frames.
+TEST_CASE("cuda: a small skinned batch for racecheck", "[cuda][batch][racecheck]") {
+  require_device();
+  using namespace scenarios;
+  const TriMesh box = make_box({-0.2f, -0.2f, -0.2f}, {0.2f, 0.2f, 0.2f}, 4);
+  Body body = body_of(box);
+  body.skin = box_skin(box);
+  const std::vector<Garment> garments{garment_of(make_grid(6, 6, 0.3f, 0.3f, 0.21f)),
+                                      garment_of(make_grid(8, 8, 0.3f, 0.3f, 0.21f))};
+  const std::vector<Body> bodies(2, body);
+  SimParams p = batch_params();
+  p.iterations = 5;
+  cuda::BatchSimulator<Verlet> batch(garments, bodies, p);
+  REQUIRE(batch.fused());
+  std::vector<std::unique_ptr<GpuVerlet>> singles;
+  for (int k = 0; k < 2; ++k) singles.emplace_back(new GpuVerlet(garments[k], body, with_path(p, FramePath::multi_kernel)));
+  for (int f = 1; f <= 6; ++f) {
+    const std::vector<std::vector<JointTransform>> joints{box_pose(f), box_pose(2 * f)};
+    batch.step_skinned(joints);
+    for (int k = 0; k < 2; ++k) {
+      singles[k]->step_skinned(joints[k]);
+      REQUIRE(batch.contact_triangles(k) == singles[k]->contact_triangles());
+    }
+  }
+  for (int k = 0; k < 2; ++k) require_close(batch.positions(k), singles[k]->positions());
+}

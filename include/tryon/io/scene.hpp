@@ -14,8 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "tryon/cloth/params_impl.hpp"
 #include "tryon/error.hpp"
-#include "tryon/cloth/params.hpp"
 #include "tryon/fit.hpp"
 #include "tryon/io/gltf.hpp"
 

@@ -12,6 +12,7 @@
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -447,9 +448,11 @@ class CudaBackend {
   // The first call runs the work directly, which sizes any scratch buffer it
   // needs (no allocation may happen during a capture); the second captures
   // it; later calls replay the graph.
+  // TRYON_CUDA_GRAPHS=0 in the environment runs the work directly every
+  // time (for sanitizers and profilers that want the plain launches).
   template <class Enqueue>
   void replay(Graph& g, Enqueue&& enqueue) {
-    if (!g.ran_) {
+    if (!g.ran_ || !graphs_enabled()) {
       g.ran_ = true;
       enqueue();
       return;
@@ -470,6 +473,14 @@ class CudaBackend {
       TRYON_CUDA_CHECK(status);
     }
     TRYON_CUDA_CHECK(cudaGraphLaunch(g.exec_, stream_));
+  }
+
+  static bool graphs_enabled() {
+    static const bool enabled = [] {
+      const char* v = std::getenv("TRYON_CUDA_GRAPHS");
+      return !(v && std::string(v) == "0");
+    }();
+    return enabled;
   }
 
   // Stage timing with CUDA events, created on first use. An event recorded
