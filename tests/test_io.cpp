@@ -1,6 +1,7 @@
 // File formats (OBJ, PLY, glTF skins, scene files), mesh validation and the
 // fitted skirt.
 #include <catch2/catch.hpp>
+#include <chrono>
 
 #include <cstring>
 #include <filesystem>
@@ -92,6 +93,12 @@ TEST_CASE("ply: malformed files give clear errors", "[io]") {
                            "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
   REQUIRE_THROWS_WITH(io::parse_ply("solid x\n", "s.ply"), Catch::Contains("s.ply: not a PLY file"));
   REQUIRE_THROWS_WITH(io::parse_ply("ply\nformat ascii 1.0\n", "h.ply"), Catch::Contains("no end_header"));
+  // An element with no properties holds no data, whatever its count (a fuzz
+  // finding: a count of 7.7e17 made the reader loop for ever).
+  const auto t0 = std::chrono::steady_clock::now();
+  REQUIRE_THROWS_WITH(io::parse_ply("ply\nformat ascii 1.0\nelement junk 777777777777777777\nend_header\n", "e.ply"),
+                      Catch::Contains("e.ply: the PLY has no vertices"));
+  REQUIRE(std::chrono::steady_clock::now() - t0 < std::chrono::seconds(5));
   REQUIRE_THROWS_WITH(io::parse_ply(head + "0 0 0\n1 0 0\n0 1 0\n3 0 1 9\n", "i.ply"),
                       Catch::Contains("i.ply: face 0 refers to vertex 9 but the file has 3"));
   REQUIRE_THROWS_WITH(io::parse_ply(head + "0 0 0\n1 0 0\n", "t.ply"), Catch::Contains("t.ply: the file ends inside the data"));

@@ -181,6 +181,7 @@ inline TriMesh parse_ply(const std::string& data, const std::string& path, int* 
       m.vertices.reserve(e.count);
     }
     if (e.name == "face" && ilist < 0) fail("the face element has no vertex_indices list");
+    if (e.properties.empty()) continue;  // no data to read, whatever the count claims
     std::vector<double> values(e.properties.size());
     std::vector<long long> poly;
     for (std::uint64_t k = 0; k < e.count; ++k) {
