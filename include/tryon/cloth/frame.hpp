@@ -1,10 +1,12 @@
 // The stages of one frame as sequences of per-element functions, written once
-// and run by an executor. Two executors exist:
+// and run by an executor. Three executors exist:
 //  - LaunchExec (here): each stage is one Backend::for_each over its elements
 //    (the CPU backend's loops; on the GPU, one kernel launch per stage).
 //  - the CUDA backend's BlockExec (backends/cuda): one GPU thread block runs
 //    every stage of a garment, with a barrier between stages, and the cloth
-//    positions in shared memory (the fused path).
+//    positions in shared memory (the fused path of a batch).
+//  - the CUDA backend's ClusterExec: the same on one thread-block cluster,
+//    the positions in global memory (the fused path of a single garment).
 // An executor provides for_each(n, f), for_each_colour(offsets, colours, f),
 // count(n, per_vertex, out) and mark(stage).
 #pragma once
