@@ -269,6 +269,13 @@ inline Skin box_skin(const TriMesh& box) {
   }
   return s;
 }
+// A box of the given resolution with box_skin.
+inline Body skinned_box(int resolution) {
+  const TriMesh box = make_box({-0.2f, -0.2f, -0.2f}, {0.2f, 0.2f, 0.2f}, resolution);
+  Body body = body_of(box);
+  body.skin = box_skin(box);
+  return body;
+}
 inline std::vector<JointTransform> box_pose(int frame) {
   const float a = 0.02f * frame, c = std::cos(a), sn = std::sin(a);
   JointTransform lift{{c, 0, sn, 0, 0, 1, 0, 0.005f * frame, -sn, 0, c, 0}};  // turn about y, then lift

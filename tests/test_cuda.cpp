@@ -311,9 +311,7 @@ TEST_CASE("cuda: a garment too large for a block", "[cuda][fused]") {
 TEST_CASE("cuda: a batch of skinned bodies equals single runs", "[cuda][batch]") {
   require_device();
   using namespace scenarios;
-  const TriMesh box = make_box({-0.2f, -0.2f, -0.2f}, {0.2f, 0.2f, 0.2f}, 8);
-  Body body = body_of(box);
-  body.skin = box_skin(box);
+  const Body body = skinned_box(8);
   const int pairs = 3, frames = 12;
   std::vector<Garment> garments;
   for (int k = 0; k < pairs; ++k) garments.push_back(garment_of(make_grid(12 + 4 * k, 12 + 4 * k, 0.3f, 0.3f, 0.21f)));
@@ -346,9 +344,7 @@ TEST_CASE("cuda: a batch of skinned bodies equals single runs", "[cuda][batch]")
 TEST_CASE("cuda: a small skinned batch for racecheck", "[cuda][batch][racecheck]") {
   require_device();
   using namespace scenarios;
-  const TriMesh box = make_box({-0.2f, -0.2f, -0.2f}, {0.2f, 0.2f, 0.2f}, 4);
-  Body body = body_of(box);
-  body.skin = box_skin(box);
+  const Body body = skinned_box(4);
   const std::vector<Garment> garments{garment_of(make_grid(6, 6, 0.3f, 0.3f, 0.21f)),
                                       garment_of(make_grid(8, 8, 0.3f, 0.3f, 0.21f))};
   const std::vector<Body> bodies(2, body);
