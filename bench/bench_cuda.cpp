@@ -111,8 +111,9 @@ static void BM_RumbaFrame(benchmark::State& state) {
   const bench::RumbaCase& c = rumba(static_cast<int>(state.range(0)));
   SimParams p = c.params;
   p.frame_path = state.range(1) ? FramePath::fused : FramePath::multi_kernel;
+  p.solver = state.range(2) ? Solver::jacobi : Solver::gauss_seidel;
   static std::map<long, std::unique_ptr<cuda::Simulator<Verlet, Lbvh>>> sims;
-  auto& sim = cached(sims, 2 * state.range(0) + state.range(1),
+  auto& sim = cached(sims, 4 * state.range(0) + 2 * state.range(1) + state.range(2),
                      [&] { return new cuda::Simulator<Verlet, Lbvh>(c.garment, c.body, p); });
   std::size_t f = static_cast<std::size_t>(sim.frame());
   for (int k = 0; k < warm_up_frames(p); ++k) sim.step(c.poses[++f % c.poses.size()]);
@@ -132,9 +133,11 @@ static void BM_RumbaFrame(benchmark::State& state) {
   state.counters["fused"] = sim.frame_path() == FramePath::fused ? 1 : 0;
 }
 BENCHMARK(BM_RumbaFrame)
-    ->ArgNames({"garment", "fused"})
-    ->Args({kSkirt7k, 0})->Args({kSkirt7k, 1})->Args({kDress, 0})->Args({kDress, 1})
-    ->Args({kSkirt100k, 0})->Args({kSkirt100k, 1})->Args({kSkirt1m, 0})->Args({kSkirt1m5, 0})
+    ->ArgNames({"garment", "fused", "jacobi"})
+    ->Args({kSkirt7k, 0, 0})->Args({kSkirt7k, 1, 0})->Args({kSkirt7k, 0, 1})->Args({kSkirt7k, 1, 1})
+    ->Args({kDress, 0, 0})->Args({kDress, 1, 0})->Args({kDress, 0, 1})->Args({kDress, 1, 1})
+    ->Args({kSkirt100k, 0, 0})->Args({kSkirt100k, 0, 1})->Args({kSkirt100k, 1, 1})
+    ->Args({kSkirt1m, 0, 0})->Args({kSkirt1m, 0, 1})->Args({kSkirt2m, 0, 1})
     ->UseManualTime()->Unit(benchmark::kMillisecond)->MinTime(0.3);
 
 // Times frames of a batch: prepare(f) readies frame f's input outside the
@@ -174,10 +177,11 @@ static void time_batch(benchmark::State& state, cuda::BatchSimulator<Verlet>& ba
 static void BM_RumbaBatch(benchmark::State& state) {
   const int pairs = static_cast<int>(state.range(0));
   const bench::RumbaCase& c = rumba(kSkirt7k);
+  SimParams p = c.params;
+  p.solver = state.range(1) ? Solver::jacobi : Solver::gauss_seidel;
   static std::map<long, std::unique_ptr<cuda::BatchSimulator<Verlet>>> batches;
-  auto& batch = cached(batches, pairs, [&] {
-    return new cuda::BatchSimulator<Verlet>(std::vector<Garment>(pairs, c.garment), std::vector<Body>(pairs, c.body),
-                                            c.params);
+  auto& batch = cached(batches, 2 * pairs + state.range(1), [&] {
+    return new cuda::BatchSimulator<Verlet>(std::vector<Garment>(pairs, c.garment), std::vector<Body>(pairs, c.body), p);
   });
   // Each pair dances its own part of the sequence; the poses of a frame are
   // gathered before its timing starts.
@@ -189,7 +193,8 @@ static void BM_RumbaBatch(benchmark::State& state) {
       },
       [&](std::size_t) { batch.step(poses); });
 }
-BENCHMARK(BM_RumbaBatch)->Arg(132)->UseManualTime()->Unit(benchmark::kMillisecond)->MinTime(0.3);
+BENCHMARK(BM_RumbaBatch)->ArgNames({"pairs", "jacobi"})->Args({132, 0})->Args({132, 1})
+    ->UseManualTime()->Unit(benchmark::kMillisecond)->MinTime(0.3);
 
 // range(0) pairs of CesiumMan (skinned glTF, 3,273 vertices) wearing a 7K
 // skirt (56 x 128 vertices): only the joint transforms go to the GPU each
@@ -197,10 +202,12 @@ BENCHMARK(BM_RumbaBatch)->Arg(132)->UseManualTime()->Unit(benchmark::kMillisecon
 static void BM_CesiumBatch(benchmark::State& state) {
   static const bench::RumbaCase c = bench::cesium_skirt(56, 128, 48);
   const int pairs = static_cast<int>(state.range(0)), blocks_per_sm = static_cast<int>(state.range(1));
+  SimParams p = c.params;
+  p.solver = state.range(2) ? Solver::jacobi : Solver::gauss_seidel;
   static std::map<long, std::unique_ptr<cuda::BatchSimulator<Verlet>>> batches;
-  auto& batch = cached(batches, 4 * pairs + blocks_per_sm, [&] {
+  auto& batch = cached(batches, 8 * pairs + 2 * blocks_per_sm + state.range(2), [&] {
     auto* b = new cuda::BatchSimulator<Verlet>(std::vector<Garment>(pairs, c.garment),
-                                               std::vector<Body>(pairs, c.body), c.params);
+                                               std::vector<Body>(pairs, c.body), p);
     b->set_blocks_per_sm(blocks_per_sm);
     return b;
   });
@@ -214,8 +221,11 @@ static void BM_CesiumBatch(benchmark::State& state) {
       state, batch, pairs, warm_up_frames(c.params), [](std::size_t) {},
       [&](std::size_t frame) { batch.step_skinned(ring[frame % ring.size()]); });
 }
-BENCHMARK(BM_CesiumBatch)->ArgNames({"pairs", "blocks_per_sm"})
-    ->Args({528, 1})->Args({528, 2})->Args({1056, 2})->UseManualTime()->Unit(benchmark::kMillisecond)->MinTime(0.3);
+// Jacobi keeps two positions a vertex in shared memory: one block a
+// multiprocessor for the 7K skirt.
+BENCHMARK(BM_CesiumBatch)->ArgNames({"pairs", "blocks_per_sm", "jacobi"})
+    ->Args({528, 2, 0})->Args({1056, 2, 0})->Args({528, 1, 1})->Args({1056, 1, 1})
+    ->UseManualTime()->Unit(benchmark::kMillisecond)->MinTime(0.3);
 
 int main(int argc, char** argv) {
   std::string why;

@@ -50,6 +50,13 @@ if(TRYON_BUILD_TESTS)
             --metrics-csv ${CMAKE_CURRENT_BINARY_DIR}/test-out/metrics.csv
             --check-inside 0 --check-depth 0.002 --check-seam-gap 0.008 --check-mean-strain 0.05)
   set_tests_properties(drape_rumba_first_frames PROPERTIES LABELS cpu PASS_REGULAR_EXPRESSION "checks: passed")
+  # The same frames and checks with the Jacobi solver.
+  add_test(NAME drape_rumba_jacobi_first_frames
+    COMMAND ${drape} --scene ${scenes}/rumba_dress.json --backend cpu --solver jacobi --frames 11 --no-frames
+            --out ${CMAKE_CURRENT_BINARY_DIR}/jacobi-out
+            --check-inside 0 --check-depth 0.002 --check-seam-gap 0.008 --check-mean-strain 0.05)
+  set_tests_properties(drape_rumba_jacobi_first_frames PROPERTIES LABELS cpu
+                       PASS_REGULAR_EXPRESSION "jacobi solver.*checks: passed")
   # The batch example: on the CPU where there is no GPU (CI), on the GPU otherwise.
   add_test(NAME example_drape_batch COMMAND example_drape_batch 3 10)
   set_tests_properties(example_drape_batch PROPERTIES PASS_REGULAR_EXPRESSION "3 pairs x 10 frames.*pair 2: inside 0")
@@ -63,6 +70,11 @@ if(TRYON_BUILD_TESTS)
       set_tests_properties(drape_rumba_gpu_${path} PROPERTIES LABELS cuda
                            PASS_REGULAR_EXPRESSION "frame path: ${path}.*checks: passed")
     endforeach()
+    add_test(NAME drape_rumba_gpu_jacobi
+      COMMAND ${drape} --scene ${scenes}/rumba_dress.json --backend cuda --solver jacobi --frames 11
+              --no-frames --out ${CMAKE_CURRENT_BINARY_DIR}/gpu-out-jacobi
+              --check-inside 0 --check-depth 0.002 --check-seam-gap 0.008 --check-mean-strain 0.05)
+    set_tests_properties(drape_rumba_gpu_jacobi PROPERTIES LABELS cuda PASS_REGULAR_EXPRESSION "jacobi solver.*checks: passed")
   endif()
   # The same scene given by flags instead of the scene file, written as PLY.
   add_test(NAME drape_rumba_flags

@@ -169,7 +169,7 @@ int main(int argc, char** argv) {
   io::GarmentSource flag_garment;
   int frames = 0, iterations = 0, contact_refreshes = -1;
   float fps = 0.f, thickness = 0.f, relaxation = 0.f;
-  std::string material, integrator, frame_path;
+  std::string material, integrator, frame_path, solver;
   std::vector<float> garment_offset;
   bool resolve_initial = false, no_feature_points = false;
   CLI::App app{"Drape garments on an animated body with tryon"};
@@ -196,7 +196,9 @@ int main(int argc, char** argv) {
   app.add_option("--contact-refreshes", contact_refreshes, "Times the contact candidates are found again in a frame");
   app.add_option("--frame-path", frame_path, "GPU frame path: automatic, multi_kernel or fused (SimParams::frame_path)")
       ->check(CLI::IsMember({"automatic", "multi_kernel", "fused"}));
-  app.add_option("--relaxation", relaxation, "Over-relaxation of the constraint projection, in (0, 2)");
+  app.add_option("--solver", solver, "Constraint solver: gauss_seidel or jacobi (SimParams::solver)")
+      ->check(CLI::IsMember({"gauss_seidel", "jacobi"}));
+  app.add_option("--relaxation", relaxation, "Over-relaxation of the constraint steps, in (0, 2) (default: the solver's)");
   app.add_option("--material", material, "cotton, silk or denim");
   app.add_option("--integrator", integrator, "verlet or xpbd")->check(CLI::IsMember({"verlet", "xpbd"}));
   app.add_option("--backend", o.backend, "cpu, cuda or auto (cuda where a GPU is usable)")
@@ -248,6 +250,7 @@ int main(int argc, char** argv) {
     if (relaxation > 0.f) scene.relaxation = relaxation;
     if (contact_refreshes >= 0) scene.contact_refreshes = contact_refreshes;
     if (!frame_path.empty()) scene.frame_path = frame_path;
+    if (!solver.empty()) scene.solver = solver;
     if (!material.empty()) scene.material = material;
     if (!integrator.empty()) scene.integrator = integrator;
     if (resolve_initial) scene.resolve_initial = true;
@@ -280,12 +283,12 @@ int main(int argc, char** argv) {
     std::string device = "CPU (OpenMP)";
     std::printf("tryon-drape: %s\n  garment %zu vertices, %zu triangles (%d welded, %d polygons triangulated%s); "
                 "%zu stitches, %zu attached\n  body %zu vertices, %zu triangles (%s), %d frames at %g fps\n"
-                "  backend %s, %s, %d iterations, thickness %g m\n",
+                "  backend %s, %s, %s solver, %d iterations, thickness %g m\n",
                 scene.path.c_str(), cloth.start.vertices.size(), cloth.start.triangles.size(), cloth.welded,
                 cloth.triangulated, cloth.rest.empty() ? "" : ", rest shape given", cloth.garment.stitches.size(),
                 cloth.garment.attachments.size(), pose0.size(), body.triangles().size(),
                 body.skinned() ? "skinned glTF" : "mesh sequence", body.count(), body.fps(), backend.c_str(),
-                scene.integrator.c_str(), scene.iterations, scene.thickness);
+                scene.integrator.c_str(), scene.solver.c_str(), scene.iterations, scene.thickness);
     Totals t;
     std::string path_used;
     std::function<double()> device_mb = [] { return 0.0; };

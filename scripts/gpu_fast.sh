@@ -2,20 +2,23 @@
 # The GPU fast path's checks in one device call (fill .deps/ first:
 # scripts/fetch_gpu_deps.sh, and carry it). STEPS picks and orders them
 # (default "build test bench scenes"); each is bounded by a timeout and logs
-# to $OUT:
+# to $OUT/logs.tgz:
 #   build     test_cuda, bench_cuda and tryon-drape for sm_90
 #   test      every cuda test case
 #   bench     bench_cuda: frames on the mannequin (fused and multi-kernel),
 #             batches, LBVH builds (BENCH_FILTER), medians of 3 repetitions
-#   scenes    the Rumba dress on the GPU, fused and multi-kernel, with quality
+#   scenes    the Rumba dress on the GPU, fused and multi-kernel, each solver, with quality
 #   sanitize  compute-sanitizer memcheck on MEMCHECK_CASES (default: the fused
 #             and batch tests) and racecheck on RACECHECK_CASES (default: the
 #             small skinned batch, every phase of the block kernel), with
 #             TRYON_CUDA_GRAPHS=0 for racecheck (plain launches)
 set -uo pipefail
-OUT=${OUT:-/tmp/tryon-gpu-out}
+# The logs go to /tmp/tryon-gpu-logs, and after each step into $OUT/logs.tgz (the device
+# tool brings back few files).
+RESULT=${OUT:-/tmp/tryon-gpu-out}
+OUT=/tmp/tryon-gpu-logs
 STEPS=${STEPS:-build test bench scenes}
-mkdir -p "$OUT" /tmp/deps
+mkdir -p "$OUT" "$RESULT" /tmp/deps
 for f in .deps/*.deb; do dpkg -x "$f" /tmp/deps; done
 export CMAKE_PREFIX_PATH=/tmp/deps/usr
 export LD_LIBRARY_PATH=/tmp/deps/usr/lib/x86_64-linux-gnu:${LD_LIBRARY_PATH:-}
@@ -41,11 +44,12 @@ for step in $STEPS; do
         --benchmark_repetitions=3 --benchmark_report_aggregates_only=true > "$OUT/bench_cuda.txt" 2>&1
       echo "bench_cuda: exit $?"; grep -E "median|device|what|rror" "$OUT/bench_cuda.txt" ;;
     scenes)
-      for path in fused multi_kernel; do
-        timeout 90 $D --scene examples/scenes/rumba_dress.json --backend cuda --frame-path $path --no-frames \
-          --out /tmp/out-$path > "$OUT/rumba_$path.txt" 2>&1
-        echo "== rumba_dress, $path: exit $?"; grep -vE '^\[' "$OUT/rumba_$path.txt" | grep -E "device|time|D-BVH|feature|S-BVH|iterations|inside|penetration|strain|gap|fastest|NaN|within|check"
-      done ;;
+      for path in fused multi_kernel; do for solver in gauss_seidel jacobi; do
+        timeout 90 $D --scene examples/scenes/rumba_dress.json --backend cuda --frame-path $path --solver $solver \
+          --no-frames --out /tmp/out-$path > "$OUT/rumba_${path}_$solver.txt" 2>&1
+        echo "== rumba_dress, $path, $solver: exit $?"
+        grep -vE '^\[' "$OUT/rumba_${path}_$solver.txt" | grep -E "device|time|D-BVH|feature|S-BVH|iterations|inside|penetration|strain|gap|fastest|NaN|within|check"
+      done; done ;;
     sanitize)
       for tool in memcheck racecheck; do
         if [ $tool = memcheck ]; then cases=${MEMCHECK_CASES:-[fused],[batch]}; else
@@ -57,4 +61,5 @@ for step in $STEPS; do
       done ;;
   esac
   echo "($step: $(( $(date +%s) - start )) s)"
+  tar -czf "$RESULT/logs.tgz" -C "$OUT" .
 done

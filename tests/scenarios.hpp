@@ -14,6 +14,12 @@
 namespace scenarios {
 using namespace tryon;
 
+inline SimParams with_solver(SimParams p, Solver s) {
+  p.solver = s;
+  return p;
+}
+inline SimParams jacobi_params() { return with_solver(SimParams{}, Solver::jacobi); }
+
 inline Garment garment_of(const TriMesh& m) {
   Garment g;
   g.positions = to_matrix(m.vertices);
@@ -35,9 +41,8 @@ inline MatrixX3f moved(const TriMesh& m, Vec3 d) {
 // Free fall with no body: positions follow y0 - g t^2 / 2, up to Verlet's
 // start-up offset of g h t / 2.
 template <class Sim>
-void free_fall() {
+void free_fall(SimParams p = SimParams{}) {
   const TriMesh cloth = make_grid(10, 10, 0.5f, 0.5f, 1.0f);
-  SimParams p;
   p.material.damping = 0.f;
   Sim sim(garment_of(cloth), Body{}, p);
   const int frames = 25;
@@ -57,12 +62,11 @@ void free_fall() {
 // A cloth pinned at two corners: pins stay exactly, strain stays bounded and
 // the motion settles.
 template <class Sim>
-void hanging_cloth() {
+void hanging_cloth(const SimParams& p = SimParams{}) {
   const int n = 20;
   const TriMesh cloth = make_grid(n, n, 0.5f, 0.5f, 1.0f);
   Garment g = garment_of(cloth);
   g.pinned = {0, n};  // the two corners of the first row
-  SimParams p;
   Sim sim(g, Body{}, p);
   double early_energy = 0;
   for (int f = 0; f < 150; ++f) {
@@ -202,11 +206,11 @@ void attachment() {
 
 // The same input twice gives bitwise-identical output.
 template <class Sim>
-void determinism() {
+void determinism(const SimParams& p = SimParams{}) {
   const TriMesh sphere = make_sphere({0.f, 0.f, 0.f}, 0.3f, 32, 16);
   const TriMesh cloth = make_grid(30, 30, 1.0f, 1.0f, 0.32f);
   auto run = [&] {
-    Sim sim(garment_of(cloth), body_of(sphere), SimParams{});
+    Sim sim(garment_of(cloth), body_of(sphere), p);
     for (int f = 0; f < 8; ++f) sim.step(moved(sphere, {0.f, 0.004f * f, 0.f}));
     return sim.positions();
   };

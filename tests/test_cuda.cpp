@@ -105,6 +105,11 @@ TEST_CASE("cuda: free fall", "[cuda]") {
   require_device();
   scenarios::free_fall<GpuVerlet>();
   scenarios::free_fall<GpuXpbd>();
+  SimParams jacobi = scenarios::jacobi_params();
+  for (int iterations : {25, 24}) {
+    jacobi.iterations = iterations;
+    scenarios::free_fall<GpuVerlet>(jacobi);
+  }
 }
 TEST_CASE("cuda: hanging cloth", "[cuda]") {
   require_device();
@@ -135,6 +140,7 @@ TEST_CASE("cuda: attachment", "[cuda]") {
 TEST_CASE("cuda: determinism", "[cuda]") {
   require_device();
   scenarios::determinism<GpuVerlet>();
+  scenarios::determinism<GpuVerlet>(scenarios::jacobi_params());
 }
 TEST_CASE("cuda: bad input", "[cuda]") {
   require_device();
@@ -177,8 +183,11 @@ TEST_CASE("cuda: the GPU agrees with the CPU backend", "[cuda]") {
   using namespace scenarios;
   const TriMesh sphere = make_sphere({0.f, 0.f, 0.f}, 0.3f, 32, 16);
   const TriMesh cloth = make_grid(40, 40, 1.0f, 1.0f, 0.305f);
-  Simulator<CpuBackend, Verlet, Lbvh> cpu(garment_of(cloth), body_of(sphere), SimParams{});
-  GpuVerlet gpu(garment_of(cloth), body_of(sphere), SimParams{});
+  const Solver solver = GENERATE(Solver::gauss_seidel, Solver::jacobi);
+  INFO("solver " << solver_name(solver));
+  const SimParams p = with_solver(SimParams{}, solver);
+  Simulator<CpuBackend, Verlet, Lbvh> cpu(garment_of(cloth), body_of(sphere), p);
+  GpuVerlet gpu(garment_of(cloth), body_of(sphere), p);
   int feature_points = 0;
   for (int f = 1; f <= 10; ++f) {
     const MatrixX3f body = moved(sphere, {0.f, 0.006f * f, 0.f});
@@ -213,11 +222,14 @@ SimParams with_path(SimParams p, FramePath path) {
 TEST_CASE("cuda: the fused and multi-kernel paths agree", "[cuda][fused]") {
   require_device();
   using namespace scenarios;
+  const Solver solver = GENERATE(Solver::gauss_seidel, Solver::jacobi);
+  INFO("solver " << solver_name(solver));
+  const SimParams p = with_solver(batch_params(), solver);
   for (int k = 0; k < 4; ++k) {
     INFO("pair " << k);
     const BatchPair s = batch_pair(k);
-    GpuVerlet fused(s.garment, s.body, with_path(batch_params(), FramePath::fused));
-    GpuVerlet multi(s.garment, s.body, with_path(batch_params(), FramePath::multi_kernel));
+    GpuVerlet fused(s.garment, s.body, with_path(p, FramePath::fused));
+    GpuVerlet multi(s.garment, s.body, with_path(p, FramePath::multi_kernel));
     REQUIRE(fused.frame_path() == FramePath::fused);
     REQUIRE(multi.frame_path() == FramePath::multi_kernel);
     int feature_points = 0;
@@ -249,14 +261,16 @@ TEST_CASE("cuda: a batch equals single runs", "[cuda][batch]") {
   const std::vector<BatchPair>& scenes = b.pairs;
   const std::vector<Garment>& garments = b.garments;
   const std::vector<Body>& bodies = b.bodies;
+  const Solver solver = GENERATE(Solver::gauss_seidel, Solver::jacobi);
   const int blocks_per_sm = GENERATE(1, 2);
-  INFO("blocks per multiprocessor " << blocks_per_sm);
-  cuda::BatchSimulator<Verlet> batch(garments, bodies, batch_params());
+  INFO("solver " << solver_name(solver) << ", blocks per multiprocessor " << blocks_per_sm);
+  const SimParams p = with_solver(batch_params(), solver);
+  cuda::BatchSimulator<Verlet> batch(garments, bodies, p);
   REQUIRE(batch.fused());
   REQUIRE(batch.set_blocks_per_sm(blocks_per_sm) == blocks_per_sm);
   std::vector<std::unique_ptr<GpuVerlet>> singles;
   for (int k = 0; k < pairs; ++k)
-    singles.emplace_back(new GpuVerlet(garments[k], bodies[k], with_path(batch_params(), FramePath::multi_kernel)));
+    singles.emplace_back(new GpuVerlet(garments[k], bodies[k], with_path(p, FramePath::multi_kernel)));
   int feature_points = 0;
   for (int f = 1; f <= frames; ++f) {
     std::vector<MatrixX3f> poses;
@@ -304,6 +318,14 @@ TEST_CASE("cuda: a garment too large for a block", "[cuda][fused]") {
   REQUIRE_FALSE(batch.fused());
   batch.step({small.pose(1), moved(sphere, {0.f, 0.002f, 0.f})});
   REQUIRE(batch.measure(1).finite);
+  // Jacobi keeps two positions a vertex in shared memory: 10,201 vertices
+  // (122 KB, 245 KB for Jacobi) fit a block for Gauss-Seidel only.
+  const std::vector<Garment> mid{garment_of(make_grid(100, 100, 1.0f, 1.0f, 0.31f))};
+  const std::vector<Body> one_sphere{body_of(sphere)};
+  REQUIRE(cuda::BatchSimulator<Verlet>(mid, one_sphere, SimParams{}).fused());
+  REQUIRE_FALSE(cuda::BatchSimulator<Verlet>(mid, one_sphere, jacobi_params()).fused());
+  REQUIRE_THROWS_WITH(cuda::BatchSimulator<Verlet>(mid, one_sphere, with_path(jacobi_params(), FramePath::fused)),
+                      Catch::Contains("pair 0") && Catch::Contains("shared memory"));
 }
 
 // Skinned bodies in a batch: every pair's joints in one upload, each body
@@ -348,7 +370,9 @@ TEST_CASE("cuda: a small skinned batch for racecheck", "[cuda][batch][racecheck]
   const std::vector<Garment> garments{garment_of(make_grid(6, 6, 0.3f, 0.3f, 0.21f)),
                                       garment_of(make_grid(8, 8, 0.3f, 0.3f, 0.21f))};
   const std::vector<Body> bodies(2, body);
-  SimParams p = batch_params();
+  const Solver solver = GENERATE(Solver::gauss_seidel, Solver::jacobi);
+  INFO("solver " << solver_name(solver));
+  SimParams p = with_solver(batch_params(), solver);
   p.iterations = 5;
   cuda::BatchSimulator<Verlet> batch(garments, bodies, p);
   REQUIRE(batch.fused());

@@ -14,6 +14,7 @@
 #include "tryon/io/gltf.hpp"
 #include "tryon/io/mesh.hpp"
 #include "tryon/io/scene.hpp"
+#include "tryon/io/scene_setup.hpp"
 #include "tryon/simulator.hpp"
 
 using namespace tryon;
@@ -244,6 +245,15 @@ TEST_CASE("scene: keys are checked and paths resolved", "[io]") {
   REQUIRE_THROWS_WITH(io::parse_scene(R"({"body": {"sequence": "x"}, "garments": [{"mesh": "a.obj"}], "frame_path": "fast"})",
                                       "p.json", "/d"),
                       Catch::Contains("p.json: tryon: unknown frame path 'fast'"));
+  REQUIRE(s.solver == "gauss_seidel");
+  REQUIRE(io::sim_params(s, 25.f).solver == Solver::gauss_seidel);
+  const io::Scene jacobi = io::parse_scene(
+      R"({"body": {"sequence": "x"}, "garments": [{"mesh": "a.obj"}], "solver": "jacobi", "relaxation": 1.2})", "s.json", "/d");
+  REQUIRE(io::sim_params(jacobi, 25.f).solver == Solver::jacobi);
+  REQUIRE(io::sim_params(jacobi, 25.f).relaxation_in_effect() == 1.2f);
+  REQUIRE_THROWS_WITH(io::parse_scene(R"({"body": {"sequence": "x"}, "garments": [{"mesh": "a.obj"}], "solver": "sor"})",
+                                      "q.json", "/d"),
+                      Catch::Contains("q.json: tryon: unknown solver 'sor'"));
   REQUIRE_THROWS_WITH(io::load_scene("/nonexistent.json", "/d"), Catch::Contains("/nonexistent.json: no such file"));
 }
 

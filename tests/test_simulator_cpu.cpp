@@ -125,11 +125,14 @@ TEST_CASE("cpu: a batch equals single runs", "[sim][batch]") {
   const std::vector<BatchPair>& scenes = b.pairs;
   const std::vector<Garment>& garments = b.garments;
   const std::vector<Body>& bodies = b.bodies;
-  BatchSimulator<CpuBackend, Verlet, Lbvh> batch(garments, bodies, batch_params());
+  const Solver solver = GENERATE(Solver::gauss_seidel, Solver::jacobi);
+  INFO("solver " << solver_name(solver));
+  const SimParams p = with_solver(batch_params(), solver);
+  BatchSimulator<CpuBackend, Verlet, Lbvh> batch(garments, bodies, p);
   REQUIRE(batch.size() == pairs);
   REQUIRE_FALSE(batch.fused());  // no fused path on the CPU
   std::vector<std::unique_ptr<CpuVerlet>> singles;
-  for (int k = 0; k < pairs; ++k) singles.emplace_back(new CpuVerlet(garments[k], bodies[k], batch_params()));
+  for (int k = 0; k < pairs; ++k) singles.emplace_back(new CpuVerlet(garments[k], bodies[k], p));
   int feature_points = 0;
   for (int f = 1; f <= frames; ++f) {
     std::vector<MatrixX3f> poses;
@@ -179,4 +182,47 @@ TEST_CASE("cpu: the fused frame path is an error on the CPU", "[sim]") {
   REQUIRE(sim.frame_path() == FramePath::multi_kernel);
   REQUIRE(frame_path_by_name("fused") == FramePath::fused);
   REQUIRE_THROWS_WITH(frame_path_by_name("fast"), Catch::Contains("unknown frame path"));
+}
+
+// The Jacobi solver: a substep in one pass per vertex. Free fall (both
+// parities of the buffer pairs), pins, settling, determinism and the drape
+// hold as for Gauss-Seidel; it is a different solver, and a softer one per
+// iteration (docs/solvers.md has the measurements).
+TEST_CASE("cpu: the Jacobi solver", "[sim][jacobi]") {
+  using namespace scenarios;
+  SimParams p = jacobi_params();
+  REQUIRE(p.relaxation_in_effect() == kJacobiRelaxation);
+  REQUIRE(SimParams{}.relaxation_in_effect() == 1.f);
+  REQUIRE(solver_by_name("jacobi") == Solver::jacobi);
+  REQUIRE_THROWS_WITH(solver_by_name("newton"), Catch::Contains("unknown solver 'newton'"));
+  SECTION("free fall, odd and even substep counts") {
+    for (int iterations : {25, 24, 1}) {
+      INFO(iterations << " iterations");
+      p.iterations = iterations;
+      free_fall<CpuVerlet>(p);
+      free_fall<CpuXpbd>(p);
+    }
+  }
+  SECTION("hanging cloth") { hanging_cloth<CpuVerlet>(p); }
+  SECTION("bitwise determinism") { determinism<CpuVerlet>(p); }
+  SECTION("drape on a sphere") {
+    const TriMesh sphere = make_sphere({0.f, 0.f, 0.f}, 0.3f, 48, 24);
+    const TriMesh cloth = make_grid(40, 40, 1.0f, 1.0f, 0.35f);
+    auto drape = [&](Solver s) {
+      CpuVerlet sim(garment_of(cloth), body_of(sphere), with_solver(SimParams{}, s));
+      for (int f = 0; f < 60; ++f) sim.step(body_of(sphere).rest_vertices);
+      REQUIRE(sim.stats().contacts > 100);
+      return std::make_pair(sim.measure(), sim.positions());
+    };
+    const auto [jq, jx] = drape(Solver::jacobi);
+    const auto [gq, gx] = drape(Solver::gauss_seidel);
+    INFO("mean strain: Jacobi " << jq.mean_strain << ", Gauss-Seidel " << gq.mean_strain);
+    REQUIRE(jq.finite);
+    REQUIRE(jq.inside == 0);
+    REQUIRE(jq.mean_strain < 0.05);
+    REQUIRE(jq.max_strain < 0.25);
+    // Not the Gauss-Seidel result under another name: softer, and elsewhere.
+    REQUIRE(jq.mean_strain > gq.mean_strain);
+    REQUIRE((jx - gx).cwiseAbs().maxCoeff() > 1e-3);
+  }
 }

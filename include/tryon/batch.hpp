@@ -51,7 +51,7 @@ class BatchSimulator {
     packed_.resize(input_offsets_.back());
     packed_joints_host_.resize(joint_offsets_.back());
     packed_joints_.resize(joint_offsets_.back());
-    choose_path(params.frame_path);
+    choose_path(params.frame_path, params.solver);
   }
 
   int size() const { return static_cast<int>(instances_.size()); }
@@ -129,18 +129,20 @@ class BatchSimulator {
   // positions fit in a block's shared memory; else pair by pair (or an
   // error, when the parameters ask for the fused path; on a backend without
   // one, each pair's Simulator has refused it already).
-  void choose_path(FramePath path) {
+  void choose_path(FramePath path, Solver solver) {
     if constexpr (Backend::has_fused_path) {
       if (path == FramePath::multi_kernel) return;
       const std::size_t limit = backend_.fused_shared_limit();
+      // Gauss-Seidel keeps one position a vertex there, Jacobi two.
+      const std::size_t per_vertex = (solver == Solver::jacobi ? 2 : 1) * sizeof(Vec3);
       for (std::size_t i = 0; i < instances_.size(); ++i) {
-        const std::size_t bytes = static_cast<std::size_t>(instances_[i]->num_vertices()) * sizeof(Vec3);
+        const std::size_t bytes = static_cast<std::size_t>(instances_[i]->num_vertices()) * per_vertex;
         if (bytes > limit) {
           if (path == FramePath::fused)
             throw InputError("BatchSimulator: SimParams::frame_path = fused: pair " + std::to_string(i) + "'s " +
                              std::to_string(instances_[i]->num_vertices()) + " vertices need " +
                              std::to_string(bytes) + " bytes of shared memory, the device allows " +
-                             std::to_string(limit) + " a block (about " + std::to_string(limit / sizeof(Vec3)) +
+                             std::to_string(limit) + " a block (about " + std::to_string(limit / per_vertex) +
                              " vertices); use automatic or multi_kernel");
           return;
         }

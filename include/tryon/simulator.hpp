@@ -29,6 +29,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cfloat>
+#include <climits>
 #include <cmath>
 #include <memory>
 #include <string>
@@ -217,6 +218,16 @@ class Simulator {
 
     x_.upload(start);
     x_prev_.upload(start);
+    if (params_.solver == Solver::jacobi) {
+      if (topology_.constraints.size() > static_cast<std::size_t>(INT_MAX / 4))
+        throw InputError("garment: " + std::to_string(topology_.constraints.size()) +
+                         " constraints are more than the Jacobi solver indexes (" + std::to_string(INT_MAX / 4) + ")");
+      const VertexConstraints vc = build_vertex_constraints(topology_.constraints, num_vertices_);
+      constraint_offsets_.upload(vc.offsets);
+      vertex_constraints_.upload(vc.entries);
+      x_second_.upload(start);
+      x_prev_second_.upload(start);
+    }
     pin_target_.upload(start);
     attach_.upload(attach);
     inv_mass_.upload(topology_.inv_mass);
@@ -509,19 +520,27 @@ class Simulator {
     const float h = params_.frame_dt / static_cast<float>(params_.iterations);
     const float keep = fmaxf(0.f, 1.f - params_.material.damping * h);
     const int n = params_.iterations, refreshes = std::min(params_.contact_refreshes, n - 1);
+    const Integrate<Integrator> integrate{x_.data(), x_prev_.data(), inv_mass_.data(), pin_target_.data(),
+                                          attach_.data(), body_cur_.data(), body_tris_.data(), face_normals_.data(),
+                                          params_.gravity, h, keep};
+    const Collide collide{x_.data(), x_prev_.data(), inv_mass_.data(), attach_.data(), body_view(),
+                          edge_neighbor_.data(), candidate_.data(), params_.thickness, params_.friction_static,
+                          params_.friction_kinetic, contact_.data()};
+    const float relaxation = params_.relaxation_in_effect();
     return ClothFrame<Integrator, View>{
         FeaturePoints<View>{x_.data(), x_prev_.data(), inv_mass_.data(), body_prev_.data(), body_cur_.data(),
                             body_tris_.data(), dbvh_.view(), params_.thickness, hit_.data()},
         ContactCandidates<View>{x_.data(), x_prev_.data(), inv_mass_.data(), attach_.data(), body_view(),
                                 sbvh_.view(), params_.collision_radius, static_cast<float>(n), candidate_.data()},
-        Integrate<Integrator>{x_.data(), x_prev_.data(), inv_mass_.data(), pin_target_.data(), attach_.data(),
-                              body_cur_.data(), body_tris_.data(), face_normals_.data(), params_.gravity, h, keep},
+        integrate,
         ProjectColour<Integrator>{x_.data(), inv_mass_.data(), constraints_.data(), type_stiffness_.data(),
-                                  type_compliance_.data(), h, params_.relaxation},
+                                  type_compliance_.data(), h, relaxation},
         ApplyTethers{x_.data(), tethers_.data()},
-        Collide{x_.data(), x_prev_.data(), inv_mass_.data(), attach_.data(), body_view(), edge_neighbor_.data(),
-                candidate_.data(), params_.thickness, params_.friction_static, params_.friction_kinetic,
-                contact_.data()},
+        collide,
+        JacobiSubstep<Integrator>{integrate, x_second_.data(), x_prev_second_.data(), constraints_.data(),
+                                  constraint_offsets_.data(), vertex_constraints_.data(), type_stiffness_.data(),
+                                  type_compliance_.data(), relaxation, has_tethers_ ? tethers_.data() : nullptr,
+                                  collide},
         colour_offsets_.data(),
         counters_.data(),
         static_cast<int>(topology_.colour_offsets.size()) - 1,
@@ -530,7 +549,8 @@ class Simulator {
         refreshes,
         refreshes > 0 ? (n - 1 + refreshes - 1) / refreshes : 1,
         params_.feature_points,
-        has_tethers_};
+        has_tethers_,
+        params_.solver == Solver::jacobi};
   }
 
   // The whole frame as one program for the fused path; `input` and
@@ -588,6 +608,9 @@ class Simulator {
   MeshReport garment_report_, body_report_;
   std::vector<Vec3> body_vertices_host_;
   Buffer<Vec3> x_, x_prev_, pin_target_;
+  // Jacobi only: the second pair of positions, and the constraints of each vertex.
+  Buffer<Vec3> x_second_, x_prev_second_;
+  Buffer<int> constraint_offsets_, vertex_constraints_;
   Buffer<Attachment> attach_;
   Buffer<float> inv_mass_, type_stiffness_, type_compliance_, scratch_;
   Buffer<DistanceConstraint> constraints_;

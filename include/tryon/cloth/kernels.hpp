@@ -200,22 +200,50 @@ struct Integrate {
   Vec3 gravity;
   float h;
   float velocity_keep;  // 1 - damping over this substep
-  TRYON_HOT TRYON_HD void operator()(int i) const {
+  // Where vertex i is after this substep's prediction, from x and x_prev.
+  TRYON_HOT TRYON_HD Vec3 predicted(int i) const {
     if (inv_mass[i] == 0.f) {
       const Attachment a = attach[i];
-      Vec3 target = pin_target[i];
-      if (a.triangle >= 0) {
-        const Tri f = body_tris[a.triangle];
-        target = body_verts[f.a] * a.u + body_verts[f.b] * a.v + body_verts[f.c] * a.w +
-                 body_face_normals[a.triangle] * a.offset;
-      }
-      x[i] = target;
-      x_prev[i] = target;
-      return;
+      if (a.triangle < 0) return pin_target[i];
+      const Tri f = body_tris[a.triangle];
+      return body_verts[f.a] * a.u + body_verts[f.b] * a.v + body_verts[f.c] * a.w +
+             body_face_normals[a.triangle] * a.offset;
     }
-    const Vec3 cur = x[i];
-    x[i] = Integrator::predict(cur, x_prev[i], gravity, h, velocity_keep);
-    x_prev[i] = cur;
+    return Integrator::predict(x[i], x_prev[i], gravity, h, velocity_keep);
+  }
+  // Pinned and attached vertices are placed with no velocity.
+  TRYON_HOT TRYON_HD void operator()(int i) const {
+    const Vec3 p = predicted(i);
+    x_prev[i] = inv_mass[i] == 0.f ? p : x[i];
+    x[i] = p;
+  }
+};
+
+// The Lagrange step of constraint k with its vertices at p[slot] and inverse
+// masses w[slot]: slot s moves by dir * (sign(s) * lambda * k.weight[s] * w[s]),
+// sign +1 for the first end (slots 0, 1), -1 for the second. lambda is 0
+// where the constraint cannot act (no free vertex, or the ends coincide).
+struct ConstraintStep {
+  Vec3 dir;
+  float lambda;
+  float strength;  // the share of the violation that the step removes, in [0, 1]
+
+  template <class Integrator>
+  TRYON_HOT TRYON_HD static ConstraintStep of(const DistanceConstraint& k, const Vec3* p, const float* w,
+                                              float stiffness, float compliance, float h, float relaxation) {
+    Vec3 end0{0.f, 0.f, 0.f}, end1{0.f, 0.f, 0.f};
+    float w_sum = 0.f;
+    for (int s = 0; s < 4; ++s) {
+      if (k.v[s] < 0) continue;
+      if (s < 2) end0 += p[s] * k.weight[s]; else end1 += p[s] * k.weight[s];
+      w_sum += w[s] * k.weight[s] * k.weight[s];
+    }
+    const Vec3 d = end0 - end1;
+    const float len = length(d);
+    if (!(w_sum > 0.f) || !(len > 1e-12f)) return ConstraintStep{Vec3{0.f, 0.f, 0.f}, 0.f, 0.f};
+    return ConstraintStep{d * (1.f / len),
+                          relaxation * Integrator::correction(len - k.rest, w_sum, stiffness, compliance, h),
+                          -Integrator::correction(1.f, w_sum, stiffness, compliance, h) * w_sum};
   }
 };
 
@@ -251,24 +279,19 @@ struct ProjectColour {
       return;
     }
     Vec3 p[4] = {};
-    Vec3 end0{0.f, 0.f, 0.f}, end1{0.f, 0.f, 0.f};
-    float w_sum = 0.f;
-    for (int s = 0; s < 4; ++s) {
-      if (k.v[s] < 0) continue;
-      p[s] = x[k.v[s]];
-      if (s < 2) end0 += p[s] * k.weight[s]; else end1 += p[s] * k.weight[s];
-      w_sum += inv_mass[k.v[s]] * k.weight[s] * k.weight[s];
-    }
-    const Vec3 d = end0 - end1;
-    const float len = length(d);
-    if (!(w_sum > 0.f) || !(len > 1e-12f)) return;
-    const Vec3 dir = d * (1.f / len);
-    const float lambda =
-        relaxation * Integrator::correction(len - k.rest, w_sum, type_stiffness[k.type], type_compliance[k.type], h);
+    float w[4] = {};
+    for (int s = 0; s < 4; ++s)
+      if (k.v[s] >= 0) {
+        p[s] = x[k.v[s]];
+        w[s] = inv_mass[k.v[s]];
+      }
+    const ConstraintStep step = ConstraintStep::of<Integrator>(k, p, w, type_stiffness[k.type], type_compliance[k.type], h,
+                                                            relaxation);
+    if (step.lambda == 0.f) return;
     for (int s = 0; s < 4; ++s) {
       if (k.v[s] < 0) continue;
       const float sign = s < 2 ? 1.f : -1.f;
-      x[k.v[s]] = p[s] + dir * (sign * lambda * k.weight[s] * inv_mass[k.v[s]]);
+      x[k.v[s]] = p[s] + step.dir * (sign * step.lambda * k.weight[s] * w[s]);
     }
   }
 };
@@ -283,11 +306,13 @@ struct ApplyTethers {
   const Tether* tethers;
   TRYON_HOT TRYON_HD void operator()(int i) const {
     const Tether t = tethers[i];
-    if (t.anchor < 0) return;
-    const Vec3 a = x[t.anchor];
-    const Vec3 d = x[i] - a;
+    if (t.anchor >= 0) x[i] = tethered(x[i], x[t.anchor], t.rest);
+  }
+  // p, no farther from the anchor than rest.
+  TRYON_HD static Vec3 tethered(Vec3 p, Vec3 anchor, float rest) {
+    const Vec3 d = p - anchor;
     const float len = length(d);
-    if (len > t.rest) x[i] = a + d * (t.rest / len);
+    return len > rest ? anchor + d * (rest / len) : p;
   }
 };
 
@@ -348,11 +373,19 @@ struct Collide {
   float mu_kinetic;
   int* contact;  // per vertex: the body triangle in contact, or -1
   TRYON_HOT TRYON_HD void operator()(int i) const {
+    Vec3 p = x[i], p_prev = x_prev[i];
+    if (resolve(i, p, p_prev)) {
+      x[i] = p;
+      x_prev[i] = p_prev;
+    }
+  }
+  // Vertex i at p (previous position p_prev) after the collision; whether
+  // either moved. Sets candidate[i] and contact[i].
+  TRYON_HOT TRYON_HD bool resolve(int i, Vec3& p, Vec3& p_prev) const {
     contact[i] = -1;
     int t = candidate[i];
     const bool attached = inv_mass[i] == 0.f;  // pinned vertices have no candidate
-    if (t < 0) return;
-    Vec3 p = x[i];
+    if (t < 0) return false;
     BodyContact c = triangle_contact(body, t, p);
     for (int step = 0; step < 8; ++step) {
       // Closest to the face interior: this triangle is the local nearest. On
@@ -384,15 +417,15 @@ struct Collide {
     candidate[i] = t;
     if (attached) {
       const float target = 0.25f * thickness;
-      if (!(c.distance < target) || c.distance < -thickness) return;
-      x[i] = p + c.normal * (target - c.distance);
+      if (!(c.distance < target) || c.distance < -thickness) return false;
+      p += c.normal * (target - c.distance);
       contact[i] = t;
-      return;
+      return true;
     }
-    if (!(c.distance < thickness)) return;
+    if (!(c.distance < thickness)) return false;
     const Vec3 n = c.normal;
     const float depth = thickness - c.distance;
-    Vec3 v = p - x_prev[i];
+    Vec3 v = p - p_prev;
     p += n * depth;
     v -= n * min_f(dot(v, n), 0.f);
     const Vec3 tangent = v - n * dot(v, n);
@@ -404,9 +437,91 @@ struct Collide {
       slip = tangent * -min_f(mu_kinetic * depth / t_len, 1.f);
     p += slip;
     v += slip;
-    x[i] = p;
-    x_prev[i] = p - v;
+    p_prev = p - v;
     contact[i] = t;
+    return true;
+  }
+};
+
+// One substep of the Jacobi solver (SimParams::solver), the whole substep
+// per vertex: from the positions of the substep before (integrate.x and
+// x_prev, read only) the vertex predicts itself and the vertices it shares a
+// constraint with, takes its part of each of its constraints' steps, averaged
+// over the constraints' strengths and scaled by `relaxation`, then its tether
+// and its collision, and writes x_out and x_prev_out. No vertex writes
+// another's state, so a substep is one parallel pass with no atomics and no
+// colour order (one kernel, against one a colour for Gauss-Seidel).
+template <class Integrator>
+struct JacobiSubstep {
+  Integrate<Integrator> integrate;  // x, x_prev: this substep's input
+  Vec3* x_out;
+  Vec3* x_prev_out;
+  const DistanceConstraint* constraints;
+  const int* constraint_offsets;   // per vertex, num_vertices + 1 (VertexConstraints)
+  const int* vertex_constraints;   // 4 * constraint + the vertex's slot in it
+  const float* type_stiffness;
+  const float* type_compliance;
+  float relaxation;
+  const Tether* tethers;  // null: no long-range attachments
+  Collide collide;        // its x and x_prev are not used
+
+  // The same substep from (x_out, x_prev_out) back into (x, x_prev).
+  TRYON_HD JacobiSubstep reversed() const {
+    JacobiSubstep r = *this;
+    r.integrate.x = x_out;
+    r.integrate.x_prev = x_prev_out;
+    r.x_out = integrate.x;
+    r.x_prev_out = integrate.x_prev;
+    return r;
+  }
+
+  TRYON_HOT TRYON_HD void operator()(int i) const {
+    const float* inv_mass = integrate.inv_mass;
+    const float wi = inv_mass[i];
+    Vec3 p = integrate.predicted(i);
+    if (wi > 0.f) {
+      Vec3 sum{0.f, 0.f, 0.f};
+      float strength = 0.f;
+      for (int e = constraint_offsets[i]; e < constraint_offsets[i + 1]; ++e) {
+        const int slot = vertex_constraints[e] & 3;
+        const DistanceConstraint k = constraints[vertex_constraints[e] >> 2];
+        Vec3 q[4] = {};
+        float w[4] = {};
+        for (int s = 0; s < 4; ++s)
+          if (k.v[s] >= 0) {
+            q[s] = s == slot ? p : integrate.predicted(k.v[s]);
+            w[s] = inv_mass[k.v[s]];
+          }
+        const ConstraintStep step =
+            ConstraintStep::of<Integrator>(k, q, w, type_stiffness[k.type], type_compliance[k.type], integrate.h, 1.f);
+        sum += step.dir * ((slot < 2 ? 1.f : -1.f) * step.lambda * k.weight[slot] * wi);
+        strength += step.strength;
+      }
+      // Averaging keeps a vertex pulled by many stiff constraints from
+      // overshooting; weak ones (bending) dilute the stiff ones little.
+      p += sum * (relaxation / max_f(strength, 1.f));
+      if (tethers) {
+        const Tether t = tethers[i];
+        if (t.anchor >= 0) p = ApplyTethers::tethered(p, integrate.predicted(t.anchor), t.rest);
+      }
+    }
+    Vec3 p_prev = wi == 0.f ? p : integrate.x[i];
+    collide.resolve(i, p, p_prev);
+    x_out[i] = p;
+    x_prev_out[i] = p_prev;
+  }
+};
+
+// The positions of the second buffer pair back into the first (after an odd
+// number of Jacobi substeps).
+struct CopyPositions {
+  const Vec3* from_x;
+  const Vec3* from_x_prev;
+  Vec3* x;
+  Vec3* x_prev;
+  TRYON_HD void operator()(int i) const {
+    x[i] = from_x[i];
+    x_prev[i] = from_x_prev[i];
   }
 };
 

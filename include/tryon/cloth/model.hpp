@@ -215,6 +215,28 @@ inline ClothTopology build_cloth_topology(const std::vector<Vec3>& rest, const s
   return topo;
 }
 
+// The constraints on each vertex, for the Jacobi solver's per-vertex gather:
+// CSR over the vertices, each entry 4 * constraint + the vertex's slot in it,
+// in constraint order (so the sum over them has a fixed order).
+struct VertexConstraints {
+  std::vector<int> offsets;  // num_vertices + 1
+  std::vector<int> entries;
+};
+inline VertexConstraints build_vertex_constraints(const std::vector<DistanceConstraint>& constraints, int num_vertices) {
+  VertexConstraints vc;
+  vc.offsets.assign(num_vertices + 1, 0);
+  for (const DistanceConstraint& k : constraints)
+    for (int s = 0; s < 4; ++s)
+      if (k.v[s] >= 0) ++vc.offsets[k.v[s] + 1];
+  for (int i = 0; i < num_vertices; ++i) vc.offsets[i + 1] += vc.offsets[i];
+  vc.entries.resize(vc.offsets[num_vertices]);
+  std::vector<int> fill(vc.offsets.begin(), vc.offsets.end() - 1);
+  for (std::size_t c = 0; c < constraints.size(); ++c)
+    for (int s = 0; s < 4; ++s)
+      if (constraints[c].v[s] >= 0) vc.entries[fill[constraints[c].v[s]]++] = 4 * static_cast<int>(c) + s;
+  return vc;
+}
+
 // A long-range attachment (Kim, Chentanez and Mueller 2012): a free vertex
 // may be no farther from its anchor (the nearest pinned or attached vertex
 // along the fabric) than the rest path length between them.

@@ -62,6 +62,17 @@ struct Material {
 //    fit, else multi_kernel.
 enum class FramePath { automatic, multi_kernel, fused };
 
+// How the iterations solve the constraints (docs/solvers.md):
+//  - gauss_seidel: the constraints in colours (no two of a colour share a
+//    vertex), one colour after the other; converges fastest per iteration,
+//    but a substep is a stage per colour (16 for a garment with bending).
+//  - jacobi: every vertex at once from the last substep's positions, its
+//    constraints' steps averaged (JacobiSubstep); a substep is one stage
+//    (one kernel), so a frame has about a tenth of the stages.
+enum class Solver { gauss_seidel, jacobi };
+// Jacobi's default relaxation (measured in docs/solvers.md).
+constexpr float kJacobiRelaxation = 1.5f;
+
 struct SimParams {
   float frame_dt = 0.04f;  // seconds between body frames
   int iterations = 25;     // iterations of the static simulation per frame (each is a substep)
@@ -70,7 +81,11 @@ struct SimParams {
   float collision_radius = 0.02f;  // search radius for body contacts (m); at least the thickness
   float friction_static = 0.4f;
   float friction_kinetic = 0.3f;
-  float relaxation = 1.0f;  // over-relaxation of the Gauss-Seidel constraint projection
+  Solver solver = Solver::gauss_seidel;
+  // Over-relaxation of the constraint steps, in (0, 2): Gauss-Seidel's per
+  // colour; Jacobi's scales the averaged step (0: the solver's default, 1
+  // for Gauss-Seidel, kJacobiRelaxation for Jacobi).
+  float relaxation = 0.f;
   // Times the contact candidates are found again during a frame's iterations
   // (before the last one, and evenly spaced back from it; at most
   // iterations - 1): a nearest-triangle query a vertex each.
@@ -92,6 +107,7 @@ struct SimParams {
   Material material;
 
   void validate() const;
+  float relaxation_in_effect() const;
 };
 
 }  // namespace tryon

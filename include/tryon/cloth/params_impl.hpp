@@ -26,6 +26,18 @@ inline const char* frame_path_name(FramePath p) {
   return p == FramePath::fused ? "fused" : p == FramePath::multi_kernel ? "multi_kernel" : "automatic";
 }
 
+inline Solver solver_by_name(const std::string& name) {
+  if (name == "gauss_seidel") return Solver::gauss_seidel;
+  if (name == "jacobi") return Solver::jacobi;
+  throw InputError("tryon: unknown solver '" + name + "' (known: gauss_seidel, jacobi)");
+}
+inline const char* solver_name(Solver s) { return s == Solver::jacobi ? "jacobi" : "gauss_seidel"; }
+
+inline float SimParams::relaxation_in_effect() const {
+  if (relaxation > 0.f) return relaxation;
+  return solver == Solver::jacobi ? kJacobiRelaxation : 1.f;
+}
+
 inline void SimParams::validate() const {
   auto fail = [](const std::string& what) { throw InputError("tryon::SimParams: " + what); };
   if (!(frame_dt > 0.f) || !std::isfinite(frame_dt)) fail("frame_dt must be positive and finite");
@@ -34,7 +46,9 @@ inline void SimParams::validate() const {
   if (!(collision_radius >= thickness) || !std::isfinite(collision_radius))
     fail("collision_radius must be finite and at least the thickness");
   if (!(friction_static >= 0.f) || !(friction_kinetic >= 0.f)) fail("friction coefficients must be non-negative");
-  if (!(relaxation > 0.f && relaxation < 2.f)) fail("relaxation must be in (0, 2)");
+  if (!(relaxation == 0.f || (relaxation > 0.f && relaxation < 2.f)))
+    fail("relaxation must be in (0, 2), or 0 for the solver's default");
+  if (solver != Solver::gauss_seidel && solver != Solver::jacobi) fail("unknown solver");
   if (!is_finite(gravity)) fail("gravity must be finite");
   if (contact_refreshes < 0 || contact_refreshes > 10000)
     fail("contact_refreshes must be in [0, 10000], got " + std::to_string(contact_refreshes));

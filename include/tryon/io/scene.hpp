@@ -44,9 +44,10 @@ struct Scene {
   std::vector<GarmentSource> garments;
   int iterations = 25;
   float thickness = 0.004f;
-  float relaxation = 1.f;  // over-relaxation of the constraint projection (SimParams::relaxation)
+  float relaxation = 0.f;  // over-relaxation of the constraint steps (SimParams::relaxation; 0: the solver's default)
   int contact_refreshes = SimParams{}.contact_refreshes;
   std::string frame_path = "automatic";  // SimParams::frame_path, by name
+  std::string solver = "gauss_seidel";   // SimParams::solver, by name
   std::string material = "cotton", integrator = "verlet";
   bool feature_points = true, resolve_initial = false;
 };
@@ -110,7 +111,8 @@ inline Scene parse_scene(const std::string& text, const std::string& path, const
   Scene s;
   s.path = path;
   expect_keys(j, {"body", "garments", "frames", "iterations", "thickness", "material", "integrator",
-                  "feature_points", "resolve_initial_penetration", "relaxation", "contact_refreshes", "frame_path", "comment"},
+                  "feature_points", "resolve_initial_penetration", "relaxation", "contact_refreshes", "frame_path", "solver",
+                  "comment"},
               "the scene", path);
   if (!j.contains("body")) throw InputError(path + ": the scene has no body");
   if (!j.contains("garments")) throw InputError(path + ": the scene has no garments");
@@ -186,8 +188,10 @@ inline Scene parse_scene(const std::string& text, const std::string& path, const
   get(j, "relaxation", s.relaxation, "the scene", path);
   get(j, "contact_refreshes", s.contact_refreshes, "the scene", path);
   get(j, "frame_path", s.frame_path, "the scene", path);
+  get(j, "solver", s.solver, "the scene", path);
   try {
     frame_path_by_name(s.frame_path);
+    solver_by_name(s.solver);
   } catch (const InputError& e) {
     throw InputError(path + ": " + e.what());
   }
