@@ -1,5 +1,7 @@
 add_executable(example_drape_sphere drape_sphere.cpp)
 target_link_libraries(example_drape_sphere PRIVATE tryon::tryon)
+add_executable(example_compare_solvers compare_solvers.cpp)
+target_link_libraries(example_compare_solvers PRIVATE tryon::tryon)
 add_executable(example_drape_batch drape_batch.cpp)
 target_link_libraries(example_drape_batch PRIVATE tryon::tryon)
 if(TRYON_HAVE_CUDA)
