@@ -29,7 +29,6 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cfloat>
-#include <climits>
 #include <cmath>
 #include <memory>
 #include <string>
@@ -219,12 +218,11 @@ class Simulator {
     x_.upload(start);
     x_prev_.upload(start);
     if (params_.solver == Solver::jacobi) {
-      if (topology_.constraints.size() > static_cast<std::size_t>(INT_MAX / 4))
-        throw InputError("garment: " + std::to_string(topology_.constraints.size()) +
-                         " constraints are more than the Jacobi solver indexes (" + std::to_string(INT_MAX / 4) + ")");
       const VertexConstraints vc = build_vertex_constraints(topology_.constraints, num_vertices_);
-      constraint_offsets_.upload(vc.offsets);
-      vertex_constraints_.upload(vc.entries);
+      vertex_constraint_offsets_.upload(vc.offsets);
+      vertex_constraints_.upload(vc.constraints);
+      vertex_factors_.upload(vc.factors);
+      jacobi_steps_.resize(topology_.constraints.size());
       x_second_.upload(start);
       x_prev_second_.upload(start);
     }
@@ -538,13 +536,14 @@ class Simulator {
         ApplyTethers{x_.data(), tethers_.data()},
         collide,
         JacobiSubstep<Integrator>{integrate, x_second_.data(), x_prev_second_.data(), constraints_.data(),
-                                  constraint_offsets_.data(), vertex_constraints_.data(), type_stiffness_.data(),
-                                  type_compliance_.data(), relaxation, has_tethers_ ? tethers_.data() : nullptr,
-                                  collide},
+                                  type_stiffness_.data(), type_compliance_.data(), jacobi_steps_.data(),
+                                  vertex_constraint_offsets_.data(), vertex_constraints_.data(), vertex_factors_.data(),
+                                  relaxation, has_tethers_ ? tethers_.data() : nullptr, collide},
         colour_offsets_.data(),
         counters_.data(),
         static_cast<int>(topology_.colour_offsets.size()) - 1,
         num_vertices_,
+        static_cast<int>(topology_.constraints.size()),
         n,
         refreshes,
         refreshes > 0 ? (n - 1 + refreshes - 1) / refreshes : 1,
@@ -608,9 +607,12 @@ class Simulator {
   MeshReport garment_report_, body_report_;
   std::vector<Vec3> body_vertices_host_;
   Buffer<Vec3> x_, x_prev_, pin_target_;
-  // Jacobi only: the second pair of positions, and the constraints of each vertex.
+  // Jacobi only: the second pair of positions, each constraint's step, and
+  // the constraints of each vertex (VertexConstraints).
   Buffer<Vec3> x_second_, x_prev_second_;
-  Buffer<int> constraint_offsets_, vertex_constraints_;
+  Buffer<JacobiStep> jacobi_steps_;
+  Buffer<int> vertex_constraint_offsets_, vertex_constraints_;
+  Buffer<float> vertex_factors_;
   Buffer<Attachment> attach_;
   Buffer<float> inv_mass_, type_stiffness_, type_compliance_, scratch_;
   Buffer<DistanceConstraint> constraints_;

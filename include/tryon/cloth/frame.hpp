@@ -89,9 +89,10 @@ struct BodyPoseFrame {
 //   1. feature points (FeaturePoints on the D-BVH), or none;
 //   2. each vertex's contact candidate on the S-BVH;
 //   3. `iterations` substeps: with Gauss-Seidel, Integrate, the constraint
-//      colours (ProjectColour), ApplyTethers, Collide; with Jacobi, one
-//      JacobiSubstep, from one pair of position buffers into the other and
-//      back (after an odd count, CopyPositions brings them home). The
+//      colours (ProjectColour), ApplyTethers, Collide; with Jacobi,
+//      JacobiConstraintSteps and JacobiSubstep, from one pair of position
+//      buffers into the other and back (after an odd count, CopyPositions
+//      brings them home). The
 //      candidates are found again `refreshes` times, before the last
 //      iteration and every `spacing` back;
 //   4. the counts of feature points and contacts into counters[0] and [1].
@@ -106,7 +107,7 @@ struct ClothFrame {
   JacobiSubstep<Integrator> jacobi;  // reads the first pair (x, x_prev), writes the second
   const int* colour_offsets;  // backend memory, num_colours + 1 entries
   int* counters;
-  int num_colours, num_vertices, iterations, refreshes, spacing;
+  int num_colours, num_vertices, num_constraints, iterations, refreshes, spacing;
   bool feature_points, has_tethers, use_jacobi;
 
   // The same frame with the positions read and written at `x`, and the
@@ -146,10 +147,9 @@ struct ClothFrame {
     for (int it = 0; it < iterations; ++it) {
       if (refresh_before(it)) find_candidates(ex, iterations - it, second);
       if (use_jacobi) {
-        if (second)
-          ex.for_each(num_vertices, jacobi.reversed());
-        else
-          ex.for_each(num_vertices, jacobi);
+        const JacobiSubstep<Integrator> pass = second ? jacobi.reversed() : jacobi;
+        ex.for_each(num_constraints, pass.constraint_steps());
+        ex.for_each(num_vertices, pass);
         second = !second;
         continue;
       }

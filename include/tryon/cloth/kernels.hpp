@@ -443,27 +443,63 @@ struct Collide {
   }
 };
 
-// One substep of the Jacobi solver (SimParams::solver), the whole substep
-// per vertex: from the positions of the substep before (integrate.x and
-// x_prev, read only) the vertex predicts itself and the vertices it shares a
-// constraint with, takes its part of each of its constraints' steps, averaged
-// over the constraints' strengths and scaled by `relaxation`, then its tether
-// and its collision, and writes x_out and x_prev_out. No vertex writes
-// another's state, so a substep is one parallel pass with no atomics and no
-// colour order (one kernel, against one a colour for Gauss-Seidel).
+// The Jacobi solver (SimParams::solver): a substep in two passes, both
+// reading the positions of the substep before (x and x_prev, read only).
+//  1. JacobiConstraintSteps, per constraint: its step at the predicted
+//     positions of its vertices.
+//  2. JacobiSubstep, per vertex: its predicted position plus its parts of
+//     its constraints' steps, averaged over their strengths and scaled by
+//     `relaxation`; then its tether and its collision; written to x_out and
+//     x_prev_out.
+// No thread writes another's state, so there are no atomics and no colours:
+// two stages a substep, against one a colour for Gauss-Seidel.
+struct JacobiStep {
+  Vec3 move;       // ConstraintStep dir * lambda: the first end moves by move * weight * w
+  float strength;  // ConstraintStep::strength
+};
+
+template <class Integrator>
+struct JacobiConstraintSteps {
+  Integrate<Integrator> integrate;  // x, x_prev: the substep's input
+  const DistanceConstraint* constraints;
+  const float* type_stiffness;
+  const float* type_compliance;
+  JacobiStep* steps;  // per constraint
+  TRYON_HOT TRYON_HD void operator()(int c) const {
+    const DistanceConstraint k = constraints[c];
+    Vec3 q[4] = {};
+    float w[4] = {};
+    for (int s = 0; s < 4; ++s)
+      if (k.v[s] >= 0) {
+        q[s] = integrate.predicted(k.v[s]);
+        w[s] = integrate.inv_mass[k.v[s]];
+      }
+    const ConstraintStep step =
+        ConstraintStep::of<Integrator>(k, q, w, type_stiffness[k.type], type_compliance[k.type], integrate.h, 1.f);
+    steps[c] = JacobiStep{step.dir * step.lambda, step.strength};
+  }
+};
+
 template <class Integrator>
 struct JacobiSubstep {
   Integrate<Integrator> integrate;  // x, x_prev: this substep's input
   Vec3* x_out;
   Vec3* x_prev_out;
   const DistanceConstraint* constraints;
-  const int* constraint_offsets;   // per vertex, num_vertices + 1 (VertexConstraints)
-  const int* vertex_constraints;   // 4 * constraint + the vertex's slot in it
   const float* type_stiffness;
   const float* type_compliance;
+  JacobiStep* steps;                     // per constraint, from pass 1
+  const int* vertex_offsets;             // VertexConstraints: per vertex, num_vertices + 1
+  const int* vertex_constraints;         // the constraints on each vertex
+  const float* vertex_factors;           // +-weight of the vertex in each
   float relaxation;
   const Tether* tethers;  // null: no long-range attachments
   Collide collide;        // its x and x_prev are not used
+
+  // Pass 1 of this substep.
+  TRYON_HD JacobiConstraintSteps<Integrator> constraint_steps() const {
+    return JacobiConstraintSteps<Integrator>{integrate, constraints, type_stiffness, type_compliance, steps};
+  }
 
   // The same substep from (x_out, x_prev_out) back into (x, x_prev).
   TRYON_HD JacobiSubstep reversed() const {
@@ -476,25 +512,14 @@ struct JacobiSubstep {
   }
 
   TRYON_HOT TRYON_HD void operator()(int i) const {
-    const float* inv_mass = integrate.inv_mass;
-    const float wi = inv_mass[i];
+    const float wi = integrate.inv_mass[i];
     Vec3 p = integrate.predicted(i);
     if (wi > 0.f) {
       Vec3 sum{0.f, 0.f, 0.f};
       float strength = 0.f;
-      for (int e = constraint_offsets[i]; e < constraint_offsets[i + 1]; ++e) {
-        const int slot = vertex_constraints[e] & 3;
-        const DistanceConstraint k = constraints[vertex_constraints[e] >> 2];
-        Vec3 q[4] = {};
-        float w[4] = {};
-        for (int s = 0; s < 4; ++s)
-          if (k.v[s] >= 0) {
-            q[s] = s == slot ? p : integrate.predicted(k.v[s]);
-            w[s] = inv_mass[k.v[s]];
-          }
-        const ConstraintStep step =
-            ConstraintStep::of<Integrator>(k, q, w, type_stiffness[k.type], type_compliance[k.type], integrate.h, 1.f);
-        sum += step.dir * ((slot < 2 ? 1.f : -1.f) * step.lambda * k.weight[slot] * wi);
+      for (int e = vertex_offsets[i]; e < vertex_offsets[i + 1]; ++e) {
+        const JacobiStep step = steps[vertex_constraints[e]];
+        sum += step.move * (vertex_factors[e] * wi);
         strength += step.strength;
       }
       // Averaging keeps a vertex pulled by many stiff constraints from

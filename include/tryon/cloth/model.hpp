@@ -216,11 +216,13 @@ inline ClothTopology build_cloth_topology(const std::vector<Vec3>& rest, const s
 }
 
 // The constraints on each vertex, for the Jacobi solver's per-vertex gather:
-// CSR over the vertices, each entry 4 * constraint + the vertex's slot in it,
-// in constraint order (so the sum over them has a fixed order).
+// CSR over the vertices, in constraint order (so the sum over them has a
+// fixed order), with the vertex's signed weight in each (+ on the first
+// end, - on the second).
 struct VertexConstraints {
-  std::vector<int> offsets;  // num_vertices + 1
-  std::vector<int> entries;
+  std::vector<int> offsets;      // num_vertices + 1
+  std::vector<int> constraints;  // constraint index
+  std::vector<float> factors;    // +-weight of the vertex in that constraint
 };
 inline VertexConstraints build_vertex_constraints(const std::vector<DistanceConstraint>& constraints, int num_vertices) {
   VertexConstraints vc;
@@ -229,11 +231,16 @@ inline VertexConstraints build_vertex_constraints(const std::vector<DistanceCons
     for (int s = 0; s < 4; ++s)
       if (k.v[s] >= 0) ++vc.offsets[k.v[s] + 1];
   for (int i = 0; i < num_vertices; ++i) vc.offsets[i + 1] += vc.offsets[i];
-  vc.entries.resize(vc.offsets[num_vertices]);
+  vc.constraints.resize(vc.offsets[num_vertices]);
+  vc.factors.resize(vc.offsets[num_vertices]);
   std::vector<int> fill(vc.offsets.begin(), vc.offsets.end() - 1);
   for (std::size_t c = 0; c < constraints.size(); ++c)
-    for (int s = 0; s < 4; ++s)
-      if (constraints[c].v[s] >= 0) vc.entries[fill[constraints[c].v[s]]++] = 4 * static_cast<int>(c) + s;
+    for (int s = 0; s < 4; ++s) {
+      const int v = constraints[c].v[s];
+      if (v < 0) continue;
+      vc.constraints[fill[v]] = static_cast<int>(c);
+      vc.factors[fill[v]++] = (s < 2 ? 1.f : -1.f) * constraints[c].weight[s];
+    }
   return vc;
 }
 
