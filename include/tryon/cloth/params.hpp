@@ -66,9 +66,10 @@ enum class FramePath { automatic, multi_kernel, fused };
 //  - gauss_seidel: the constraints in colours (no two of a colour share a
 //    vertex), one colour after the other; converges fastest per iteration,
 //    but a substep is a stage per colour (16 for a garment with bending).
-//  - jacobi: every vertex at once from the last substep's positions, its
-//    constraints' steps averaged (JacobiSubstep); a substep is one stage
-//    (one kernel), so a frame has about a tenth of the stages.
+//  - jacobi: every constraint, then every vertex, at once from the last
+//    substep's positions, each vertex's constraint steps averaged
+//    (JacobiSubstep); a substep is two stages, so a frame has about a
+//    seventh of Gauss-Seidel's.
 enum class Solver { gauss_seidel, jacobi };
 // Jacobi's default relaxation (measured in docs/solvers.md).
 constexpr float kJacobiRelaxation = 1.5f;
