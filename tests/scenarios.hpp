@@ -250,6 +250,14 @@ void bad_input() {
   bad = p;
   bad.thickness = -1.f;
   REQUIRE_THROWS_WITH(Sim(garment_of(cloth), body_of(sphere), bad), Catch::Contains("thickness"));
+  for (float relaxation : {-1.f, 2.f, std::nanf("")}) {
+    bad = p;
+    bad.relaxation = relaxation;
+    REQUIRE_THROWS_WITH(Sim(garment_of(cloth), body_of(sphere), bad), Catch::Contains("relaxation must be in (0, 2)"));
+  }
+  bad = p;
+  bad.solver = static_cast<Solver>(7);
+  REQUIRE_THROWS_WITH(Sim(garment_of(cloth), body_of(sphere), bad), Catch::Contains("unknown solver"));
   // A garment that starts inside the body: an error, unless asked to resolve.
   const TriMesh inside = make_grid(6, 6, 0.2f, 0.2f, 0.0f);
   REQUIRE_THROWS_WITH(Sim(garment_of(inside), body_of(sphere), p), Catch::Contains("start inside the body"));
