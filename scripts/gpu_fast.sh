@@ -10,7 +10,8 @@
 #   scenes    the Rumba dress on the GPU, fused and multi-kernel, each solver, with quality
 #   sanitize  compute-sanitizer memcheck on MEMCHECK_CASES (default: the fused
 #             and batch tests) and racecheck on RACECHECK_CASES (default: the
-#             small skinned batch, every phase of the block kernel), with
+#             [racecheck] cases: a small skinned batch, every phase of the
+#             block kernel, and a small garment on the cluster path), with
 #             TRYON_CUDA_GRAPHS=0 for racecheck (plain launches)
 set -uo pipefail
 # The logs go to /tmp/tryon-gpu-logs, and after each step into $OUT/logs.tgz (the device

@@ -360,6 +360,29 @@ TEST_CASE("cuda: a batch of skinned bodies equals single runs", "[cuda][batch]")
   REQUIRE_THROWS_WITH(batch.step_skinned(wrong), Catch::Contains("1 joint transforms for a skin of 2 joints"));
 }
 
+// Small enough for compute-sanitizer's racecheck: a single garment on the
+// cluster path (the cloth kernel across the blocks of a cluster), 6 frames
+// over every kind of frame, against the multi-kernel path.
+TEST_CASE("cuda: a small fused single garment for racecheck", "[cuda][fused][racecheck]") {
+  require_device();
+  using namespace scenarios;
+  const Solver solver = GENERATE(Solver::gauss_seidel, Solver::jacobi);
+  INFO("solver " << solver_name(solver));
+  SimParams p = with_solver(batch_params(), solver);
+  p.iterations = 5;
+  const BatchPair s = batch_pair(0);
+  GpuVerlet fused(s.garment, s.body, with_path(p, FramePath::fused));
+  GpuVerlet multi(s.garment, s.body, with_path(p, FramePath::multi_kernel));
+  REQUIRE(fused.frame_path() == FramePath::fused);
+  for (int f = 1; f <= 6; ++f) {
+    fused.step(s.pose(f));
+    multi.step(s.pose(f));
+    REQUIRE(fused.feature_point_triangles() == multi.feature_point_triangles());
+    REQUIRE(fused.contact_triangles() == multi.contact_triangles());
+  }
+  require_close(fused.positions(), multi.positions());
+}
+
 // Small enough for compute-sanitizer's racecheck: two skinned pairs, every
 // phase of the batch kernel (skinning, both refits, both rebuilds, the cloth
 // in shared memory) within 6 frames.
