@@ -92,9 +92,8 @@ struct BodyPoseFrame {
 //      colours (ProjectColour), ApplyTethers, Collide; with Jacobi,
 //      JacobiConstraintSteps and JacobiSubstep, from one pair of position
 //      buffers into the other and back (after an odd count, CopyPositions
-//      brings them home). The
-//      candidates are found again `refreshes` times, before the last
-//      iteration and every `spacing` back;
+//      brings them home). The candidates are found again `refreshes` times,
+//      before the last iteration and every `spacing` back;
 //   4. the counts of feature points and contacts into counters[0] and [1].
 template <class Integrator, class View>
 struct ClothFrame {
