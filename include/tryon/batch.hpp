@@ -51,7 +51,7 @@ class BatchSimulator {
     packed_.resize(input_offsets_.back());
     packed_joints_host_.resize(joint_offsets_.back());
     packed_joints_.resize(joint_offsets_.back());
-    choose_path(params.frame_path, params.solver);
+    choose_path(params.frame_path);
   }
 
   int size() const { return static_cast<int>(instances_.size()); }
@@ -129,12 +129,14 @@ class BatchSimulator {
   // positions fit in a block's shared memory; else pair by pair (or an
   // error, when the parameters ask for the fused path; on a backend without
   // one, each pair's Simulator has refused it already).
-  void choose_path(FramePath path, Solver solver) {
+  void choose_path(FramePath path) {
     if constexpr (Backend::has_fused_path) {
       if (path == FramePath::multi_kernel) return;
       const std::size_t limit = backend_.fused_shared_limit();
-      // Gauss-Seidel keeps one position a vertex there, Jacobi two.
-      const std::size_t per_vertex = (solver == Solver::jacobi ? 2 : 1) * sizeof(Vec3);
+      // Gauss-Seidel keeps one position a vertex there, Jacobi two (the
+      // pairs share their parameters, so the first pair's frame says).
+      const std::size_t per_vertex =
+          static_cast<std::size_t>(instances_.front()->cloth_frame().positions_per_vertex()) * sizeof(Vec3);
       for (std::size_t i = 0; i < instances_.size(); ++i) {
         const std::size_t bytes = static_cast<std::size_t>(instances_[i]->num_vertices()) * per_vertex;
         if (bytes > limit) {
