@@ -8,6 +8,9 @@
 #   bench     bench_cuda: frames on the mannequin (fused and multi-kernel),
 #             batches, LBVH builds (BENCH_FILTER), medians of 3 repetitions
 #   scenes    the Rumba dress on the GPU, fused and multi-kernel, each solver, with quality
+#   profile   ncu's time of every kernel of PROFILE_FRAMES (default 12) frames of
+#             the Rumba dress, multi-kernel path, each solver, summed by stage
+#             (scripts/ncu_table.py)
 #   sanitize  compute-sanitizer memcheck on MEMCHECK_CASES (default: the fused
 #             and batch tests) and racecheck on RACECHECK_CASES (default: the
 #             [racecheck] cases: a small skinned batch, every phase of the
@@ -51,6 +54,15 @@ for step in $STEPS; do
         echo "== rumba_dress, $path, $solver: exit $?"
         grep -vE '^\[' "$OUT/rumba_${path}_$solver.txt" | grep -E "device|time|D-BVH|feature|S-BVH|iterations|inside|penetration|strain|gap|fastest|NaN|within|check"
       done; done ;;
+    profile)
+      frames=${PROFILE_FRAMES:-12}
+      for solver in gauss_seidel jacobi; do
+        TRYON_CUDA_GRAPHS=0 timeout "${PROFILE_TIMEOUT:-120}" ncu --clock-control none --metrics gpu__time_duration.sum \
+          --csv --print-units base $D --scene examples/scenes/rumba_dress.json --backend cuda --frame-path multi_kernel \
+          --solver $solver --frames $frames --no-frames --out /tmp/out-profile > "$OUT/ncu_$solver.csv" 2>&1
+        echo "== ncu, rumba_dress, multi_kernel, $solver, $frames frames: exit $?"
+        python3 scripts/ncu_table.py "$OUT/ncu_$solver.csv" $frames | tee "$OUT/ncu_$solver.txt" | head -30
+      done ;;
     sanitize)
       for tool in memcheck racecheck; do
         if [ $tool = memcheck ]; then cases=${MEMCHECK_CASES:-[fused],[batch]}; else
