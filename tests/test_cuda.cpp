@@ -252,6 +252,33 @@ TEST_CASE("cuda: the fused and multi-kernel paths agree", "[cuda][fused]") {
   }
 }
 
+// The block size of the per-element launches changes no result: every
+// element is computed by one thread, whatever the block.
+TEST_CASE("cuda: results do not depend on the threads a block", "[cuda]") {
+  require_device();
+  using namespace scenarios;
+  REQUIRE_THROWS_WITH(cuda::set_threads_per_block(48), Catch::Contains("multiple of 32"));
+  REQUIRE_THROWS_WITH(cuda::set_threads_per_block(2048), Catch::Contains("multiple of 32"));
+  REQUIRE(cuda::threads_per_block() == 0);
+  const Solver solver = GENERATE(Solver::gauss_seidel, Solver::jacobi);
+  INFO("solver " << solver_name(solver));
+  const SimParams p = with_path(with_solver(batch_params(), solver), FramePath::multi_kernel);
+  const BatchPair s = batch_pair(0);
+  GpuVerlet small_blocks(s.garment, s.body, p), automatic(s.garment, s.body, p);
+  for (int f = 1; f <= 12; ++f) {
+    // The setting is read at launch (and kept by the graphs captured then).
+    cuda::set_threads_per_block(32);
+    small_blocks.step(s.pose(f));
+    small_blocks.synchronize();
+    cuda::set_threads_per_block(0);
+    automatic.step(s.pose(f));
+    REQUIRE(small_blocks.feature_point_triangles() == automatic.feature_point_triangles());
+    REQUIRE(small_blocks.contact_triangles() == automatic.contact_triangles());
+  }
+  const MatrixX3f a = small_blocks.positions(), b = automatic.positions();
+  REQUIRE((a - b).cwiseAbs().maxCoeff() == 0.f);
+}
+
 // A batch of N pairs, one launch a stage, gives the frames of N single runs.
 TEST_CASE("cuda: a batch equals single runs", "[cuda][batch]") {
   require_device();

@@ -22,6 +22,13 @@ bool available(std::string* reason) {
 
 std::size_t memory_in_use() { return cuda_detail::memory_account().in_use.load(); }
 void set_memory_limit(std::size_t bytes) { cuda_detail::memory_account().limit = bytes; }
+void set_threads_per_block(int threads) {
+  if (threads != 0 && (threads < 32 || threads > 1024 || threads % 32 != 0))
+    throw InputError("tryon::cuda::set_threads_per_block: " + std::to_string(threads) +
+                     " is not 0 (automatic) or a multiple of 32 from 32 to 1024");
+  cuda_detail::threads_per_block_setting() = threads;
+}
+int threads_per_block() { return cuda_detail::threads_per_block_setting().load(); }
 
 std::string device_name() {
   int device = 0;

@@ -29,6 +29,14 @@ std::string device_name();
 // fails, the allocation throws tryon::BackendError saying "out of GPU memory".
 std::size_t memory_in_use();
 void set_memory_limit(std::size_t bytes);
+// Threads a block of the per-element kernel launches, for the whole program:
+// 0 (the default) chooses per launch (256, fewer for small launches, so that
+// every multiprocessor gets work); otherwise a multiple of 32 up to 1024,
+// else tryon::InputError. A simulator's frames keep the size that was in
+// effect when their CUDA graphs were captured (its first frames). A tuning
+// and measuring knob: results do not depend on it.
+void set_threads_per_block(int threads);
+int threads_per_block();
 
 // A copy of a tree built on the GPU, for checks against the CPU backend.
 struct LbvhSnapshot {

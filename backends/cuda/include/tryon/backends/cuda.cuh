@@ -43,6 +43,12 @@ inline MemoryAccount& memory_account() {
   static MemoryAccount account;
   return account;
 }
+// Threads a block for the per-element launches (0: chosen per launch), for
+// the whole program: tryon::cuda::set_threads_per_block.
+inline std::atomic<int>& threads_per_block_setting() {
+  static std::atomic<int> threads{0};
+  return threads;
+}
 inline void* allocate(std::size_t bytes) {
   MemoryAccount& m = memory_account();
   const std::size_t limit = m.limit.load(), used = m.in_use.load();
@@ -254,6 +260,7 @@ class CudaBackend {
     int device = 0, shared = 0;
     TRYON_CUDA_CHECK(cudaGetDevice(&device));
     TRYON_CUDA_CHECK(cudaDeviceGetAttribute(&shared, cudaDevAttrMaxSharedMemoryPerBlockOptin, device));
+    TRYON_CUDA_CHECK(cudaDeviceGetAttribute(&multiprocessors_, cudaDevAttrMultiProcessorCount, device));
     // Less what the kernel's own shared variables take (BlockExec::count).
     fused_shared_limit_ = shared > 1024 ? static_cast<std::size_t>(shared) - 1024 : 0;
   }
@@ -267,10 +274,23 @@ class CudaBackend {
 
   cudaStream_t stream() const { return stream_; }
 
+  // Threads a block for a launch over n elements: 256, halved down to 64
+  // while the launch would not give every multiprocessor a block. A small
+  // garment's stages are bound by the latency of each thread's chain of
+  // loads, so spreading their warps over more multiprocessors (more L1
+  // bandwidth and more loads in flight) shortens them.
+  int threads_for(std::size_t n) const {
+    const int fixed = cuda_detail::threads_per_block_setting().load();
+    if (fixed > 0) return fixed;
+    int block = 256;
+    while (block > 64 && (n + block - 1) / block < static_cast<std::size_t>(multiprocessors_)) block /= 2;
+    return block;
+  }
+
   template <class F>
   void for_each(std::size_t n, const F& f) {
     if (n == 0) return;
-    const int block = 256;
+    const int block = threads_for(n);
     const int grid = static_cast<int>((n + block - 1) / block);
     cuda_detail::for_each_kernel<<<grid, block, 0, stream_>>>(static_cast<int>(n), f);
     TRYON_CUDA_CHECK(cudaGetLastError());
@@ -283,7 +303,7 @@ class CudaBackend {
     for (std::size_t g = 0; g + 1 < offsets.size(); ++g) {
       const int n = offsets[g + 1] - offsets[g];
       if (n == 0) continue;
-      const int block = 256;
+      const int block = threads_for(static_cast<std::size_t>(n));
       cuda_detail::for_each_offset_kernel<<<(n + block - 1) / block, block, 0, stream_>>>(offsets[g], n, f);
       TRYON_CUDA_CHECK(cudaGetLastError());
     }
@@ -519,6 +539,7 @@ class CudaBackend {
  private:
   cudaStream_t stream_ = nullptr;
   std::size_t fused_shared_limit_ = 0;
+  int multiprocessors_ = 1;
   void* staging_ = nullptr;  // pinned, for upload_async
   std::size_t staging_bytes_ = 0;
   cudaEvent_t staging_event_ = nullptr;
