@@ -251,7 +251,7 @@ class Simulator {
     body_cur_.upload(body_vertices_host_);
     face_normals_.resize(num_body_tris_);
     vertex_normals_.resize(num_body_vertices_);
-    edge_normals_.resize(3 * static_cast<std::size_t>(num_body_tris_));
+    body_triangles_.resize(num_body_tris_);
     tri_boxes_.resize(num_body_tris_);
     swept_boxes_.resize(num_body_tris_);
     hit_.resize(num_vertices_);
@@ -491,8 +491,7 @@ class Simulator {
 
  private:
   BodyView body_view() const {
-    return BodyView{body_cur_.data(), body_tris_.data(), face_normals_.data(), vertex_normals_.data(),
-                    edge_normals_.data(), num_body_tris_};
+    return BodyView{body_triangles_.data(), num_body_tris_};
   }
 
   // Normals, triangle boxes and the S-BVH of the body at the current pose.
@@ -507,8 +506,8 @@ class Simulator {
         FaceNormals{body_cur_.data(), body_tris_.data(), face_normals_.data()},
         VertexNormals{body_cur_.data(), body_tris_.data(), face_normals_.data(), vertex_offsets_.data(),
                       vertex_corners_.data(), vertex_normals_.data()},
-        EdgeNormals{face_normals_.data(), edge_neighbor_.data(), edge_normals_.data()},
-        TriangleBoxes{body_cur_.data(), body_tris_.data(), tri_boxes_.data()},
+        BodyTriangles{body_cur_.data(), body_tris_.data(), face_normals_.data(), vertex_normals_.data(),
+                      edge_neighbor_.data(), body_triangles_.data(), tri_boxes_.data()},
         num_body_tris_,
         num_body_vertices_,
         params_.feature_points};
@@ -522,7 +521,7 @@ class Simulator {
                                           attach_.data(), body_cur_.data(), body_tris_.data(), face_normals_.data(),
                                           params_.gravity, h, keep};
     const Collide collide{x_.data(), x_prev_.data(), inv_mass_.data(), attach_.data(), body_view(),
-                          edge_neighbor_.data(), candidate_.data(), params_.thickness, params_.friction_static,
+                          candidate_.data(), params_.thickness, params_.friction_static,
                           params_.friction_kinetic, contact_.data()};
     const float relaxation = params_.relaxation_in_effect();
     return ClothFrame<Integrator, View>{
@@ -624,7 +623,8 @@ class Simulator {
   Buffer<SkinInfluence> skin_influences_;
   Buffer<JointTransform> joints_;
   Buffer<int> edge_neighbor_, vertex_offsets_, vertex_corners_;
-  Buffer<Vec3> body_prev_, body_cur_, face_normals_, vertex_normals_, edge_normals_;
+  Buffer<Vec3> body_prev_, body_cur_, face_normals_, vertex_normals_;
+  Buffer<BodyTriangle> body_triangles_;
   Buffer<Aabb> tri_boxes_, swept_boxes_;
   Buffer<int> hit_, candidate_, contact_, flags_, counters_, colour_offsets_;
   typename Backend::Event events_[5];

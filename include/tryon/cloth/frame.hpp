@@ -59,14 +59,13 @@ struct LaunchExec {
 };
 
 // The body at pose k (in `cur`, pose k-1 in `prev`): the swept boxes of the
-// D-BVH, then normals and triangle boxes for the S-BVH. The trees themselves
-// are built or refitted by the BVH policy afterwards.
+// D-BVH, then normals, the triangles' records and boxes for the S-BVH. The
+// trees themselves are built or refitted by the BVH policy afterwards.
 struct BodyPoseFrame {
   SweptBoxes swept;  // skipped when feature points are off
   FaceNormals face_normals;
   VertexNormals vertex_normals;
-  EdgeNormals edge_normals;
-  TriangleBoxes boxes;
+  BodyTriangles triangles;
   int num_tris, num_vertices;
   bool feature_points;
 
@@ -80,8 +79,7 @@ struct BodyPoseFrame {
   TRYON_HD void pose(Exec& ex) const {
     ex.for_each(num_tris, face_normals);
     ex.for_each(num_vertices, vertex_normals);
-    ex.for_each(num_tris, edge_normals);
-    ex.for_each(num_tris, boxes);
+    ex.for_each(num_tris, triangles);
   }
 };
 

@@ -9,13 +9,21 @@
 
 namespace tryon {
 
-// The body at one pose, with the normals that decide inside from outside.
+// A body triangle at the current pose with what a contact with it needs:
+// its corners, the pseudo-normals of its seven features (they decide inside
+// from outside) and its neighbours. Gathered once a frame (BodyTriangles), so
+// that a contact reads one record instead of following triangle -> corners ->
+// normal -> neighbour, a chain of dependent loads that bounds the GPU's
+// per-vertex stages.
+struct BodyTriangle {
+  Vec3 corner[3];
+  Vec3 normal[7];   // by TriangleFeature: face, vertices a, b, c, edges ab, bc, ca
+  int neighbor[3];  // the triangles across ab, bc, ca; -1 on a border
+};
+
+// The body at one pose, as the contacts see it.
 struct BodyView {
-  const Vec3* verts;
-  const Tri* tris;
-  const Vec3* face_normals;    // per triangle
-  const Vec3* vertex_normals;  // angle-weighted, per vertex
-  const Vec3* edge_normals;    // 3 per triangle: ab, bc, ca
+  const BodyTriangle* triangles;
   int num_tris;
 };
 
@@ -52,25 +60,34 @@ struct VertexNormals {
   }
 };
 
-struct EdgeNormals {
-  const Vec3* face_normals;
-  const int* edge_neighbor;
-  Vec3* out;
-  TRYON_HD void operator()(int t) const {
-    for (int k = 0; k < 3; ++k) {
-      const int nb = edge_neighbor[3 * t + k];
-      out[3 * t + k] = nb >= 0 ? normalize_or_zero(face_normals[t] + face_normals[nb]) : face_normals[t];
-    }
-  }
-};
-
-struct TriangleBoxes {
+// Per triangle, after the face and vertex normals: its BodyTriangle (an
+// edge's pseudo-normal is the mean of the normals of the two triangles that
+// share it) and its box for the S-BVH.
+struct BodyTriangles {
   const Vec3* verts;
   const Tri* tris;
-  Aabb* out;
+  const Vec3* face_normals;
+  const Vec3* vertex_normals;
+  const int* edge_neighbor;  // 3 per triangle
+  BodyTriangle* out;
+  Aabb* boxes;
   TRYON_HD void operator()(int t) const {
     const Tri f = tris[t];
-    out[t] = triangle_aabb(verts[f.a], verts[f.b], verts[f.c]);
+    BodyTriangle& r = out[t];
+    r.corner[0] = verts[f.a];
+    r.corner[1] = verts[f.b];
+    r.corner[2] = verts[f.c];
+    const Vec3 n = face_normals[t];
+    r.normal[static_cast<int>(TriangleFeature::face)] = n;
+    r.normal[static_cast<int>(TriangleFeature::vertex_a)] = vertex_normals[f.a];
+    r.normal[static_cast<int>(TriangleFeature::vertex_b)] = vertex_normals[f.b];
+    r.normal[static_cast<int>(TriangleFeature::vertex_c)] = vertex_normals[f.c];
+    for (int k = 0; k < 3; ++k) {
+      const int nb = edge_neighbor[3 * t + k];
+      r.neighbor[k] = nb;
+      r.normal[static_cast<int>(TriangleFeature::edge_ab) + k] = nb >= 0 ? normalize_or_zero(n + face_normals[nb]) : n;
+    }
+    boxes[t] = triangle_aabb(r.corner[0], r.corner[1], r.corner[2]);
   }
 };
 
@@ -95,29 +112,16 @@ struct BodyContact {
   TriangleFeature feature;  // the part of the triangle that point lies on
 };
 
-TRYON_INLINE Vec3 pseudo_normal(const BodyView& body, int t, TriangleFeature f) {
-  const Tri tri = body.tris[t];
-  switch (f) {
-    case TriangleFeature::vertex_a: return body.vertex_normals[tri.a];
-    case TriangleFeature::vertex_b: return body.vertex_normals[tri.b];
-    case TriangleFeature::vertex_c: return body.vertex_normals[tri.c];
-    case TriangleFeature::edge_ab: return body.edge_normals[3 * t + 0];
-    case TriangleFeature::edge_bc: return body.edge_normals[3 * t + 1];
-    case TriangleFeature::edge_ca: return body.edge_normals[3 * t + 2];
-    default: return body.face_normals[t];
-  }
-}
-
 TRYON_INLINE float point_triangle_distance2(const BodyView& body, int t, Vec3 p) {
-  const Tri f = body.tris[t];
-  return length_squared(p - closest_point_on_triangle(p, body.verts[f.a], body.verts[f.b], body.verts[f.c]).point);
+  const Vec3* c = body.triangles[t].corner;
+  return length_squared(p - closest_point_on_triangle(p, c[0], c[1], c[2]).point);
 }
 
 // Signed distance to one body triangle, with the pseudo-normal of its closest feature.
 TRYON_INLINE BodyContact triangle_contact(const BodyView& body, int t, Vec3 p) {
-  const Tri f = body.tris[t];
-  const ClosestPoint cp = closest_point_on_triangle(p, body.verts[f.a], body.verts[f.b], body.verts[f.c]);
-  const Vec3 n = pseudo_normal(body, t, cp.feature);
+  const BodyTriangle& tri = body.triangles[t];
+  const ClosestPoint cp = closest_point_on_triangle(p, tri.corner[0], tri.corner[1], tri.corner[2]);
+  const Vec3 n = tri.normal[static_cast<int>(cp.feature)];
   const float d = length(p - cp.point);
   return BodyContact{t, dot(p - cp.point, n) < 0.f ? -d : d, cp.point, n, cp.feature};
 }
@@ -366,7 +370,6 @@ struct Collide {
   const float* inv_mass;
   const Attachment* attach;
   BodyView body;
-  const int* edge_neighbor;
   int* candidate;
   float thickness;
   float mu_static;
@@ -400,7 +403,7 @@ struct Collide {
       BodyContact next_c = c;
       float next_d2 = d2;
       for (int k = 0; k < 3; ++k) {
-        const int nb = edge_neighbor[3 * t + k];
+        const int nb = body.triangles[t].neighbor[k];
         if (!across[k] || nb < 0) continue;
         const BodyContact cn = triangle_contact(body, nb, p);
         const float dn = length_squared(p - cn.point);
