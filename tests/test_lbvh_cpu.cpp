@@ -133,8 +133,11 @@ TEST_CASE("LBVH queries equal brute force exactly, after build and refit", "[bvh
       std::mt19937 rng(n);
       std::uniform_real_distribution<float> d(-0.05f, 0.05f);
       for (Vec3& v : m.verts) v += Vec3{d(rng), d(rng), d(rng)};
+      const int depth = t.tree.status().depth;
+      REQUIRE(depth >= 2);
       t.refit(m.boxes());
       t.check();
+      REQUIRE(t.tree.status().depth == depth);  // a refit keeps the build's topology and depth
       require_same(t.nearest(m, pts, 0.3f), brute_nearest(m, pts, 0.3f));
       const auto hits2 = t.overlaps(queries, capacity, counts);
       const auto want2 = brute_overlaps(m.boxes(), queries);

@@ -44,6 +44,19 @@ TRYON_INLINE int atomic_add(int* address, int value) {
 #endif
 }
 
+// fetch_add with acquire-release order at device scope: the writes before it
+// are seen by the thread whose fetch_add comes after, and that thread sees
+// them (one instruction on the GPU instead of two fences around the add).
+TRYON_INLINE int atomic_add_acq_rel(int* address, int value) {
+#if defined(__CUDA_ARCH__)
+  int old;
+  asm volatile("atom.acq_rel.gpu.global.add.s32 %0, [%1], %2;" : "=r"(old) : "l"(address), "r"(value) : "memory");
+  return old;
+#else
+  return __atomic_fetch_add(address, value, __ATOMIC_ACQ_REL);
+#endif
+}
+
 TRYON_INLINE unsigned atomic_add(unsigned* address, unsigned value) {
 #if defined(__CUDA_ARCH__)
   return atomicAdd(address, value);
@@ -62,18 +75,6 @@ TRYON_INLINE int atomic_max(int* address, int value) {
                                       __ATOMIC_RELAXED)) {
   }
   return old;
-#endif
-}
-
-// Makes this thread's earlier writes visible to every other thread before it
-// signals them (the refit's counters need it: GPU L1 caches are not coherent).
-// On the host the atomics above already order memory (acquire-release), so
-// the fence only keeps the compiler from moving accesses across it.
-TRYON_INLINE void memory_fence() {
-#if defined(__CUDA_ARCH__)
-  __threadfence();
-#else
-  __atomic_thread_fence(__ATOMIC_ACQ_REL);
 #endif
 }
 

@@ -60,6 +60,7 @@ struct BuildTopology {
   int* left;
   int* right;
   int* parent;
+  int* sibling;
   TRYON_HD void operator()(int i) const {
     const int d = common_prefix(codes, n, i, i + 1) - common_prefix(codes, n, i, i - 1) >= 0 ? 1 : -1;
     const int delta_min = common_prefix(codes, n, i, i - d);
@@ -85,47 +86,54 @@ struct BuildTopology {
     right[i] = r_child;
     parent[l_child] = i;
     parent[r_child] = i;
+    sibling[l_child] = r_child;
+    sibling[r_child] = l_child;
   }
 };
 
 // One leaf: write its box, then walk up. The first child to arrive at a node
-// stops; the second merges both boxes, so each node is written once, after its
-// children. Heights give the tree depth for free.
+// stops; the second merges its box (kept in registers) with its sibling's,
+// so each node is written once, after its children. The refit of a frame is
+// bound by this walk's chain of dependent steps (one a level), so a step
+// reads only what it must: the sibling's box, after one acquire-release add;
+// the parent and sibling indices do not change and are read ahead of it.
+// Heights, for the tree's depth, only at a build (`height` null: a refit,
+// whose topology and depth are the build's).
 struct RefitBoxes {
   const Aabb* prim_boxes;
   const unsigned* leaf_prim;
-  const int* left;
-  const int* right;
   const int* parent;
+  const int* sibling;
   Aabb* boxes;
-  int* height;
+  int* height;    // per node, or null
   int* arrivals;  // n-1 counters, zero on entry
-  int* status;    // [0]: tree depth, [1]: primitives with non-finite boxes
+  int* status;    // [0]: tree depth (written when height is set), [1]: primitives with non-finite boxes
   int n;
   TRYON_HD void operator()(int i) const {
-    const int node = n - 1 + i;
+    int node = n - 1 + i;
     Aabb box = prim_boxes[leaf_prim[i]];
     if (!is_finite(box.lo) || !is_finite(box.hi)) {
       atomic_add(&status[1], 1);
       box = empty_aabb();
     }
     boxes[node] = box;
-    height[node] = 0;
+    int h = 0;
+    if (height) height[node] = 0;
     int p = parent[node];
-    if (p < 0) {
-      status[0] = 0;
-      return;
-    }
+    if (p < 0 && height) status[0] = 0;
     while (p >= 0) {
-      memory_fence();  // publish this subtree before signalling the parent
-      if (atomic_add(&arrivals[p], 1) == 0) return;
-      memory_fence();  // and see the sibling's subtree after the signal
-      const int l = left[p], r = right[p];
-      boxes[p] = merge(load_coherent(&boxes[l]), load_coherent(&boxes[r]));
-      const int hl = load_coherent(&height[l]), hr = load_coherent(&height[r]);
-      height[p] = 1 + (hl > hr ? hl : hr);
-      if (parent[p] < 0) status[0] = height[p];
-      p = parent[p];
+      const int sib = sibling[node], next = parent[p];
+      if (atomic_add_acq_rel(&arrivals[p], 1) == 0) return;
+      box = merge(box, load_coherent(&boxes[sib]));
+      boxes[p] = box;
+      if (height) {
+        const int hs = load_coherent(&height[sib]);
+        h = 1 + (h > hs ? h : hs);
+        height[p] = h;
+        if (next < 0) status[0] = h;
+      }
+      node = p;
+      p = next;
     }
   }
 };
@@ -137,7 +145,8 @@ struct RefitBoxes {
 // fused path.
 struct LbvhRefit {
   Fill<int> clear_arrivals;  // n-1 counters
-  Fill<int> clear_status;    // 2 entries
+  Fill<int> clear_status;    // the status entries that the refit writes
+  int status_entries;        // 2 at a build (depth and non-finite count), 1 after (non-finite count)
   lbvh_detail::RefitBoxes boxes;
   TRYON_EXEC_TEMPLATE
   template <class Exec>
@@ -145,7 +154,7 @@ struct LbvhRefit {
     const int n = boxes.n;
     if (n == 0) return;
     if (n > 1) ex.for_each(n - 1, clear_arrivals);
-    ex.for_each(2, clear_status);
+    ex.for_each(status_entries, clear_status);
     ex.for_each(n, boxes);
   }
 };
@@ -176,9 +185,12 @@ class Lbvh {
     be.for_each(n, lbvh_detail::MortonKeys{prim_boxes, scene_.data(), codes_.data(), leaf_prim_.data()});
     be.sort_pairs(codes_.data(), leaf_prim_.data(), static_cast<std::size_t>(n), 30);
     be.fill(parent_.data(), parent_.size(), -1);
+    be.fill(sibling_.data(), sibling_.size(), -1);
     if (n > 1)
-      be.for_each(n - 1, lbvh_detail::BuildTopology{codes_.data(), n, left_.data(), right_.data(), parent_.data()});
-    refit(prim_boxes, n, check);
+      be.for_each(n - 1, lbvh_detail::BuildTopology{codes_.data(), n, left_.data(), right_.data(), parent_.data(),
+                                                    sibling_.data()});
+    refit_program(prim_boxes, true).run(be);
+    if (check) throw_if_invalid();
   }
 
   // New boxes on the topology of the last build (the body's per-frame path).
@@ -191,11 +203,13 @@ class Lbvh {
   }
 
   // The refit over `prim_boxes` on the topology of the last build, to run
-  // later; valid until the next build with another primitive count.
-  Refit refit_program(const Aabb* prim_boxes) {
-    return Refit{Fill<int>{arrivals_.data(), 0}, Fill<int>{status_.data(), 0},
-                 lbvh_detail::RefitBoxes{prim_boxes, leaf_prim_.data(), left_.data(), right_.data(), parent_.data(),
-                                         boxes_.data(), height_.data(), arrivals_.data(), status_.data(), n_}};
+  // later; valid until the next build with another primitive count. With
+  // `heights` (the build's own refit) it also measures the depth.
+  Refit refit_program(const Aabb* prim_boxes, bool heights = false) {
+    return Refit{Fill<int>{arrivals_.data(), 0}, Fill<int>{heights ? status_.data() : status_.data() + 1, 0},
+                 heights ? 2 : 1,
+                 lbvh_detail::RefitBoxes{prim_boxes, leaf_prim_.data(), parent_.data(), sibling_.data(), boxes_.data(),
+                                         heights ? height_.data() : nullptr, arrivals_.data(), status_.data(), n_}};
   }
 
   // Synchronizes and reads the last build's status.
@@ -249,6 +263,7 @@ class Lbvh {
     right_.resize(n > 1 ? n - 1 : 1);
     arrivals_.resize(n > 1 ? n - 1 : 1);
     parent_.resize(nodes);
+    sibling_.resize(nodes);
     boxes_.resize(nodes);
     height_.resize(nodes);
     status_.resize(2);
@@ -264,7 +279,7 @@ class Lbvh {
   typename Backend::template Buffer<Aabb> scene_, boxes_;
   typename Backend::template Buffer<std::uint32_t> codes_;
   typename Backend::template Buffer<unsigned> leaf_prim_;
-  typename Backend::template Buffer<int> left_, right_, parent_, height_, arrivals_, status_;
+  typename Backend::template Buffer<int> left_, right_, parent_, sibling_, height_, arrivals_, status_;
 };
 
 // The brute-force policy: same interface, every primitive is tested. The
