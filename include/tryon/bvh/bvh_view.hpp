@@ -13,16 +13,29 @@ namespace tryon {
 // keys of 30 Morton bits plus an index tie-break keep real trees far below it.
 constexpr int kBvhStackSize = 64;
 
-// Linear BVH after Karras 2012. Nodes [0, n-1) are internal, [n-1, 2n-1) are
-// leaves, and node 0 is the root (a leaf when n == 1).
+// An internal node as a traversal reads it: both children's boxes and
+// codes in one 64-byte record, so that a step down the tree is one load (the
+// GPU's queries are bound by their chains of dependent loads). A child code
+// >= 0 is an internal node, < 0 the leaf of primitive ~code.
+struct alignas(16) LbvhNode {
+  Aabb box[2];   // left, right
+  int child[2];  // left, right
+  int pad[2];
+};
+TRYON_INLINE bool is_leaf_code(int code) { return code < 0; }
+TRYON_INLINE int leaf_code(int prim) { return ~prim; }
+
+// Linear BVH after Karras 2012 (tryon/bvh/lbvh.hpp), as the queries see it:
+// the root's box and n-1 internal node records, node 0 the root; a tree of
+// one primitive has no internal node.
 struct LbvhView {
-  const Aabb* boxes = nullptr;       // 2n-1 node boxes
-  const int* left = nullptr;         // n-1 left children
-  const int* right = nullptr;        // n-1 right children
-  const unsigned* leaf_prim = nullptr;  // n primitives in leaf order
+  const Aabb* boxes = nullptr;           // node boxes: boxes[0] is the root's
+  const LbvhNode* nodes = nullptr;       // n-1 internal nodes
+  const unsigned* leaf_prim = nullptr;   // n primitives in leaf order
   int num_prims = 0;
 
-  TRYON_HD bool is_leaf(int node) const { return node >= num_prims - 1; }
+  // The root's code: internal node 0, or the one leaf.
+  TRYON_HD int root() const { return num_prims > 1 ? 0 : leaf_code(static_cast<int>(leaf_prim[0])); }
 };
 
 // Every primitive is a candidate: the oracle the tests compare the LBVH with.
@@ -38,16 +51,16 @@ TRYON_HD void query_overlap(const LbvhView& bvh, const Aabb& query, Visit&& visi
   if (bvh.num_prims == 0 || !overlaps(bvh.boxes[0], query)) return;
   int stack[kBvhStackSize];
   int top = 0;
-  stack[top++] = 0;
+  stack[top++] = bvh.root();
   while (top > 0) {
-    const int node = stack[--top];
-    if (bvh.is_leaf(node)) {
-      if (!visit(static_cast<int>(bvh.leaf_prim[node - (bvh.num_prims - 1)]))) return;
+    const int code = stack[--top];
+    if (is_leaf_code(code)) {
+      if (!visit(~code)) return;
       continue;
     }
-    const int l = bvh.left[node], r = bvh.right[node];
-    if (overlaps(bvh.boxes[r], query)) stack[top++] = r;
-    if (overlaps(bvh.boxes[l], query)) stack[top++] = l;
+    const LbvhNode node = bvh.nodes[code];
+    if (overlaps(node.box[1], query)) stack[top++] = node.child[1];
+    if (overlaps(node.box[0], query)) stack[top++] = node.child[0];
   }
 }
 
@@ -80,24 +93,25 @@ TRYON_HD Nearest query_nearest(const LbvhView& bvh, Vec3 p, float max_distance2,
   int stack[kBvhStackSize];
   float stack_d2[kBvhStackSize];
   int top = 0;
-  stack[top] = 0;
+  stack[top] = bvh.root();
   stack_d2[top++] = distance_squared(bvh.boxes[0], p);
   while (top > 0) {
     --top;
-    const int node = stack[top];
+    const int code = stack[top];
     if (stack_d2[top] > best.distance2) continue;
-    if (bvh.is_leaf(node)) {
-      const int prim = static_cast<int>(bvh.leaf_prim[node - (bvh.num_prims - 1)]);
+    if (is_leaf_code(code)) {
+      const int prim = ~code;
       const float d2 = distance2(prim);
       if (d2 < best.distance2 || (d2 == best.distance2 && (best.prim < 0 || prim < best.prim)))
         best = {prim, d2};
       continue;
     }
-    const int l = bvh.left[node], r = bvh.right[node];
-    const float dl = distance_squared(bvh.boxes[l], p), dr = distance_squared(bvh.boxes[r], p);
+    const LbvhNode node = bvh.nodes[code];
+    const float dl = distance_squared(node.box[0], p), dr = distance_squared(node.box[1], p);
     // Push the farther child first so that the nearer one is visited first.
     const bool left_first = dl <= dr;
-    const int near_child = left_first ? l : r, far_child = left_first ? r : l;
+    const int near_child = left_first ? node.child[0] : node.child[1];
+    const int far_child = left_first ? node.child[1] : node.child[0];
     const float near_d = left_first ? dl : dr, far_d = left_first ? dr : dl;
     if (far_d <= best.distance2) {
       stack[top] = far_child;

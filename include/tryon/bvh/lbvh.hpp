@@ -57,10 +57,12 @@ TRYON_INLINE int common_prefix(const std::uint32_t* codes, int n, int i, int j) 
 struct BuildTopology {
   const std::uint32_t* codes;
   int n;
+  const unsigned* leaf_prim;
   int* left;
   int* right;
   int* parent;
   int* sibling;
+  LbvhNode* nodes;  // their child codes
   TRYON_HD void operator()(int i) const {
     const int d = common_prefix(codes, n, i, i + 1) - common_prefix(codes, n, i, i - 1) >= 0 ? 1 : -1;
     const int delta_min = common_prefix(codes, n, i, i - d);
@@ -88,6 +90,8 @@ struct BuildTopology {
     parent[r_child] = i;
     sibling[l_child] = r_child;
     sibling[r_child] = l_child;
+    nodes[i].child[0] = lo == split ? leaf_code(static_cast<int>(leaf_prim[split])) : split;
+    nodes[i].child[1] = hi == split + 1 ? leaf_code(static_cast<int>(leaf_prim[split + 1])) : split + 1;
   }
 };
 
@@ -97,14 +101,17 @@ struct BuildTopology {
 // bound by this walk's chain of dependent steps (one a level), so a step
 // reads only what it must: the sibling's box, after one acquire-release add;
 // the parent and sibling indices do not change and are read ahead of it.
-// Heights, for the tree's depth, only at a build (`height` null: a refit,
-// whose topology and depth are the build's).
+// The node's record (LbvhNode) gets both children's boxes from the same
+// thread. Heights, for the tree's depth, only at a build (`height` null: a
+// refit, whose topology and depth are the build's).
 struct RefitBoxes {
   const Aabb* prim_boxes;
   const unsigned* leaf_prim;
+  const int* left;
   const int* parent;
   const int* sibling;
   Aabb* boxes;
+  LbvhNode* nodes;
   int* height;    // per node, or null
   int* arrivals;  // n-1 counters, zero on entry
   int* status;    // [0]: tree depth (written when height is set), [1]: primitives with non-finite boxes
@@ -123,8 +130,12 @@ struct RefitBoxes {
     if (p < 0 && height) status[0] = 0;
     while (p >= 0) {
       const int sib = sibling[node], next = parent[p];
+      const bool own_is_left = left[p] == node;
       if (atomic_add_acq_rel(&arrivals[p], 1) == 0) return;
-      box = merge(box, load_coherent(&boxes[sib]));
+      const Aabb sib_box = load_coherent(&boxes[sib]);
+      nodes[p].box[own_is_left ? 0 : 1] = box;
+      nodes[p].box[own_is_left ? 1 : 0] = sib_box;
+      box = merge(box, sib_box);
       boxes[p] = box;
       if (height) {
         const int hs = load_coherent(&height[sib]);
@@ -187,8 +198,8 @@ class Lbvh {
     be.fill(parent_.data(), parent_.size(), -1);
     be.fill(sibling_.data(), sibling_.size(), -1);
     if (n > 1)
-      be.for_each(n - 1, lbvh_detail::BuildTopology{codes_.data(), n, left_.data(), right_.data(), parent_.data(),
-                                                    sibling_.data()});
+      be.for_each(n - 1, lbvh_detail::BuildTopology{codes_.data(), n, leaf_prim_.data(), left_.data(), right_.data(),
+                                                    parent_.data(), sibling_.data(), nodes_.data()});
     refit_program(prim_boxes, true).run(be);
     if (check) throw_if_invalid();
   }
@@ -208,8 +219,9 @@ class Lbvh {
   Refit refit_program(const Aabb* prim_boxes, bool heights = false) {
     return Refit{Fill<int>{arrivals_.data(), 0}, Fill<int>{heights ? status_.data() : status_.data() + 1, 0},
                  heights ? 2 : 1,
-                 lbvh_detail::RefitBoxes{prim_boxes, leaf_prim_.data(), parent_.data(), sibling_.data(), boxes_.data(),
-                                         heights ? height_.data() : nullptr, arrivals_.data(), status_.data(), n_}};
+                 lbvh_detail::RefitBoxes{prim_boxes, leaf_prim_.data(), left_.data(), parent_.data(), sibling_.data(),
+                                         boxes_.data(), nodes_.data(), heights ? height_.data() : nullptr,
+                                         arrivals_.data(), status_.data(), n_}};
   }
 
   // Synchronizes and reads the last build's status.
@@ -237,8 +249,7 @@ class Lbvh {
   View view() const {
     View v;
     v.boxes = boxes_.data();
-    v.left = left_.data();
-    v.right = right_.data();
+    v.nodes = nodes_.data();
     v.leaf_prim = leaf_prim_.data();
     v.num_prims = n_;
     return v;
@@ -261,6 +272,7 @@ class Lbvh {
     leaf_prim_.resize(n);
     left_.resize(n > 1 ? n - 1 : 1);
     right_.resize(n > 1 ? n - 1 : 1);
+    nodes_.resize(n > 1 ? n - 1 : 1);
     arrivals_.resize(n > 1 ? n - 1 : 1);
     parent_.resize(nodes);
     sibling_.resize(nodes);
@@ -279,6 +291,7 @@ class Lbvh {
   typename Backend::template Buffer<Aabb> scene_, boxes_;
   typename Backend::template Buffer<std::uint32_t> codes_;
   typename Backend::template Buffer<unsigned> leaf_prim_;
+  typename Backend::template Buffer<LbvhNode> nodes_;
   typename Backend::template Buffer<int> left_, right_, parent_, sibling_, height_, arrivals_, status_;
 };
 
