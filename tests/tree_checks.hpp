@@ -38,4 +38,19 @@ inline void check_tree(int n, const std::vector<unsigned>& leaf_prim, const std:
   for (int k = 1; k < 2 * n - 1; ++k) REQUIRE(reached[k] == 1);
 }
 
+// The internal nodes' records (what the queries read) agree with the tree:
+// each child's code (an internal node, or ~primitive for a leaf) and box.
+inline void check_node_records(int n, const std::vector<unsigned>& leaf_prim, const std::vector<int>& left,
+                               const std::vector<int>& right, const std::vector<Aabb>& boxes,
+                               const std::vector<LbvhNode>& nodes) {
+  for (int i = 0; i < n - 1; ++i)
+    for (int k = 0; k < 2; ++k) {
+      const int c = k == 0 ? left[i] : right[i];
+      const int want = c >= n - 1 ? leaf_code(static_cast<int>(leaf_prim[c - (n - 1)])) : c;
+      REQUIRE(nodes[i].child[k] == want);
+      REQUIRE(nodes[i].box[k].lo == boxes[c].lo);
+      REQUIRE(nodes[i].box[k].hi == boxes[c].hi);
+    }
+}
+
 }  // namespace bvh_cases

@@ -263,6 +263,7 @@ class Lbvh {
   const typename Backend::template Buffer<int>& parent() const { return parent_; }
   const typename Backend::template Buffer<unsigned>& leaf_prim() const { return leaf_prim_; }
   const typename Backend::template Buffer<Aabb>& boxes() const { return boxes_; }
+  const typename Backend::template Buffer<LbvhNode>& nodes() const { return nodes_; }
 
  private:
   void resize(int n) {

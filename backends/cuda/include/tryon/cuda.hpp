@@ -44,6 +44,7 @@ struct LbvhSnapshot {
   std::vector<unsigned> leaf_prim;
   std::vector<int> left, right, parent;
   std::vector<Aabb> boxes;
+  std::vector<LbvhNode> nodes;  // the internal nodes' records
   BvhStatus status;
 };
 
