@@ -16,6 +16,10 @@
 #             [racecheck] cases: a small skinned batch, every phase of the
 #             block kernel, and a small garment on the cluster path), with
 #             TRYON_CUDA_GRAPHS=0 for racecheck (plain launches)
+# A base version to compare with, in the same call on the same card: unpack
+# it into .base/ (`mkdir -p .base && git archive COMMIT | tar -x -C .base`)
+# and carry it too; `build` then also builds its bench_cuda, and `bench` runs
+# the base's and this tree's in turn with the same filter.
 set -uo pipefail
 # The logs go to /tmp/tryon-gpu-logs, and after each step into $OUT/logs.tgz (the device
 # tool brings back few files).
@@ -36,17 +40,28 @@ for step in $STEPS; do
     build)
       cmake -S . -B build-gpu -DCMAKE_BUILD_TYPE=Release -DTRYON_CUDA=ON -DTRYON_CUDA_ARCHITECTURES=90 \
         -DTRYON_BENCH_EMBREE=OFF > "$OUT/configure.log" 2>&1 || { tail -20 "$OUT/configure.log"; exit 1; }
+      if [ -d .base ]; then
+        cmake -S .base -B .base/build-gpu -DCMAKE_BUILD_TYPE=Release -DTRYON_CUDA=ON -DTRYON_CUDA_ARCHITECTURES=90 \
+          -DTRYON_BENCH_EMBREE=OFF > "$OUT/configure-base.log" 2>&1 &&
+          timeout 300 cmake --build .base/build-gpu -j8 --target bench_cuda > "$OUT/build-base.log" 2>&1 &
+      fi
       timeout 300 cmake --build build-gpu -j16 --target test_cuda bench_cuda tryon-drape example_drape_batch > "$OUT/build.log" 2>&1 ||
         { grep -E "error" -A3 "$OUT/build.log" | head -40; exit 1; }
+      wait
+      [ -d .base ] && { [ -x .base/build-gpu/bench/bench_cuda ] && echo "base build: ok" || echo "base build: FAILED"; }
       echo "build: ok" ;;
     test)
       timeout "${TEST_TIMEOUT:-120}" $T "${TEST_CASES:-[cuda]}" > "$OUT/test_cuda.log" 2>&1
       echo "test_cuda: exit $?"; grep -E "FAILED|REQUIRE|with expansion|^  [a-z]" "$OUT/test_cuda.log" | head -30
       tail -3 "$OUT/test_cuda.log" ;;
     bench)
-      timeout "${BENCH_TIMEOUT:-240}" build-gpu/bench/bench_cuda --benchmark_filter="${BENCH_FILTER:-Rumba|Cesium|LbvhBuild/1000000}" \
-        --benchmark_repetitions=3 --benchmark_report_aggregates_only=true > "$OUT/bench_cuda.txt" 2>&1
-      echo "bench_cuda: exit $?"; grep -E "median|device|what|rror" "$OUT/bench_cuda.txt" ;;
+      versions=build-gpu; [ -x .base/build-gpu/bench/bench_cuda ] && versions=".base/build-gpu build-gpu"
+      for v in $versions; do
+        name=bench_cuda; [ "$v" = build-gpu ] || name=bench_cuda_base
+        timeout "${BENCH_TIMEOUT:-240}" $v/bench/bench_cuda --benchmark_filter="${BENCH_FILTER:-Rumba|Cesium|LbvhBuild/1000000}" \
+          --benchmark_repetitions=3 --benchmark_report_aggregates_only=true > "$OUT/$name.txt" 2>&1
+        echo "$name: exit $?"; grep -E "median|device|what|rror" "$OUT/$name.txt"
+      done ;;
     scenes)
       for path in fused multi_kernel; do for solver in gauss_seidel jacobi; do
         timeout 90 $D --scene examples/scenes/rumba_dress.json --backend cuda --frame-path $path --solver $solver \
