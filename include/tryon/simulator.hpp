@@ -14,10 +14,11 @@
 //               a. Integrate: Verlet prediction; pins and attachments placed.
 //               b. ProjectColour, one constraint colour after the other:
 //                  coloured Gauss-Seidel over stretch, shear, bend and seam
-//                  constraints; then ApplyTethers (long-range attachments)
-//                  where the garment has pinned or attached vertices.
-//               c. Collide: per vertex, walk the candidate to the nearest
-//                  triangle around it, push out to the thickness, friction.
+//                  constraints.
+//               c. TetherCollide, per vertex: the long-range attachment
+//                  where the garment has pinned or attached vertices, then
+//                  Collide: walk the candidate to the nearest triangle
+//                  around it, push out to the thickness, friction.
 //               The candidates of step 4 are found again
 //               `contact_refreshes` times: before the last iteration, and
 //               at even spacing back from it.
@@ -520,9 +521,9 @@ class Simulator {
     const Integrate<Integrator> integrate{x_.data(), x_prev_.data(), inv_mass_.data(), pin_target_.data(),
                                           attach_.data(), body_cur_.data(), body_tris_.data(), face_normals_.data(),
                                           params_.gravity, h, keep};
-    const Collide collide{x_.data(), x_prev_.data(), inv_mass_.data(), attach_.data(), body_view(),
-                          candidate_.data(), params_.thickness, params_.friction_static,
-                          params_.friction_kinetic, contact_.data()};
+    const Collide collide{inv_mass_.data(), attach_.data(), body_view(), candidate_.data(),
+                          params_.thickness, params_.friction_static, params_.friction_kinetic, contact_.data()};
+    const TetherCollide<Integrator> finish{integrate, has_tethers_ ? tethers_.data() : nullptr, collide};
     const float relaxation = params_.relaxation_in_effect();
     return ClothFrame<Integrator, View>{
         FeaturePoints<View>{x_.data(), x_prev_.data(), inv_mass_.data(), body_prev_.data(), body_cur_.data(),
@@ -532,12 +533,11 @@ class Simulator {
         integrate,
         ProjectColour<Integrator>{x_.data(), inv_mass_.data(), constraints_.data(), type_stiffness_.data(),
                                   type_compliance_.data(), h, relaxation},
-        ApplyTethers{x_.data(), tethers_.data()},
-        collide,
+        finish,
         JacobiSubstep<Integrator>{integrate, x_second_.data(), x_prev_second_.data(), constraints_.data(),
                                   type_stiffness_.data(), type_compliance_.data(), jacobi_steps_.data(),
                                   vertex_constraint_offsets_.data(), vertex_constraints_.data(), vertex_factors_.data(),
-                                  relaxation, has_tethers_ ? tethers_.data() : nullptr, collide},
+                                  relaxation, finish},
         colour_offsets_.data(),
         counters_.data(),
         static_cast<int>(topology_.colour_offsets.size()) - 1,
@@ -547,7 +547,6 @@ class Simulator {
         refreshes,
         refreshes > 0 ? (n - 1 + refreshes - 1) / refreshes : 1,
         params_.feature_points,
-        has_tethers_,
         params_.solver == Solver::jacobi};
   }
 

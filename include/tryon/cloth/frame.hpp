@@ -87,7 +87,7 @@ struct BodyPoseFrame {
 //   1. feature points (FeaturePoints on the D-BVH), or none;
 //   2. each vertex's contact candidate on the S-BVH;
 //   3. `iterations` substeps: with Gauss-Seidel, Integrate, the constraint
-//      colours (ProjectColour), ApplyTethers, Collide; with Jacobi,
+//      colours (ProjectColour), TetherCollide; with Jacobi,
 //      JacobiConstraintSteps and JacobiSubstep, from one pair of position
 //      buffers into the other and back (after an odd count, CopyPositions
 //      brings them home). The candidates are found again `refreshes` times,
@@ -99,22 +99,21 @@ struct ClothFrame {
   ContactCandidates<View> candidates;
   Integrate<Integrator> integrate;
   ProjectColour<Integrator> project;
-  ApplyTethers tethers;
-  Collide collide;
+  TetherCollide<Integrator> finish;  // Gauss-Seidel's last stage of a substep
   JacobiSubstep<Integrator> jacobi;  // reads the first pair (x, x_prev), writes the second
   const int* colour_offsets;  // backend memory, num_colours + 1 entries
   int* counters;
   int num_colours, num_vertices, num_constraints, iterations, refreshes, spacing;
-  bool feature_points, has_tethers, use_jacobi;
+  bool feature_points, use_jacobi;
 
   // The same frame with the positions read and written at `x`, and the
   // Jacobi solver's second positions at `x_second` (the batch's fused path
   // points them at shared memory).
   TRYON_HD ClothFrame with_positions(Vec3* x, Vec3* x_second) const {
     ClothFrame f = *this;
-    f.features.x = f.integrate.x = f.project.x = f.tethers.x = f.collide.x = x;
+    f.features.x = f.integrate.x = f.project.x = f.finish.integrate.x = x;
     f.candidates.x = x;
-    f.jacobi.integrate.x = x;
+    f.jacobi.integrate.x = f.jacobi.finish.integrate.x = x;
     f.jacobi.x_out = x_second;
     return f;
   }
@@ -152,13 +151,12 @@ struct ClothFrame {
       }
       ex.for_each(num_vertices, integrate);
       ex.for_each_colour(colour_offsets, num_colours, project);
-      if (has_tethers) ex.for_each(num_vertices, tethers);
-      ex.for_each(num_vertices, collide);
+      ex.for_each(num_vertices, finish);
     }
     if (second) ex.for_each(num_vertices, CopyPositions{jacobi.x_out, jacobi.x_prev_out, jacobi.integrate.x,
                                                         jacobi.integrate.x_prev});
     ex.count(num_vertices, features.hit_triangle, &counters[0]);
-    ex.count(num_vertices, collide.contact, &counters[1]);
+    ex.count(num_vertices, finish.collide.contact, &counters[1]);
   }
 
  private:

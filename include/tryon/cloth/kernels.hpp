@@ -300,25 +300,15 @@ struct ProjectColour {
   }
 };
 
-// Per vertex, after the constraint colours: pull a free vertex back onto the
-// sphere around its anchor when it strays farther than the rest path length.
-// Only the free vertex moves (the anchor is fixed), so vertices do not
-// conflict, and the support of pins and attachments reaches the whole garment
-// in one pass instead of one edge per iteration.
-struct ApplyTethers {
-  Vec3* x;
-  const Tether* tethers;
-  TRYON_HOT TRYON_HD void operator()(int i) const {
-    const Tether t = tethers[i];
-    if (t.anchor >= 0) x[i] = tethered(x[i], x[t.anchor], t.rest);
-  }
-  // p, no farther from the anchor than rest.
-  TRYON_HD static Vec3 tethered(Vec3 p, Vec3 anchor, float rest) {
-    const Vec3 d = p - anchor;
-    const float len = length(d);
-    return len > rest ? anchor + d * (rest / len) : p;
-  }
-};
+// A long-range attachment: p, no farther from its anchor than rest. Only
+// the free vertex moves (the anchor is fixed), so vertices do not conflict,
+// and the support of pins and attachments reaches the whole garment in one
+// pass instead of one edge per iteration.
+TRYON_INLINE Vec3 tethered(Vec3 p, Vec3 anchor, float rest) {
+  const Vec3 d = p - anchor;
+  const float len = length(d);
+  return len > rest ? anchor + d * (rest / len) : p;
+}
 
 // Once per frame, after the S-BVH: each cloth vertex's nearest body triangle
 // within reach, the candidate that the iterations collide with. The body is
@@ -350,8 +340,7 @@ struct ContactCandidates {
   }
 };
 
-// Per vertex, after the constraints: collide with the body near the vertex's
-// candidate triangle.
+// A vertex's collision with the body near its candidate triangle.
 // - While the closest point lies on an edge or a vertex of the candidate, the
 //   candidate walks to a triangle across it that is closer, so it follows the
 //   vertex as it slides (a signed distance to a triangle that is no longer the
@@ -365,8 +354,6 @@ struct ContactCandidates {
 //   the thickness, with no friction. Deeper, it is another limb passing
 //   through the binding, which moving a kinematic vertex cannot undo.
 struct Collide {
-  Vec3* x;
-  Vec3* x_prev;
   const float* inv_mass;
   const Attachment* attach;
   BodyView body;
@@ -375,13 +362,6 @@ struct Collide {
   float mu_static;
   float mu_kinetic;
   int* contact;  // per vertex: the body triangle in contact, or -1
-  TRYON_HOT TRYON_HD void operator()(int i) const {
-    Vec3 p = x[i], p_prev = x_prev[i];
-    if (resolve(i, p, p_prev)) {
-      x[i] = p;
-      x_prev[i] = p_prev;
-    }
-  }
   // Vertex i at p (previous position p_prev) after the collision; whether
   // either moved. Sets candidate[i] and contact[i].
   TRYON_HOT TRYON_HD bool resolve(int i, Vec3& p, Vec3& p_prev) const {
@@ -446,6 +426,40 @@ struct Collide {
   }
 };
 
+// The end of a substep for vertex i, for both solvers: its tether, then its
+// collision. The anchor is a fixed vertex, so its position this substep is
+// its prediction (Integrate::predicted, which for a fixed vertex reads only
+// the pin or the body): the same value Gauss-Seidel's constraints leave at
+// the anchor, read without waiting for the anchor's own collision. One stage
+// instead of two for Gauss-Seidel, and no order between vertices.
+template <class Integrator>
+struct TetherCollide {
+  Integrate<Integrator> integrate;  // x, x_prev: the positions Gauss-Seidel's stage updates in place
+  const Tether* tethers;            // null: no long-range attachments
+  Collide collide;
+  // Vertex i at p (previous position p_prev), tethered and collided;
+  // whether either moved.
+  TRYON_HOT TRYON_HD bool resolve(int i, Vec3& p, Vec3& p_prev) const {
+    bool moved = false;
+    if (tethers) {
+      const Tether t = tethers[i];
+      if (t.anchor >= 0) {
+        p = tethered(p, integrate.predicted(t.anchor), t.rest);
+        moved = true;
+      }
+    }
+    return collide.resolve(i, p, p_prev) || moved;
+  }
+  // Gauss-Seidel's stage, after the constraint colours.
+  TRYON_HOT TRYON_HD void operator()(int i) const {
+    Vec3 p = integrate.x[i], p_prev = integrate.x_prev[i];
+    if (resolve(i, p, p_prev)) {
+      integrate.x[i] = p;
+      integrate.x_prev[i] = p_prev;
+    }
+  }
+};
+
 // The Jacobi solver (SimParams::solver): a substep in two passes, both
 // reading the positions of the substep before (x and x_prev, read only).
 //  1. JacobiConstraintSteps, per constraint: its step at the predicted
@@ -496,8 +510,7 @@ struct JacobiSubstep {
   const int* vertex_constraints;         // the constraints on each vertex
   const float* vertex_factors;           // +-weight of the vertex in each
   float relaxation;
-  const Tether* tethers;  // null: no long-range attachments
-  Collide collide;        // its x and x_prev are not used
+  TetherCollide<Integrator> finish;  // its positions are not used: the anchors are fixed vertices
 
   // Pass 1 of this substep.
   TRYON_HD JacobiConstraintSteps<Integrator> constraint_steps() const {
@@ -528,13 +541,9 @@ struct JacobiSubstep {
       // Averaging keeps a vertex pulled by many stiff constraints from
       // overshooting; weak ones (bending) dilute the stiff ones little.
       p += sum * (relaxation / max_f(strength, 1.f));
-      if (tethers) {
-        const Tether t = tethers[i];
-        if (t.anchor >= 0) p = ApplyTethers::tethered(p, integrate.predicted(t.anchor), t.rest);
-      }
     }
     Vec3 p_prev = wi == 0.f ? p : integrate.x[i];
-    collide.resolve(i, p, p_prev);
+    finish.resolve(i, p, p_prev);  // fixed vertices have no tether
     x_out[i] = p;
     x_prev_out[i] = p_prev;
   }
