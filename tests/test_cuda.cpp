@@ -106,11 +106,7 @@ TEST_CASE("cuda: free fall", "[cuda]") {
   require_device();
   scenarios::free_fall<GpuVerlet>();
   scenarios::free_fall<GpuXpbd>();
-  SimParams jacobi = scenarios::jacobi_params();
-  for (int iterations : {25, 24}) {
-    jacobi.iterations = iterations;
-    scenarios::free_fall<GpuVerlet>(jacobi);
-  }
+  scenarios::free_fall<GpuVerlet>(scenarios::jacobi_params());
 }
 TEST_CASE("cuda: hanging cloth", "[cuda]") {
   require_device();
@@ -346,13 +342,14 @@ TEST_CASE("cuda: a garment too large for a block", "[cuda][fused]") {
   REQUIRE_FALSE(batch.fused());
   batch.step({small.pose(1), moved(sphere, {0.f, 0.002f, 0.f})});
   REQUIRE(batch.measure(1).finite);
-  // Jacobi keeps two positions a vertex in shared memory: 10,201 vertices
-  // (122 KB, 245 KB for Jacobi) fit a block for Gauss-Seidel only.
+  // Both solvers keep one position a vertex in shared memory: 10,201
+  // vertices (122 KB) fit a block, the 25,921 above do not.
   const std::vector<Garment> mid{garment_of(make_grid(100, 100, 1.0f, 1.0f, 0.31f))};
   const std::vector<Body> one_sphere{body_of(sphere)};
   REQUIRE(cuda::BatchSimulator<Verlet>(mid, one_sphere, SimParams{}).fused());
-  REQUIRE_FALSE(cuda::BatchSimulator<Verlet>(mid, one_sphere, jacobi_params()).fused());
-  REQUIRE_THROWS_WITH(cuda::BatchSimulator<Verlet>(mid, one_sphere, with_path(jacobi_params(), FramePath::fused)),
+  REQUIRE(cuda::BatchSimulator<Verlet>(mid, one_sphere, jacobi_params()).fused());
+  REQUIRE_THROWS_WITH(cuda::BatchSimulator<Verlet>({garment_of(big)}, one_sphere,
+                                                   with_path(jacobi_params(), FramePath::fused)),
                       Catch::Contains("pair 0") && Catch::Contains("shared memory"));
 }
 

@@ -195,7 +195,7 @@ TEST_CASE("cpu: the Jacobi solver", "[sim][jacobi]") {
   REQUIRE(SimParams{}.relaxation_in_effect() == 1.f);
   REQUIRE(solver_by_name("jacobi") == Solver::jacobi);
   REQUIRE_THROWS_WITH(solver_by_name("newton"), Catch::Contains("unknown solver 'newton'"));
-  SECTION("free fall, odd and even substep counts") {
+  SECTION("free fall, several substep counts") {
     for (int iterations : {25, 24, 1}) {
       INFO(iterations << " iterations");
       p.iterations = iterations;

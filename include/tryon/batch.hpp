@@ -133,10 +133,7 @@ class BatchSimulator {
     if constexpr (Backend::has_fused_path) {
       if (path == FramePath::multi_kernel) return;
       const std::size_t limit = backend_.fused_shared_limit();
-      // Gauss-Seidel keeps one position a vertex there, Jacobi two (the
-      // pairs share their parameters, so the first pair's frame says).
-      const std::size_t per_vertex =
-          static_cast<std::size_t>(instances_.front()->cloth_frame().positions_per_vertex()) * sizeof(Vec3);
+      const std::size_t per_vertex = sizeof(Vec3);  // a vertex's position, with either solver
       for (std::size_t i = 0; i < instances_.size(); ++i) {
         const std::size_t bytes = static_cast<std::size_t>(instances_[i]->num_vertices()) * per_vertex;
         if (bytes > limit) {

@@ -224,8 +224,6 @@ class Simulator {
       vertex_constraints_.upload(vc.constraints);
       vertex_factors_.upload(vc.factors);
       jacobi_steps_.resize(topology_.constraints.size());
-      x_second_.upload(start);
-      x_prev_second_.upload(start);
     }
     pin_target_.upload(start);
     attach_.upload(attach);
@@ -534,10 +532,9 @@ class Simulator {
         ProjectColour<Integrator>{x_.data(), inv_mass_.data(), constraints_.data(), type_stiffness_.data(),
                                   type_compliance_.data(), h, relaxation},
         finish,
-        JacobiSubstep<Integrator>{integrate, x_second_.data(), x_prev_second_.data(), constraints_.data(),
-                                  type_stiffness_.data(), type_compliance_.data(), jacobi_steps_.data(),
-                                  vertex_constraint_offsets_.data(), vertex_constraints_.data(), vertex_factors_.data(),
-                                  relaxation, finish},
+        JacobiSubstep<Integrator>{integrate, constraints_.data(), type_stiffness_.data(), type_compliance_.data(),
+                                  jacobi_steps_.data(), vertex_constraint_offsets_.data(), vertex_constraints_.data(),
+                                  vertex_factors_.data(), relaxation, finish},
         colour_offsets_.data(),
         counters_.data(),
         static_cast<int>(topology_.colour_offsets.size()) - 1,
@@ -605,9 +602,8 @@ class Simulator {
   MeshReport garment_report_, body_report_;
   std::vector<Vec3> body_vertices_host_;
   Buffer<Vec3> x_, x_prev_, pin_target_;
-  // Jacobi only: the second pair of positions, each constraint's step, and
-  // the constraints of each vertex (VertexConstraints).
-  Buffer<Vec3> x_second_, x_prev_second_;
+  // Jacobi only: each constraint's step, and the constraints of each vertex
+  // (VertexConstraints).
   Buffer<JacobiStep> jacobi_steps_;
   Buffer<int> vertex_constraint_offsets_, vertex_constraints_;
   Buffer<float> vertex_factors_;

@@ -88,10 +88,9 @@ struct BodyPoseFrame {
 //   2. each vertex's contact candidate on the S-BVH;
 //   3. `iterations` substeps: with Gauss-Seidel, Integrate, the constraint
 //      colours (ProjectColour), TetherCollide; with Jacobi,
-//      JacobiConstraintSteps and JacobiSubstep, from one pair of position
-//      buffers into the other and back (after an odd count, CopyPositions
-//      brings them home). The candidates are found again `refreshes` times,
-//      before the last iteration and every `spacing` back;
+//      JacobiConstraintSteps and JacobiSubstep. The candidates are found
+//      again `refreshes` times, before the last iteration and every
+//      `spacing` back;
 //   4. the counts of feature points and contacts into counters[0] and [1].
 template <class Integrator, class View>
 struct ClothFrame {
@@ -100,26 +99,21 @@ struct ClothFrame {
   Integrate<Integrator> integrate;
   ProjectColour<Integrator> project;
   TetherCollide<Integrator> finish;  // Gauss-Seidel's last stage of a substep
-  JacobiSubstep<Integrator> jacobi;  // reads the first pair (x, x_prev), writes the second
+  JacobiSubstep<Integrator> jacobi;
   const int* colour_offsets;  // backend memory, num_colours + 1 entries
   int* counters;
   int num_colours, num_vertices, num_constraints, iterations, refreshes, spacing;
   bool feature_points, use_jacobi;
 
-  // The same frame with the positions read and written at `x`, and the
-  // Jacobi solver's second positions at `x_second` (the batch's fused path
-  // points them at shared memory).
-  TRYON_HD ClothFrame with_positions(Vec3* x, Vec3* x_second) const {
+  // The same frame with the positions read and written at `x` (the batch's
+  // fused path points them at shared memory).
+  TRYON_HD ClothFrame with_positions(Vec3* x) const {
     ClothFrame f = *this;
     f.features.x = f.integrate.x = f.project.x = f.finish.integrate.x = x;
     f.candidates.x = x;
     f.jacobi.integrate.x = f.jacobi.finish.integrate.x = x;
-    f.jacobi.x_out = x_second;
     return f;
   }
-  TRYON_HD Vec3* second_positions() const { return jacobi.x_out; }
-  // Positions a vertex needs in fast memory on the fused path.
-  TRYON_HD int positions_per_vertex() const { return use_jacobi ? 2 : 1; }
 
   // Whether the candidates are found again before iteration `it`: cloth
   // pushed during the frame onto another body part (an arm closing on the
@@ -138,39 +132,30 @@ struct ClothFrame {
     else
       ex.for_each(num_vertices, Fill<int>{features.hit_triangle, -1});
     ex.mark(FrameMark::feature_points_done);
-    find_candidates(ex, iterations, false);
-    bool second = false;  // Jacobi: the positions are in the second pair
+    find_candidates(ex, iterations);
     for (int it = 0; it < iterations; ++it) {
-      if (refresh_before(it)) find_candidates(ex, iterations - it, second);
+      if (refresh_before(it)) find_candidates(ex, iterations - it);
       if (use_jacobi) {
-        const JacobiSubstep<Integrator> pass = second ? jacobi.reversed() : jacobi;
-        ex.for_each(num_constraints, pass.constraint_steps());
-        ex.for_each(num_vertices, pass);
-        second = !second;
+        ex.for_each(num_constraints, jacobi.constraint_steps());
+        ex.for_each(num_vertices, jacobi);
         continue;
       }
       ex.for_each(num_vertices, integrate);
       ex.for_each_colour(colour_offsets, num_colours, project);
       ex.for_each(num_vertices, finish);
     }
-    if (second) ex.for_each(num_vertices, CopyPositions{jacobi.x_out, jacobi.x_prev_out, jacobi.integrate.x,
-                                                        jacobi.integrate.x_prev});
     ex.count(num_vertices, features.hit_triangle, &counters[0]);
     ex.count(num_vertices, finish.collide.contact, &counters[1]);
   }
 
  private:
   // Each vertex's nearest body triangle within reach of the motion of the
-  // `substeps_left` substeps to come, from the first or the second pair.
+  // `substeps_left` substeps to come.
   TRYON_EXEC_TEMPLATE
   template <class Exec>
-  TRYON_HD void find_candidates(Exec& ex, int substeps_left, bool second) const {
+  TRYON_HD void find_candidates(Exec& ex, int substeps_left) const {
     ContactCandidates<View> c = candidates;
     c.substeps = static_cast<float>(substeps_left);
-    if (second) {
-      c.x = jacobi.x_out;
-      c.x_prev = jacobi.x_prev_out;
-    }
     ex.for_each(num_vertices, c);
   }
 };
@@ -218,12 +203,11 @@ struct FusedFrame {
   Refit dbvh_refit, sbvh_refit;
   ClothFrame<Integrator, View> cloth;
 
-  // x_fast (and x_fast_second for Jacobi): where the cloth phase keeps the
-  // positions (shared memory); the caller copies x_fast in before and out
-  // after.
+  // x_fast: where the cloth phase keeps the positions (shared memory); the
+  // caller copies them in before and out after.
   TRYON_EXEC_TEMPLATE
   template <class Exec>
-  TRYON_HD void run(Exec& ex, int phases, Vec3* x_fast, Vec3* x_fast_second) const {
+  TRYON_HD void run(Exec& ex, int phases, Vec3* x_fast) const {
     if (phases & kFusedBodyInput) ex.for_each(body.num_vertices, input);
     if (phases & kFusedBodySkin) ex.for_each(body.num_vertices, skinned);
     if (phases & kFusedBodyPose) {
@@ -232,11 +216,9 @@ struct FusedFrame {
       body.pose(ex);
       if (phases & kFusedRefitSbvh) sbvh_refit.run(ex);
     }
-    if (phases & kFusedCloth) cloth.with_positions(x_fast, x_fast_second).run(ex);
+    if (phases & kFusedCloth) cloth.with_positions(x_fast).run(ex);
   }
   TRYON_HD Vec3* positions() const { return cloth.integrate.x; }
-  TRYON_HD Vec3* second_positions() const { return cloth.second_positions(); }
-  TRYON_HD int positions_per_vertex() const { return cloth.positions_per_vertex(); }
   TRYON_HD int num_vertices() const { return cloth.num_vertices; }
 };
 

@@ -460,14 +460,16 @@ struct TetherCollide {
   }
 };
 
-// The Jacobi solver (SimParams::solver): a substep in two passes, both
-// reading the positions of the substep before (x and x_prev, read only).
+// The Jacobi solver (SimParams::solver): a substep in two passes.
 //  1. JacobiConstraintSteps, per constraint: its step at the predicted
-//     positions of its vertices.
+//     positions of its vertices (x and x_prev of the substep before, read
+//     only).
 //  2. JacobiSubstep, per vertex: its predicted position plus its parts of
 //     its constraints' steps, averaged over their strengths and scaled by
-//     `relaxation`; then its tether and its collision; written to x_out and
-//     x_prev_out.
+//     `relaxation`; then its tether and its collision. It reads only its own
+//     vertex's x and x_prev (a tether's anchor is fixed: its prediction reads
+//     neither), so it writes them in place: the positions need no second
+//     copy.
 // No thread writes another's state, so there are no atomics and no colours:
 // two stages a substep, against one a colour for Gauss-Seidel.
 struct JacobiStep {
@@ -499,9 +501,7 @@ struct JacobiConstraintSteps {
 
 template <class Integrator>
 struct JacobiSubstep {
-  Integrate<Integrator> integrate;  // x, x_prev: this substep's input
-  Vec3* x_out;
-  Vec3* x_prev_out;
+  Integrate<Integrator> integrate;  // x, x_prev: this substep's input, and where its result goes
   const DistanceConstraint* constraints;
   const float* type_stiffness;
   const float* type_compliance;
@@ -515,16 +515,6 @@ struct JacobiSubstep {
   // Pass 1 of this substep.
   TRYON_HD JacobiConstraintSteps<Integrator> constraint_steps() const {
     return JacobiConstraintSteps<Integrator>{integrate, constraints, type_stiffness, type_compliance, steps};
-  }
-
-  // The same substep from (x_out, x_prev_out) back into (x, x_prev).
-  TRYON_HD JacobiSubstep reversed() const {
-    JacobiSubstep r = *this;
-    r.integrate.x = x_out;
-    r.integrate.x_prev = x_prev_out;
-    r.x_out = integrate.x;
-    r.x_prev_out = integrate.x_prev;
-    return r;
   }
 
   TRYON_HOT TRYON_HD void operator()(int i) const {
@@ -544,21 +534,8 @@ struct JacobiSubstep {
     }
     Vec3 p_prev = wi == 0.f ? p : integrate.x[i];
     finish.resolve(i, p, p_prev);  // fixed vertices have no tether
-    x_out[i] = p;
-    x_prev_out[i] = p_prev;
-  }
-};
-
-// The positions of the second buffer pair back into the first (after an odd
-// number of Jacobi substeps).
-struct CopyPositions {
-  const Vec3* from_x;
-  const Vec3* from_x_prev;
-  Vec3* x;
-  Vec3* x_prev;
-  TRYON_HD void operator()(int i) const {
-    x[i] = from_x[i];
-    x_prev[i] = from_x_prev[i];
+    integrate.x[i] = p;
+    integrate.x_prev[i] = p_prev;
   }
 };
 

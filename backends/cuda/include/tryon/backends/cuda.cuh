@@ -151,7 +151,7 @@ struct ClusterExec {
 };
 
 // Block b runs programs[b]; the cloth phase keeps the positions in dynamic
-// shared memory (num_vertices() of them, twice for Jacobi). MinBlocks: blocks a multiprocessor
+// shared memory (num_vertices() of them). MinBlocks: blocks a multiprocessor
 // must hold (2 halves the registers a thread may use, and doubles the warps
 // that hide memory latency).
 template <class Program, int MinBlocks>
@@ -167,7 +167,7 @@ __global__ void __launch_bounds__(kFusedThreads, MinBlocks) fused_kernel(const P
     __syncthreads();
   }
   BlockExec ex;
-  p.run(ex, phases, x_fast, p.positions_per_vertex() > 1 ? x_fast + n : nullptr);
+  p.run(ex, phases, x_fast);
   if (cloth)
     for (int i = threadIdx.x; i < n; i += blockDim.x) x[i] = x_fast[i];
 }
@@ -178,7 +178,7 @@ __global__ void __launch_bounds__(kFusedThreads) cluster_kernel(const Program* p
   const cooperative_groups::cluster_group cluster = cooperative_groups::this_cluster();
   ClusterExec ex{static_cast<int>(cluster.block_rank() * blockDim.x + threadIdx.x),
                  static_cast<int>(cluster.num_blocks() * blockDim.x)};
-  program->run(ex, phases, program->positions(), program->second_positions());
+  program->run(ex, phases, program->positions());
 }
 }  // namespace cuda_detail
 
