@@ -265,6 +265,7 @@ TEST_CASE("cuda: results do not depend on the threads a block", "[cuda]") {
   for (int f = 1; f <= 12; ++f) {
     // The setting is read at launch (and kept by the graphs captured then).
     cuda::set_threads_per_block(32);
+    REQUIRE(cuda::threads_per_block() == 32);
     small_blocks.step(s.pose(f));
     small_blocks.synchronize();
     cuda::set_threads_per_block(0);

@@ -225,6 +225,11 @@ struct VertexConstraints {
   std::vector<float> factors;    // +-weight of the vertex in that constraint
 };
 inline VertexConstraints build_vertex_constraints(const std::vector<DistanceConstraint>& constraints, int num_vertices) {
+  // Up to 4 entries a constraint, counted in int offsets: refuse, not wrap.
+  constexpr std::size_t kMaxConstraints = static_cast<std::size_t>(INT32_MAX) / 4;
+  if (constraints.size() > kMaxConstraints)
+    throw InputError("garment: " + std::to_string(constraints.size()) +
+                     " constraints are more than the Jacobi solver indexes (" + std::to_string(kMaxConstraints) + ")");
   VertexConstraints vc;
   vc.offsets.assign(num_vertices + 1, 0);
   for (const DistanceConstraint& k : constraints)
