@@ -83,6 +83,25 @@ struct BodyPoseFrame {
   }
 };
 
+// Two per-element functions over the same elements, run as one stage: for
+// each element i, first(i) then then(i). Only for parts that read and write
+// nothing of another element that the other part writes, so the results are
+// those of two stages; it saves a launch (or a barrier) and a pass over the
+// element's state.
+template <class First, class Then>
+struct Chain {
+  First first;
+  Then then;
+  TRYON_HOT TRYON_HD void operator()(int i) const {
+    first(i);
+    then(i);
+  }
+};
+template <class First, class Then>
+TRYON_HD Chain<First, Then> chain(const First& first, const Then& then) {
+  return Chain<First, Then>{first, then};
+}
+
 // The cloth part of a frame, after both trees are up to date:
 //   1. feature points (FeaturePoints on the D-BVH), or none;
 //   2. each vertex's contact candidate on the S-BVH;
@@ -92,6 +111,10 @@ struct BodyPoseFrame {
 //      again `refreshes` times, before the last iteration and every
 //      `spacing` back;
 //   4. the counts of feature points and contacts into counters[0] and [1].
+// The per-vertex parts between two constraint stages (TetherCollide or
+// JacobiSubstep, a refresh, the next Integrate) each read and write only
+// their own vertex's state and the body (a tether's anchor is a fixed
+// vertex, whose prediction reads neither), so they run as one stage.
 template <class Integrator, class View>
 struct ClothFrame {
   FeaturePoints<View> features;
@@ -132,18 +155,10 @@ struct ClothFrame {
     else
       ex.for_each(num_vertices, Fill<int>{features.hit_triangle, -1});
     ex.mark(FrameMark::feature_points_done);
-    find_candidates(ex, iterations);
-    for (int it = 0; it < iterations; ++it) {
-      if (refresh_before(it)) find_candidates(ex, iterations - it);
-      if (use_jacobi) {
-        ex.for_each(num_constraints, jacobi.constraint_steps());
-        ex.for_each(num_vertices, jacobi);
-        continue;
-      }
-      ex.for_each(num_vertices, integrate);
-      ex.for_each_colour(colour_offsets, num_colours, project);
-      ex.for_each(num_vertices, finish);
-    }
+    if (use_jacobi)
+      jacobi_substeps(ex);
+    else
+      gauss_seidel_substeps(ex);
     ex.count(num_vertices, features.hit_triangle, &counters[0]);
     ex.count(num_vertices, finish.collide.contact, &counters[1]);
   }
@@ -151,12 +166,38 @@ struct ClothFrame {
  private:
   // Each vertex's nearest body triangle within reach of the motion of the
   // `substeps_left` substeps to come.
-  TRYON_EXEC_TEMPLATE
-  template <class Exec>
-  TRYON_HD void find_candidates(Exec& ex, int substeps_left) const {
+  TRYON_HD ContactCandidates<View> candidates_for(int substeps_left) const {
     ContactCandidates<View> c = candidates;
     c.substeps = static_cast<float>(substeps_left);
-    ex.for_each(num_vertices, c);
+    return c;
+  }
+
+  TRYON_EXEC_TEMPLATE
+  template <class Exec>
+  TRYON_HD void gauss_seidel_substeps(Exec& ex) const {
+    ex.for_each(num_vertices, chain(candidates_for(iterations), integrate));
+    for (int it = 0; it < iterations; ++it) {
+      ex.for_each_colour(colour_offsets, num_colours, project);
+      if (it + 1 == iterations)
+        ex.for_each(num_vertices, finish);
+      else if (refresh_before(it + 1))
+        ex.for_each(num_vertices, chain(chain(finish, candidates_for(iterations - it - 1)), integrate));
+      else
+        ex.for_each(num_vertices, chain(finish, integrate));
+    }
+  }
+
+  TRYON_EXEC_TEMPLATE
+  template <class Exec>
+  TRYON_HD void jacobi_substeps(Exec& ex) const {
+    ex.for_each(num_vertices, candidates_for(iterations));
+    for (int it = 0; it < iterations; ++it) {
+      ex.for_each(num_constraints, jacobi.constraint_steps());
+      if (it + 1 < iterations && refresh_before(it + 1))
+        ex.for_each(num_vertices, chain(jacobi, candidates_for(iterations - it - 1)));
+      else
+        ex.for_each(num_vertices, jacobi);
+    }
   }
 };
 
