@@ -230,10 +230,10 @@ static void BM_CesiumBatch(benchmark::State& state) {
       state, batch, pairs, warm_up_frames(c.params), [](std::size_t) {},
       [&](std::size_t frame) { batch.step_skinned(ring[frame % ring.size()]); });
 }
-// Jacobi keeps two positions a vertex in shared memory: one block a
-// multiprocessor for the 7K skirt.
+// Both solvers keep one position a vertex in shared memory (86 KB for the
+// 7K skirt): two blocks fit a multiprocessor.
 BENCHMARK(BM_CesiumBatch)->ArgNames({"pairs", "blocks_per_sm", "jacobi"})
-    ->Args({528, 2, 0})->Args({1056, 2, 0})->Args({528, 1, 1})->Args({1056, 1, 1})
+    ->Args({528, 2, 0})->Args({1056, 2, 0})->Args({1056, 1, 1})->Args({1056, 2, 1})
     ->UseManualTime()->Unit(benchmark::kMillisecond)->MinTime(0.3);
 
 int main(int argc, char** argv) {

@@ -77,7 +77,15 @@ for step in $STEPS; do
           --solver $solver --frames $frames --no-frames --out /tmp/out-profile > "$OUT/ncu_$solver.csv" 2>&1
         echo "== ncu, rumba_dress, multi_kernel, $solver, $frames frames: exit $?"
         python3 scripts/ncu_table.py "$OUT/ncu_$solver.csv" $frames | tee "$OUT/ncu_$solver.txt" | head -30
-      done ;;
+      done
+      # One frame of the 1,056-pair batch kernel: its time, DRAM traffic and
+      # occupancy (is the batch bound by bandwidth or by latency?).
+      timeout "${PROFILE_TIMEOUT:-120}" ncu --clock-control none -k regex:fused_kernel --launch-skip 20 --launch-count 1 \
+        --metrics gpu__time_duration.sum,dram__bytes_read.sum,dram__bytes_write.sum,dram__throughput.avg.pct_of_peak_sustained_elapsed,lts__t_sector_hit_rate.pct,sm__warps_active.avg.pct_of_peak_sustained_active,sm__throughput.avg.pct_of_peak_sustained_elapsed \
+        build-gpu/bench/bench_cuda --benchmark_filter='BM_CesiumBatch/pairs:1056/blocks_per_sm:2/jacobi:0' \
+        --benchmark_min_time=0.01 > "$OUT/ncu_batch.txt" 2>&1
+      echo "== ncu, batch kernel, 1056 CesiumMan pairs: exit $?"
+      grep -E "duration|bytes|throughput|hit_rate|warps_active" "$OUT/ncu_batch.txt" | head -12 ;;
     sanitize)
       for tool in memcheck racecheck; do
         if [ $tool = memcheck ]; then cases=${MEMCHECK_CASES:-[fused],[batch]}; else
