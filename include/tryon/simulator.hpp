@@ -228,7 +228,9 @@ class Simulator {
     pin_target_.upload(start);
     attach_.upload(attach);
     inv_mass_.upload(topology_.inv_mass);
-    constraints_.upload(topology_.constraints);
+    const PackedConstraints packed = pack_constraints(topology_.constraints);
+    constraints_.upload(packed.packed);
+    general_constraints_.upload(packed.general);
     const Material& m = params_.material;
     // Indexed by ConstraintType.
     std::vector<float> stiffness(kConstraintTypes), compliance(kConstraintTypes);
@@ -471,7 +473,7 @@ class Simulator {
       q.strain_p50 = percentile(0.5);
       q.strain_p99 = percentile(0.99);
     }
-    backend_->for_each(nc, ConstraintGap{x_.data(), constraints_.data(), scratch_.data()});
+    backend_->for_each(nc, ConstraintGap{x_.data(), constraints_.data(), general_constraints_.data(), scratch_.data()});
     const std::vector<float> gap = scratch_.to_host();
     for (std::size_t c = 0; c < nc; ++c)
       if (topology_.constraints[c].type == kSeam) q.max_seam_gap = std::max(q.max_seam_gap, static_cast<double>(gap[c]));
@@ -529,12 +531,12 @@ class Simulator {
         ContactCandidates<View>{x_.data(), x_prev_.data(), inv_mass_.data(), attach_.data(), body_view(),
                                 sbvh_.view(), params_.collision_radius, static_cast<float>(n), candidate_.data()},
         integrate,
-        ProjectColour<Integrator>{x_.data(), inv_mass_.data(), constraints_.data(), type_stiffness_.data(),
-                                  type_compliance_.data(), h, relaxation},
+        ProjectColour<Integrator>{x_.data(), inv_mass_.data(), constraints_.data(), general_constraints_.data(),
+                                  type_stiffness_.data(), type_compliance_.data(), h, relaxation},
         finish,
-        JacobiSubstep<Integrator>{integrate, constraints_.data(), type_stiffness_.data(), type_compliance_.data(),
-                                  jacobi_steps_.data(), vertex_constraint_offsets_.data(), vertex_constraints_.data(),
-                                  vertex_factors_.data(), relaxation, finish},
+        JacobiSubstep<Integrator>{integrate, constraints_.data(), general_constraints_.data(), type_stiffness_.data(),
+                                  type_compliance_.data(), jacobi_steps_.data(), vertex_constraint_offsets_.data(),
+                                  vertex_constraints_.data(), vertex_factors_.data(), relaxation, finish},
         colour_offsets_.data(),
         counters_.data(),
         static_cast<int>(topology_.colour_offsets.size()) - 1,
@@ -609,7 +611,8 @@ class Simulator {
   Buffer<float> vertex_factors_;
   Buffer<Attachment> attach_;
   Buffer<float> inv_mass_, type_stiffness_, type_compliance_, scratch_;
-  Buffer<DistanceConstraint> constraints_;
+  Buffer<PackedConstraint> constraints_;            // the solvers' form, in colour order
+  Buffer<DistanceConstraint> general_constraints_;  // those that are not pairs (PackedConstraint)
   Buffer<Tether> tethers_;
   bool has_tethers_ = false;
   Buffer<Tri> body_tris_;

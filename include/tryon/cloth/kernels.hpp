@@ -223,15 +223,28 @@ struct Integrate {
   }
 };
 
-// The Lagrange step of constraint k with its vertices at p[slot] and inverse
-// masses w[slot]: slot s moves by dir * (sign(s) * lambda * k.weight[s] * w[s]),
-// sign +1 for the first end (slots 0, 1), -1 for the second. lambda is 0
-// where the constraint cannot act (no free vertex, or the ends coincide).
+// The Lagrange step of a constraint whose ends are at end0 and end1, w_sum
+// the sum of its vertices' inverse masses times their squared weights: the
+// first end's vertices move by dir * (lambda * weight * w), the second's by
+// -dir * (...). lambda is 0 where the constraint cannot act (no free vertex,
+// or the ends coincide).
 struct ConstraintStep {
   Vec3 dir;
   float lambda;
   float strength;  // the share of the violation that the step removes, in [0, 1]
 
+  template <class Integrator>
+  TRYON_HOT TRYON_HD static ConstraintStep between(Vec3 end0, Vec3 end1, float w_sum, float rest, float stiffness,
+                                                   float compliance, float h, float relaxation) {
+    const Vec3 d = end0 - end1;
+    const float len = length(d);
+    if (!(w_sum > 0.f) || !(len > 1e-12f)) return ConstraintStep{Vec3{0.f, 0.f, 0.f}, 0.f, 0.f};
+    return ConstraintStep{d * (1.f / len),
+                          relaxation * Integrator::correction(len - rest, w_sum, stiffness, compliance, h),
+                          -Integrator::correction(1.f, w_sum, stiffness, compliance, h) * w_sum};
+  }
+  // A general constraint k with its vertices at p[slot] and inverse masses
+  // w[slot] (slots 0, 1: the first end).
   template <class Integrator>
   TRYON_HOT TRYON_HD static ConstraintStep of(const DistanceConstraint& k, const Vec3* p, const float* w,
                                               float stiffness, float compliance, float h, float relaxation) {
@@ -242,60 +255,51 @@ struct ConstraintStep {
       if (s < 2) end0 += p[s] * k.weight[s]; else end1 += p[s] * k.weight[s];
       w_sum += w[s] * k.weight[s] * k.weight[s];
     }
-    const Vec3 d = end0 - end1;
-    const float len = length(d);
-    if (!(w_sum > 0.f) || !(len > 1e-12f)) return ConstraintStep{Vec3{0.f, 0.f, 0.f}, 0.f, 0.f};
-    return ConstraintStep{d * (1.f / len),
-                          relaxation * Integrator::correction(len - k.rest, w_sum, stiffness, compliance, h),
-                          -Integrator::correction(1.f, w_sum, stiffness, compliance, h) * w_sum};
+    return between<Integrator>(end0, end1, w_sum, k.rest, stiffness, compliance, h, relaxation);
   }
 };
 
 // Projects constraint c. The caller runs one colour at a time: no two
 // constraints of a colour share a vertex, so each writes its vertices'
-// positions directly, without atomics, and the result does not depend on the
-// order of the threads.
+// positions without conflict.
 template <class Integrator>
 struct ProjectColour {
   Vec3* x;
   const float* inv_mass;
-  const DistanceConstraint* constraints;
+  const PackedConstraint* constraints;
+  const DistanceConstraint* general;  // PackedConstraint::general_index
   const float* type_stiffness;   // per type
   const float* type_compliance;  // per type
   float h;
   float relaxation;
   TRYON_HOT TRYON_HD void operator()(int i) const {
-    const DistanceConstraint k = constraints[i];
-    if (k.v[1] < 0 && k.v[3] < 0) {
-      // Edges and bends: one vertex at each end, weight 1 (the general path
-      // below gives the same numbers, with more work).
-      const int a = k.v[0], b = k.v[2];
-      const float wa = inv_mass[a], wb = inv_mass[b];
-      const Vec3 pa = x[a], pb = x[b];
-      const Vec3 d = pa - pb;
-      const float len = length(d), w_sum = wa + wb;
-      if (!(w_sum > 0.f) || !(len > 1e-12f)) return;
-      const Vec3 dir = d * (1.f / len);
-      const float lambda =
-          relaxation * Integrator::correction(len - k.rest, w_sum, type_stiffness[k.type], type_compliance[k.type], h);
-      x[a] = pa + dir * (lambda * wa);
-      x[b] = pb + dir * (-lambda * wb);
+    const PackedConstraint k = constraints[i];
+    const float stiffness = type_stiffness[k.type], compliance = type_compliance[k.type];
+    if (k.is_pair()) {
+      // The general path below gives the same numbers, with more loads.
+      const float wa = inv_mass[k.a], wb = inv_mass[k.b];
+      const Vec3 pa = x[k.a], pb = x[k.b];
+      const ConstraintStep step =
+          ConstraintStep::between<Integrator>(pa, pb, wa + wb, k.rest, stiffness, compliance, h, relaxation);
+      if (step.lambda == 0.f) return;
+      x[k.a] = pa + step.dir * (step.lambda * wa);
+      x[k.b] = pb + step.dir * (-step.lambda * wb);
       return;
     }
+    const DistanceConstraint g = general[k.general_index()];
     Vec3 p[4] = {};
     float w[4] = {};
     for (int s = 0; s < 4; ++s)
-      if (k.v[s] >= 0) {
-        p[s] = x[k.v[s]];
-        w[s] = inv_mass[k.v[s]];
+      if (g.v[s] >= 0) {
+        p[s] = x[g.v[s]];
+        w[s] = inv_mass[g.v[s]];
       }
-    const ConstraintStep step = ConstraintStep::of<Integrator>(k, p, w, type_stiffness[k.type], type_compliance[k.type], h,
-                                                            relaxation);
+    const ConstraintStep step = ConstraintStep::of<Integrator>(g, p, w, stiffness, compliance, h, relaxation);
     if (step.lambda == 0.f) return;
     for (int s = 0; s < 4; ++s) {
-      if (k.v[s] < 0) continue;
+      if (g.v[s] < 0) continue;
       const float sign = s < 2 ? 1.f : -1.f;
-      x[k.v[s]] = p[s] + step.dir * (sign * step.lambda * k.weight[s] * w[s]);
+      x[g.v[s]] = p[s] + step.dir * (sign * step.lambda * g.weight[s] * w[s]);
     }
   }
 };
@@ -480,21 +484,30 @@ struct JacobiStep {
 template <class Integrator>
 struct JacobiConstraintSteps {
   Integrate<Integrator> integrate;  // x, x_prev: the substep's input
-  const DistanceConstraint* constraints;
+  const PackedConstraint* constraints;
+  const DistanceConstraint* general;  // PackedConstraint::general_index
   const float* type_stiffness;
   const float* type_compliance;
   JacobiStep* steps;  // per constraint
   TRYON_HOT TRYON_HD void operator()(int c) const {
-    const DistanceConstraint k = constraints[c];
-    Vec3 q[4] = {};
-    float w[4] = {};
-    for (int s = 0; s < 4; ++s)
-      if (k.v[s] >= 0) {
-        q[s] = integrate.predicted(k.v[s]);
-        w[s] = integrate.inv_mass[k.v[s]];
-      }
-    const ConstraintStep step =
-        ConstraintStep::of<Integrator>(k, q, w, type_stiffness[k.type], type_compliance[k.type], integrate.h, 1.f);
+    const PackedConstraint k = constraints[c];
+    const float stiffness = type_stiffness[k.type], compliance = type_compliance[k.type];
+    ConstraintStep step;
+    if (k.is_pair()) {
+      step = ConstraintStep::between<Integrator>(integrate.predicted(k.a), integrate.predicted(k.b),
+                                                 integrate.inv_mass[k.a] + integrate.inv_mass[k.b], k.rest,
+                                                 stiffness, compliance, integrate.h, 1.f);
+    } else {
+      const DistanceConstraint g = general[k.general_index()];
+      Vec3 q[4] = {};
+      float w[4] = {};
+      for (int s = 0; s < 4; ++s)
+        if (g.v[s] >= 0) {
+          q[s] = integrate.predicted(g.v[s]);
+          w[s] = integrate.inv_mass[g.v[s]];
+        }
+      step = ConstraintStep::of<Integrator>(g, q, w, stiffness, compliance, integrate.h, 1.f);
+    }
     steps[c] = JacobiStep{step.dir * step.lambda, step.strength};
   }
 };
@@ -502,7 +515,8 @@ struct JacobiConstraintSteps {
 template <class Integrator>
 struct JacobiSubstep {
   Integrate<Integrator> integrate;  // x, x_prev: this substep's input, and where its result goes
-  const DistanceConstraint* constraints;
+  const PackedConstraint* constraints;
+  const DistanceConstraint* general;
   const float* type_stiffness;
   const float* type_compliance;
   JacobiStep* steps;                     // per constraint, from pass 1
@@ -514,7 +528,7 @@ struct JacobiSubstep {
 
   // Pass 1 of this substep.
   TRYON_HD JacobiConstraintSteps<Integrator> constraint_steps() const {
-    return JacobiConstraintSteps<Integrator>{integrate, constraints, type_stiffness, type_compliance, steps};
+    return JacobiConstraintSteps<Integrator>{integrate, constraints, general, type_stiffness, type_compliance, steps};
   }
 
   TRYON_HOT TRYON_HD void operator()(int i) const {
@@ -552,28 +566,35 @@ struct SignedDistances {
 // |l - l0| / l0 of each mesh edge (stretch and shear constraints; others: -1).
 struct ConstraintStrain {
   const Vec3* x;
-  const DistanceConstraint* constraints;
+  const PackedConstraint* constraints;
   float* out;
   TRYON_HD void operator()(int c) const {
-    const DistanceConstraint k = constraints[c];
-    if ((k.type != kStretch && k.type != kShear) || !(k.rest > 0.f)) {
+    const PackedConstraint k = constraints[c];
+    if ((k.type != kStretch && k.type != kShear) || !k.is_pair() || !(k.rest > 0.f)) {
       out[c] = -1.f;
       return;
     }
-    out[c] = fabsf(length(x[k.v[0]] - x[k.v[2]]) - k.rest) / k.rest;
+    out[c] = fabsf(length(x[k.a] - x[k.b]) - k.rest) / k.rest;
   }
 };
 
+// The distance between the two ends of each constraint.
 struct ConstraintGap {
   const Vec3* x;
-  const DistanceConstraint* constraints;
+  const PackedConstraint* constraints;
+  const DistanceConstraint* general;
   float* out;
   TRYON_HD void operator()(int c) const {
-    const DistanceConstraint k = constraints[c];
+    const PackedConstraint k = constraints[c];
+    if (k.is_pair()) {
+      out[c] = length(x[k.a] - x[k.b]);
+      return;
+    }
+    const DistanceConstraint g = general[k.general_index()];
     Vec3 e0{0.f, 0.f, 0.f}, e1{0.f, 0.f, 0.f};
     for (int s = 0; s < 4; ++s)
-      if (k.v[s] >= 0) {
-        if (s < 2) e0 += x[k.v[s]] * k.weight[s]; else e1 += x[k.v[s]] * k.weight[s];
+      if (g.v[s] >= 0) {
+        if (s < 2) e0 += x[g.v[s]] * g.weight[s]; else e1 += x[g.v[s]] * g.weight[s];
       }
     out[c] = length(e0 - e1);
   }

@@ -31,6 +31,39 @@ struct DistanceConstraint {
   int type;
 };
 
+// The solvers' copy of a constraint: 16 bytes, one load on a GPU, where a
+// DistanceConstraint is 40 (the constraints are most of a substep's memory
+// traffic). Edges and bends (one vertex an end, weight 1) hold their two
+// vertices; the others (stitches) hold a = -1 - their index in a list of
+// general constraints, b = -1.
+struct PackedConstraint {
+  int a, b;
+  float rest;
+  int type;
+  TRYON_HD bool is_pair() const { return a >= 0; }
+  TRYON_HD int general_index() const { return -1 - a; }
+};
+
+struct PackedConstraints {
+  std::vector<PackedConstraint> packed;      // in the order of the input
+  std::vector<DistanceConstraint> general;   // the ones that are not pairs
+};
+
+inline PackedConstraints pack_constraints(const std::vector<DistanceConstraint>& constraints) {
+  PackedConstraints out;
+  out.packed.reserve(constraints.size());
+  for (const DistanceConstraint& k : constraints) {
+    const bool pair = k.v[0] >= 0 && k.v[2] >= 0 && k.v[1] < 0 && k.v[3] < 0 && k.weight[0] == 1.f && k.weight[2] == 1.f;
+    if (pair) {
+      out.packed.push_back(PackedConstraint{k.v[0], k.v[2], k.rest, k.type});
+    } else {
+      out.packed.push_back(PackedConstraint{-1 - static_cast<int>(out.general.size()), -1, k.rest, k.type});
+      out.general.push_back(k);
+    }
+  }
+  return out;
+}
+
 // Stitch a to the point (1-ratio)*b + ratio*c of edge (b, c), at zero length.
 struct Stitch {
   int a, b, c;
