@@ -115,6 +115,26 @@ TEST_CASE("cpu: constraints from the topology - stretch shear bend seam", "[sim]
         if (v >= 0) REQUIRE(used[v]++ == 0);
   }
   REQUIRE(t.colour_offsets.back() == static_cast<int>(t.constraints.size()));
+
+  // The solvers' packed form: the 12 one-vertex-an-end constraints as pairs,
+  // the stitch as a general one, in the same order.
+  const PackedConstraints packed = pack_constraints(t.constraints);
+  REQUIRE(packed.packed.size() == t.constraints.size());
+  REQUIRE(packed.general.size() == 1);
+  for (std::size_t c = 0; c < t.constraints.size(); ++c) {
+    const DistanceConstraint& k = t.constraints[c];
+    const PackedConstraint& p = packed.packed[c];
+    REQUIRE(p.type == k.type);
+    REQUIRE(p.rest == k.rest);
+    if (k.type == kSeam) {
+      REQUIRE_FALSE(p.is_pair());
+      REQUIRE(packed.general[p.general_index()].v[3] == k.v[3]);
+    } else {
+      REQUIRE(p.is_pair());
+      REQUIRE(p.a == k.v[0]);
+      REQUIRE(p.b == k.v[2]);
+    }
+  }
 }
 
 // A batch of N pairs gives bitwise the same frames as N single runs.
