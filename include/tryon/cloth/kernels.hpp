@@ -261,7 +261,8 @@ struct ConstraintStep {
 
 // Projects constraint c. The caller runs one colour at a time: no two
 // constraints of a colour share a vertex, so each writes its vertices'
-// positions without conflict.
+// positions directly, without atomics, and the result does not depend on the
+// order of the threads.
 template <class Integrator>
 struct ProjectColour {
   Vec3* x;

@@ -32,17 +32,19 @@ struct DistanceConstraint {
 };
 
 // The solvers' copy of a constraint: 16 bytes, one load on a GPU, where a
-// DistanceConstraint is 40 (the constraints are most of a substep's memory
-// traffic). Edges and bends (one vertex an end, weight 1) hold their two
+// DistanceConstraint is 40 (the solvers read every constraint each
+// substep). Edges and bends (one vertex an end, weight 1) hold their two
 // vertices; the others (stitches) hold a = -1 - their index in a list of
 // general constraints, b = -1.
-struct PackedConstraint {
+struct alignas(16) PackedConstraint {  // aligned: one 16-byte load
   int a, b;
   float rest;
   int type;
   TRYON_HD bool is_pair() const { return a >= 0; }
   TRYON_HD int general_index() const { return -1 - a; }
 };
+
+static_assert(sizeof(PackedConstraint) == 16, "PackedConstraint: one 16-byte load");
 
 struct PackedConstraints {
   std::vector<PackedConstraint> packed;      // in the order of the input
