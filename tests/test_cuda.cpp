@@ -173,6 +173,34 @@ TEST_CASE("cuda: out of GPU memory is a clear error with nothing leaked", "[cuda
   REQUIRE(cuda::memory_in_use() == before);
 }
 
+namespace {
+// The CPU's and the GPU's contact triangles are the same, except where a
+// vertex is equally near two triangles (over the edge they share: the
+// arithmetic's last bit, which differs between the two, picks one). There
+// both must be contacts at the same distance from the vertex, within 1e-6 m;
+// such ties are rare.
+void require_same_contacts(const std::vector<int>& cpu, const std::vector<int>& gpu, const MatrixX3f& x,
+                           const TriMesh& body, const MatrixX3f& pose) {
+  REQUIRE(cpu.size() == gpu.size());
+  auto corner = [&](int i) { return Vec3{pose(i, 0), pose(i, 1), pose(i, 2)}; };
+  auto distance = [&](int t, Vec3 p) {
+    const Tri f = body.triangles[t];
+    return length(closest_point_on_triangle(p, corner(f.a), corner(f.b), corner(f.c)).point - p);
+  };
+  std::size_t ties = 0;
+  for (std::size_t i = 0; i < cpu.size(); ++i) {
+    if (cpu[i] == gpu[i]) continue;
+    INFO("vertex " << i << ": CPU contact " << cpu[i] << ", GPU contact " << gpu[i]);
+    REQUIRE(cpu[i] >= 0);
+    REQUIRE(gpu[i] >= 0);
+    const Vec3 p{x(i, 0), x(i, 1), x(i, 2)};
+    REQUIRE(std::fabs(distance(cpu[i], p) - distance(gpu[i], p)) <= 1e-6f);
+    ++ties;
+  }
+  REQUIRE(ties * 100 <= cpu.size());
+}
+}  // namespace
+
 // CPU and GPU agree per stage (feature-point and contact sets, every frame)
 // and on the positions after 10 frames within 1e-5 of the garment's size.
 TEST_CASE("cuda: the GPU agrees with the CPU backend", "[cuda]") {
@@ -190,8 +218,9 @@ TEST_CASE("cuda: the GPU agrees with the CPU backend", "[cuda]") {
     const MatrixX3f body = moved(sphere, {0.f, 0.006f * f, 0.f});
     cpu.step(body);
     gpu.step(body);
+    INFO("frame " << f);
     REQUIRE(cpu.feature_point_triangles() == gpu.feature_point_triangles());
-    REQUIRE(cpu.contact_triangles() == gpu.contact_triangles());
+    require_same_contacts(cpu.contact_triangles(), gpu.contact_triangles(), gpu.positions(), sphere, body);
     feature_points += gpu.stats().feature_points;
   }
   REQUIRE(feature_points > 0);  // the stage was exercised

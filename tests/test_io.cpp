@@ -231,7 +231,7 @@ TEST_CASE("scene: keys are checked and paths resolved", "[io]") {
                       Catch::Contains("typo.json: unknown key 'iteratons' in the scene"));
   REQUIRE_THROWS_WITH(io::parse_scene(R"({"body": {"sequence": "x"}, "garments": [{"mesh": "a.obj", "weld": "no"}]})",
                                       "t.json", "/d"),
-                      Catch::Contains("t.json: garments[0].weld has the wrong type"));
+                      Catch::Contains("t.json: 'weld' in garments[0] must be a number (\"no\")"));
   REQUIRE_THROWS_WITH(io::parse_scene(R"({"body": {"sequence": "x", "gltf": "y"}, "garments": [{"mesh": "a.obj"}]})",
                                       "b.json", "/d"),
                       Catch::Contains("exactly one of 'sequence' and 'gltf'"));
@@ -255,6 +255,23 @@ TEST_CASE("scene: keys are checked and paths resolved", "[io]") {
                                       "q.json", "/d"),
                       Catch::Contains("q.json: tryon: unknown solver 'sor'"));
   REQUIRE_THROWS_WITH(io::load_scene("/nonexistent.json", "/d"), Catch::Contains("/nonexistent.json: no such file"));
+  // Numbers a key's type cannot hold are errors, not truncated or undefined
+  // (the scene fuzzer found 1.5e39 vertices).
+  auto with = [](const std::string& garment_key, const std::string& top_key) {
+    return R"({"body": {"sequence": "x"}, "garments": [{"mesh": "a.obj")" + garment_key + "}]" + top_key + "}";
+  };
+  REQUIRE_THROWS_WITH(io::parse_scene(with(R"(, "vertices": 1565777777777777777777777777777777777776)", ""), "n.json", "/d"),
+                      Catch::Contains("n.json: 'vertices' in garments[0] must be an integer"));
+  REQUIRE_THROWS_WITH(io::parse_scene(with("", R"(, "iterations": 2.5)"), "n.json", "/d"),
+                      Catch::Contains("n.json: 'iterations' in the scene must be an integer (2.5)"));
+  REQUIRE_THROWS_WITH(io::parse_scene(with("", R"(, "iterations": 3000000000)"), "n.json", "/d"),
+                      Catch::Contains("n.json: 'iterations' in the scene is out of range (3000000000)"));
+  REQUIRE_THROWS_WITH(io::parse_scene(with("", R"(, "thickness": 1e39)"), "n.json", "/d"),
+                      Catch::Contains("n.json: 'thickness' in the scene is out of range"));
+  REQUIRE_THROWS_WITH(io::parse_scene(with(R"(, "offset": [0, 1e40, 0])", ""), "n.json", "/d"),
+                      Catch::Contains("n.json: 'offset' in garments[0] is out of range"));
+  REQUIRE_THROWS_WITH(io::parse_scene(with(R"(, "offset": [0, "up", 0])", ""), "n.json", "/d"),
+                      Catch::Contains("n.json: 'offset' in garments[0] must be a number"));
 }
 
 TEST_CASE("fit_skirt: the skirt clears the body by about its clearance", "[io]") {

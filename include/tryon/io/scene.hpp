@@ -11,7 +11,9 @@
 #include <filesystem>
 #include <fstream>
 #include <initializer_list>
+#include <limits>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "tryon/cloth/params_impl.hpp"
@@ -70,13 +72,44 @@ inline void expect_keys(const json& j, std::initializer_list<const char*> known,
   }
 }
 
+// A JSON number as T, checked: nlohmann's get<int>() of 2.5 truncates it,
+// and of 1e39 (or a float of 1e39) is undefined behaviour.
+template <class T>
+T checked_number(const json& v, const std::string& name) {
+  if constexpr (std::is_integral_v<T>) {
+    if (!v.is_number_integer()) throw InputError(name + " must be an integer (" + v.dump() + ")");
+    const bool in_range = v.is_number_unsigned()
+                              ? v.get<std::uint64_t>() <= static_cast<std::uint64_t>(std::numeric_limits<T>::max())
+                              : v.get<std::int64_t>() >= static_cast<std::int64_t>(std::numeric_limits<T>::min()) &&
+                                    v.get<std::int64_t>() <= static_cast<std::int64_t>(std::numeric_limits<T>::max());
+    if (!in_range) throw InputError(name + " is out of range (" + v.dump() + ")");
+    return v.is_number_unsigned() ? static_cast<T>(v.get<std::uint64_t>()) : static_cast<T>(v.get<std::int64_t>());
+  } else {
+    if (!v.is_number()) throw InputError(name + " must be a number (" + v.dump() + ")");
+    const double d = v.get<double>();
+    if (!(std::fabs(d) <= static_cast<double>(std::numeric_limits<T>::max())))
+      throw InputError(name + " is out of range (" + v.dump() + ")");
+    return static_cast<T>(d);
+  }
+}
+
 template <class T>
 void get(const json& j, const char* key, T& out, const std::string& where, const std::string& path) {
   if (!j.contains(key)) return;
-  try {
-    out = j.at(key).get<T>();
-  } catch (const json::exception&) {
-    throw InputError(path + ": " + where + "." + key + " has the wrong type (" + j.at(key).dump() + ")");
+  const json& v = j.at(key);
+  const std::string name = path + ": '" + key + "' in " + where;
+  if constexpr (std::is_arithmetic_v<T> && !std::is_same_v<T, bool>) {
+    out = checked_number<T>(v, name);
+  } else if constexpr (std::is_same_v<T, std::vector<float>>) {
+    if (!v.is_array()) throw InputError(name + " must be an array of numbers (" + v.dump() + ")");
+    out.clear();
+    for (const json& e : v) out.push_back(checked_number<float>(e, name));
+  } else {
+    try {
+      out = v.get<T>();
+    } catch (const json::exception&) {
+      throw InputError(name + " has the wrong type (" + v.dump() + ")");
+    }
   }
 }
 
@@ -84,7 +117,7 @@ inline void get_vec3(const json& j, const char* key, Vec3& out, const std::strin
   std::vector<float> v;
   get(j, key, v, where, path);
   if (!j.contains(key)) return;
-  if (v.size() != 3) throw InputError(path + ": " + where + "." + key + " must be [x, y, z]");
+  if (v.size() != 3) throw InputError(path + ": '" + key + "' in " + where + " must be [x, y, z]");
   out = {v[0], v[1], v[2]};
 }
 }  // namespace scene_detail
