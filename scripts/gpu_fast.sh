@@ -9,8 +9,9 @@
 #             batches, LBVH builds (BENCH_FILTER), medians of 3 repetitions
 #   scenes    the Rumba dress on the GPU, fused and multi-kernel, each solver, with quality
 #   profile   ncu's time of every kernel of PROFILE_FRAMES (default 12) frames of
-#             the Rumba dress, multi-kernel path, each solver, summed by stage
-#             (scripts/ncu_table.py)
+#             the Rumba dress (PROFILE_FRAMES - 1 stepped), multi-kernel path,
+#             each solver, caches kept between kernels, summed by stage
+#             (scripts/ncu_table.py); then one frame of a 1,056-pair batch
 #   sanitize  compute-sanitizer memcheck on MEMCHECK_CASES (default: the fused
 #             and batch tests) and racecheck on RACECHECK_CASES (default: the
 #             [racecheck] cases: a small skinned batch, every phase of the
@@ -72,11 +73,13 @@ for step in $STEPS; do
     profile)
       frames=${PROFILE_FRAMES:-12}
       for solver in gauss_seidel jacobi; do
-        TRYON_CUDA_GRAPHS=0 timeout "${PROFILE_TIMEOUT:-120}" ncu --clock-control none --metrics gpu__time_duration.sum \
+        TRYON_CUDA_GRAPHS=0 timeout "${PROFILE_TIMEOUT:-120}" ncu --clock-control none --cache-control none \
+          --metrics gpu__time_duration.sum \
           --csv --print-units base $D --scene examples/scenes/rumba_dress.json --backend cuda --frame-path multi_kernel \
           --solver $solver --frames $frames --no-frames --out /tmp/out-profile > "$OUT/ncu_$solver.csv" 2>&1
         echo "== ncu, rumba_dress, multi_kernel, $solver, $frames frames: exit $?"
-        python3 scripts/ncu_table.py "$OUT/ncu_$solver.csv" $frames | tee "$OUT/ncu_$solver.txt" | head -30
+        # Frame 0 is the start pose: frames - 1 frames are stepped.
+        python3 scripts/ncu_table.py "$OUT/ncu_$solver.csv" $((frames - 1)) | tee "$OUT/ncu_$solver.txt" | head -30
       done
       # One frame of the 1,056-pair batch kernel: its time, DRAM traffic and
       # occupancy (is the batch bound by bandwidth or by latency?).
