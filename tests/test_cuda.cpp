@@ -175,8 +175,9 @@ TEST_CASE("cuda: out of GPU memory is a clear error with nothing leaked", "[cuda
 
 namespace {
 // The CPU's and the GPU's contact triangles are the same, except where a
-// vertex is equally near two triangles (over the edge they share: the
-// arithmetic's last bit, which differs between the two, picks one). There
+// vertex is equally near two triangles (over the edge they share): there
+// the distance does not say which one a backend keeps (the order its query
+// or walk meets them, or the last bit of a position). There
 // both must be contacts at the same distance from the vertex, within 1e-6 m;
 // such ties are rare.
 void require_same_contacts(const std::vector<int>& cpu, const std::vector<int>& gpu, const MatrixX3f& x,
