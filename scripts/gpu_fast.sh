@@ -11,7 +11,7 @@
 #   profile   ncu's time of every kernel of PROFILE_FRAMES (default 12) frames of
 #             the Rumba dress (PROFILE_FRAMES - 1 stepped), multi-kernel path,
 #             each solver, caches kept between kernels, summed by stage
-#             (scripts/ncu_table.py); then one frame of a 1,056-pair batch
+#             (scripts/ncu_table.py); then one frame of a 528-pair batch
 #   sanitize  compute-sanitizer memcheck on MEMCHECK_CASES (default: the fused
 #             and batch tests) and racecheck on RACECHECK_CASES (default: the
 #             [racecheck] cases: a small skinned batch, every phase of the
@@ -81,13 +81,15 @@ for step in $STEPS; do
         # Frame 0 is the start pose: frames - 1 frames are stepped.
         python3 scripts/ncu_table.py "$OUT/ncu_$solver.csv" $((frames - 1)) | tee "$OUT/ncu_$solver.txt" | head -30
       done
-      # One frame of the 1,056-pair batch kernel: its time, DRAM traffic and
-      # occupancy (is the batch bound by bandwidth or by latency?).
-      timeout "${PROFILE_TIMEOUT:-120}" ncu --clock-control none -k regex:fused_kernel --launch-skip 20 --launch-count 1 \
+      # One frame of the 528-pair batch kernel: its time, DRAM traffic and
+      # occupancy (is the batch bound by bandwidth or by latency?). Setting
+      # up the batch and replaying its kernel for each metric pass took more
+      # than 60 s with 1,056 pairs (run 5).
+      timeout "${BATCH_PROFILE_TIMEOUT:-180}" ncu --clock-control none -k regex:fused_kernel --launch-skip 20 --launch-count 1 \
         --metrics gpu__time_duration.sum,dram__bytes_read.sum,dram__bytes_write.sum,dram__throughput.avg.pct_of_peak_sustained_elapsed,lts__t_sector_hit_rate.pct,sm__warps_active.avg.pct_of_peak_sustained_active,sm__throughput.avg.pct_of_peak_sustained_elapsed \
-        build-gpu/bench/bench_cuda --benchmark_filter='BM_CesiumBatch/pairs:1056/blocks_per_sm:2/jacobi:0' \
+        build-gpu/bench/bench_cuda --benchmark_filter='BM_CesiumBatch/pairs:528/blocks_per_sm:2/jacobi:0' \
         --benchmark_min_time=0.01 > "$OUT/ncu_batch.txt" 2>&1
-      echo "== ncu, batch kernel, 1056 CesiumMan pairs: exit $?"
+      echo "== ncu, batch kernel, 528 CesiumMan pairs: exit $?"
       grep -E "duration|bytes|throughput|hit_rate|warps_active" "$OUT/ncu_batch.txt" | head -12 ;;
     sanitize)
       for tool in memcheck racecheck; do
