@@ -77,6 +77,22 @@ __global__ void for_each_offset_kernel(int begin, int n, F f) {
   const int i = blockIdx.x * blockDim.x + threadIdx.x;
   if (i < n) f(begin + i);
 }
+
+// Consecutive small groups of CudaBackend::for_each_group, run by one block
+// with a barrier between them (one launch instead of one a group).
+constexpr int kGroupRunThreads = 1024;
+struct GroupRun {
+  static constexpr int kMaxGroups = 32;
+  int count;                    // groups in the run
+  int offsets[kMaxGroups + 1];  // group g is [offsets[g], offsets[g+1])
+};
+template <class F>
+__global__ void __launch_bounds__(kGroupRunThreads) for_each_group_run_kernel(GroupRun run, F f) {
+  for (int g = 0; g < run.count; ++g) {
+    for (int i = run.offsets[g] + threadIdx.x; i < run.offsets[g + 1]; i += blockDim.x) f(i);
+    __syncthreads();  // the next group reads what this one wrote
+  }
+}
 // ---------------------------------------------------------------- fused paths
 // Both run a program of tryon/cloth/frame.hpp in one kernel, every stage as
 // a strided loop with a barrier after it. A vertex i is always handled by
@@ -297,15 +313,35 @@ class CudaBackend {
   }
 
   // Runs f(i) for the groups [offsets[g], offsets[g+1]) one after the other,
-  // each group in parallel: a launch per group.
+  // each group in parallel: a launch per group, except that two or more
+  // consecutive groups small enough for one block's threads (a garment's
+  // last constraint colours, at its few vertices of the highest degree)
+  // share one launch of one block, which runs them in order with a barrier
+  // between them: a launch costs more than such a group's work.
   template <class F>
   void for_each_group(const std::vector<int>& offsets, const F& f) {
-    for (std::size_t g = 0; g + 1 < offsets.size(); ++g) {
-      const int n = offsets[g + 1] - offsets[g];
-      if (n == 0) continue;
-      const int block = threads_for(static_cast<std::size_t>(n));
-      cuda_detail::for_each_offset_kernel<<<(n + block - 1) / block, block, 0, stream_>>>(offsets[g], n, f);
-      TRYON_CUDA_CHECK(cudaGetLastError());
+    const int fixed = cuda_detail::threads_per_block_setting().load();
+    const int run_threads = fixed > 0 ? fixed : cuda_detail::kGroupRunThreads;
+    const int groups = static_cast<int>(offsets.size()) - 1;
+    auto size = [&](int g) { return offsets[g + 1] - offsets[g]; };
+    for (int g = 0; g < groups;) {
+      int end = g;
+      while (end < groups && end - g < cuda_detail::GroupRun::kMaxGroups && size(end) <= run_threads) ++end;
+      if (end - g >= 2) {
+        cuda_detail::GroupRun run{end - g, {}};
+        for (int k = 0; k <= run.count; ++k) run.offsets[k] = offsets[g + k];
+        cuda_detail::for_each_group_run_kernel<<<1, run_threads, 0, stream_>>>(run, f);
+        TRYON_CUDA_CHECK(cudaGetLastError());
+        g = end;
+        continue;
+      }
+      const int n = size(g);
+      if (n > 0) {
+        const int block = threads_for(static_cast<std::size_t>(n));
+        cuda_detail::for_each_offset_kernel<<<(n + block - 1) / block, block, 0, stream_>>>(offsets[g], n, f);
+        TRYON_CUDA_CHECK(cudaGetLastError());
+      }
+      ++g;
     }
   }
 
