@@ -125,6 +125,9 @@ class BatchSimulator {
   double last_frame_ms() { return timed_ ? backend_.elapsed_ms(frame_events_[0], frame_events_[1]) : 0.0; }
 
  private:
+  // Every pair has the same parameters; the fused kernels are built a solver each.
+  bool jacobi() const { return instances_.front()->params_.solver == Solver::jacobi; }
+
   // One block a pair where the backend has the fused path and every pair's
   // positions fit in a block's shared memory; else pair by pair (or an
   // error, when the parameters ask for the fused path; on a backend without
@@ -152,7 +155,7 @@ class BatchSimulator {
         programs.push_back(instances_[i]->fused_program(packed_.data() + input_offsets_[i],
                                                         packed_joints_.data() + joint_offsets_[i]));
       programs_.upload(programs);
-      backend_.template prepare_fused<FusedProgram>(shared_bytes_);
+      backend_.template prepare_fused<FusedProgram>(shared_bytes_, jacobi());
       fused_ = true;
       set_blocks_per_sm(0);
     }
@@ -199,15 +202,15 @@ class BatchSimulator {
       const int kind = (r.dbvh ? 1 : 0) + (r.sbvh ? 2 : 0) + (input_phase == kFusedBodySkin ? 4 : 0);
       backend_.replay(graphs_[kind], [&] {
         if (!r.dbvh && !r.sbvh) {
-          backend_.run_fused(programs_.data(), n, before | kFusedCloth, shared_bytes_, blocks_per_sm_);
+          backend_.run_fused(programs_.data(), n, before | kFusedCloth, shared_bytes_, blocks_per_sm_, jacobi());
           return;
         }
-        backend_.run_fused(programs_.data(), n, before, shared_bytes_, blocks_per_sm_);
+        backend_.run_fused(programs_.data(), n, before, shared_bytes_, blocks_per_sm_, jacobi());
         for (auto& s : instances_) {
           if (r.dbvh) s->update_tree(s->dbvh_, true, s->swept_boxes_.data());
           if (r.sbvh) s->update_tree(s->sbvh_, true, s->tri_boxes_.data());
         }
-        backend_.run_fused(programs_.data(), n, kFusedCloth, shared_bytes_, blocks_per_sm_);
+        backend_.run_fused(programs_.data(), n, kFusedCloth, shared_bytes_, blocks_per_sm_, jacobi());
       });
     }
     backend_.record(frame_events_[1]);

@@ -365,7 +365,7 @@ class Simulator {
     if constexpr (Backend::has_fused_path) {
       if (fused_) {
         backend_->record(events_[3]);  // the fused kernel holds the feature points
-        backend_->run_cluster(fused_program_.data(), kFusedCloth, cluster_blocks_);
+        backend_->run_cluster(fused_program_.data(), kFusedCloth, cluster_blocks_, params_.solver == Solver::jacobi);
         return;
       }
     }
@@ -569,7 +569,7 @@ class Simulator {
       if (fused_) {
         const FusedProgram program = fused_program(nullptr, nullptr);
         fused_program_.upload(&program, 1);
-        cluster_blocks_ = backend_->template prepare_cluster<FusedProgram>();
+        cluster_blocks_ = backend_->template prepare_cluster<FusedProgram>(params_.solver == Solver::jacobi);
       }
     }
   }

@@ -83,6 +83,10 @@ struct BodyPoseFrame {
   }
 };
 
+// Which solver's stages a fused kernel holds: a kernel built for one solver
+// needs fewer registers than one that can run either (ClothFrame::run).
+enum class SolverStages { either, gauss_seidel, jacobi };
+
 // Two per-element functions over the same elements, run as one stage: for
 // each element i, first(i) then then(i). Only for parts that read and write
 // nothing of another element that the other part writes, so the results are
@@ -147,15 +151,21 @@ struct ClothFrame {
     return refreshes > 0 && it > 0 && back % spacing == 0 && back / spacing < refreshes;
   }
 
+  // S fixes the solver at compile time (it must be use_jacobi's); either:
+  // use_jacobi chooses.
   TRYON_EXEC_TEMPLATE
-  template <class Exec>
+  template <SolverStages S = SolverStages::either, class Exec>
   TRYON_HD void run(Exec& ex) const {
     if (feature_points)
       ex.for_each(num_vertices, features);
     else
       ex.for_each(num_vertices, Fill<int>{features.hit_triangle, -1});
     ex.mark(FrameMark::feature_points_done);
-    if (use_jacobi)
+    if constexpr (S == SolverStages::jacobi)
+      jacobi_substeps(ex);
+    else if constexpr (S == SolverStages::gauss_seidel)
+      gauss_seidel_substeps(ex);
+    else if (use_jacobi)
       jacobi_substeps(ex);
     else
       gauss_seidel_substeps(ex);
@@ -247,7 +257,7 @@ struct FusedFrame {
   // x_fast: where the cloth phase keeps the positions (shared memory); the
   // caller copies them in before and out after.
   TRYON_EXEC_TEMPLATE
-  template <class Exec>
+  template <SolverStages S = SolverStages::either, class Exec>
   TRYON_HD void run(Exec& ex, int phases, Vec3* x_fast) const {
     if (phases & kFusedBodyInput) ex.for_each(body.num_vertices, input);
     if (phases & kFusedBodySkin) ex.for_each(body.num_vertices, skinned);
@@ -257,7 +267,7 @@ struct FusedFrame {
       body.pose(ex);
       if (phases & kFusedRefitSbvh) sbvh_refit.run(ex);
     }
-    if (phases & kFusedCloth) cloth.with_positions(x_fast).run(ex);
+    if (phases & kFusedCloth) cloth.with_positions(x_fast).template run<S>(ex);
   }
   TRYON_HD Vec3* positions() const { return cloth.integrate.x; }
   TRYON_HD int num_vertices() const { return cloth.num_vertices; }

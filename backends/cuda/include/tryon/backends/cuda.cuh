@@ -169,8 +169,9 @@ struct ClusterExec {
 // Block b runs programs[b]; the cloth phase keeps the positions in dynamic
 // shared memory (num_vertices() of them). MinBlocks: blocks a multiprocessor
 // must hold (2 halves the registers a thread may use, and doubles the warps
-// that hide memory latency).
-template <class Program, int MinBlocks>
+// that hide memory latency). S: the solver the programs use; a kernel a
+// solver spills fewer registers than one for both.
+template <class Program, int MinBlocks, SolverStages S>
 __global__ void __launch_bounds__(kFusedThreads, MinBlocks) fused_kernel(const Program* programs, int phases) {
   extern __shared__ float fused_shared[];
   Vec3* x_fast = reinterpret_cast<Vec3*>(fused_shared);
@@ -183,18 +184,29 @@ __global__ void __launch_bounds__(kFusedThreads, MinBlocks) fused_kernel(const P
     __syncthreads();
   }
   BlockExec ex;
-  p.run(ex, phases, x_fast);
+  p.template run<S>(ex, phases, x_fast);
   if (cloth)
     for (int i = threadIdx.x; i < n; i += blockDim.x) x[i] = x_fast[i];
 }
 
 // The cluster runs *program (one per launch).
-template <class Program>
+template <class Program, SolverStages S>
 __global__ void __launch_bounds__(kFusedThreads) cluster_kernel(const Program* program, int phases) {
   const cooperative_groups::cluster_group cluster = cooperative_groups::this_cluster();
   ClusterExec ex{static_cast<int>(cluster.block_rank() * blockDim.x + threadIdx.x),
                  static_cast<int>(cluster.num_blocks() * blockDim.x)};
-  program->run(ex, phases, program->positions());
+  program->template run<S>(ex, phases, program->positions());
+}
+
+// The kernels for a solver (jacobi: Solver::jacobi).
+template <class Program, int MinBlocks>
+auto fused_kernel_for(bool jacobi) {
+  return jacobi ? fused_kernel<Program, MinBlocks, SolverStages::jacobi>
+                : fused_kernel<Program, MinBlocks, SolverStages::gauss_seidel>;
+}
+template <class Program>
+auto cluster_kernel_for(bool jacobi) {
+  return jacobi ? cluster_kernel<Program, SolverStages::jacobi> : cluster_kernel<Program, SolverStages::gauss_seidel>;
 }
 }  // namespace cuda_detail
 
@@ -380,35 +392,34 @@ class CudaBackend {
   // The batch's fused path (cuda_detail::fused_kernel): the shared memory
   // a block may hold, and the launch of `count` programs, one block each.
   std::size_t fused_shared_limit() const { return fused_shared_limit_; }
+  // jacobi: the programs' solver is Solver::jacobi (each solver has its kernels).
   template <class Program>
-  void prepare_fused(std::size_t shared_bytes) {
+  void prepare_fused(std::size_t shared_bytes, bool jacobi) {
     if (shared_bytes > fused_shared_limit_)
       throw BackendError("tryon: the fused path needs " + std::to_string(shared_bytes) +
                          " bytes of shared memory a block; the device allows " + std::to_string(fused_shared_limit_));
     const int limit = static_cast<int>(fused_shared_limit_);
-    TRYON_CUDA_CHECK(cudaFuncSetAttribute(cuda_detail::fused_kernel<Program, 1>,
+    TRYON_CUDA_CHECK(cudaFuncSetAttribute(cuda_detail::fused_kernel_for<Program, 1>(jacobi),
                                           cudaFuncAttributeMaxDynamicSharedMemorySize, limit));
-    TRYON_CUDA_CHECK(cudaFuncSetAttribute(cuda_detail::fused_kernel<Program, 2>,
+    TRYON_CUDA_CHECK(cudaFuncSetAttribute(cuda_detail::fused_kernel_for<Program, 2>(jacobi),
                                           cudaFuncAttributeMaxDynamicSharedMemorySize, limit));
   }
   // blocks_per_sm: 1 or 2 (see fused_kernel); 2 needs two blocks' shared memory on one multiprocessor.
   template <class Program>
-  void run_fused(const Program* programs, int count, int phases, std::size_t shared_bytes, int blocks_per_sm) {
+  void run_fused(const Program* programs, int count, int phases, std::size_t shared_bytes, int blocks_per_sm,
+                 bool jacobi) {
     if (count == 0) return;
-    if (blocks_per_sm == 2)
-      cuda_detail::fused_kernel<Program, 2>
-          <<<count, cuda_detail::kFusedThreads, shared_bytes, stream_>>>(programs, phases);
-    else
-      cuda_detail::fused_kernel<Program, 1>
-          <<<count, cuda_detail::kFusedThreads, shared_bytes, stream_>>>(programs, phases);
+    const auto kernel = blocks_per_sm == 2 ? cuda_detail::fused_kernel_for<Program, 2>(jacobi)
+                                           : cuda_detail::fused_kernel_for<Program, 1>(jacobi);
+    kernel<<<count, cuda_detail::kFusedThreads, shared_bytes, stream_>>>(programs, phases);
     TRYON_CUDA_CHECK(cudaGetLastError());
   }
 
   // A single garment's fused path (cuda_detail::cluster_kernel): the
   // largest cluster the device runs (up to 16 blocks), found once.
   template <class Program>
-  int prepare_cluster() {
-    auto kernel = cuda_detail::cluster_kernel<Program>;
+  int prepare_cluster(bool jacobi) {
+    auto kernel = cuda_detail::cluster_kernel_for<Program>(jacobi);
     TRYON_CUDA_CHECK(cudaFuncSetAttribute(kernel, cudaFuncAttributeNonPortableClusterSizeAllowed, 1));
     cudaLaunchConfig_t config = {};
     config.gridDim = dim3(16);
@@ -419,7 +430,7 @@ class CudaBackend {
     return blocks;
   }
   template <class Program>
-  void run_cluster(const Program* program, int phases, int cluster_blocks) {
+  void run_cluster(const Program* program, int phases, int cluster_blocks, bool jacobi) {
     cudaLaunchAttribute attribute[1];
     attribute[0].id = cudaLaunchAttributeClusterDimension;
     attribute[0].val.clusterDim.x = static_cast<unsigned>(cluster_blocks);
@@ -431,7 +442,7 @@ class CudaBackend {
     config.stream = stream_;
     config.attrs = attribute;
     config.numAttrs = 1;
-    TRYON_CUDA_CHECK(cudaLaunchKernelEx(&config, cuda_detail::cluster_kernel<Program>, program, phases));
+    TRYON_CUDA_CHECK(cudaLaunchKernelEx(&config, cuda_detail::cluster_kernel_for<Program>(jacobi), program, phases));
   }
 
   // Stable radix sort of (key, value) pairs on bits [0, key_bits), in place.
