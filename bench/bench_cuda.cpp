@@ -108,8 +108,10 @@ static T& cached(std::map<long, std::unique_ptr<T>>& cache, long key, Make make)
 static int warm_up_frames(const SimParams& p) { return 2 * std::max(p.dbvh_rebuild_interval, p.sbvh_rebuild_interval) + 2; }
 
 // A frame of garment range(0) on the Rumba mannequin; range(1): fused,
-// range(2): Jacobi, range(3): threads a block of the per-element launches
-// (0: automatic; tryon::cuda::set_threads_per_block).
+// range(2): the solver (0 Gauss-Seidel, 1 Jacobi, 2 Jacobi in two passes a
+// substep where the multi-kernel path would run one:
+// Simulator::set_jacobi_passes), range(3): threads a block of the
+// per-element launches (0: automatic; tryon::cuda::set_threads_per_block).
 static void BM_RumbaFrame(benchmark::State& state) {
   const bench::RumbaCase& c = rumba(static_cast<int>(state.range(0)));
   SimParams p = c.params;
@@ -119,8 +121,11 @@ static void BM_RumbaFrame(benchmark::State& state) {
   static std::map<long, std::unique_ptr<cuda::Simulator<Verlet, Lbvh>>> sims;
   // The launches keep the block size of the first frames (their graphs).
   cuda::set_threads_per_block(threads);
-  auto& sim = cached(sims, 2048 * state.range(0) + 1024 * state.range(1) + 512 * state.range(2) + threads,
-                     [&] { return new cuda::Simulator<Verlet, Lbvh>(c.garment, c.body, p); });
+  auto& sim = cached(sims, ((state.range(0) * 2 + state.range(1)) * 3 + state.range(2)) * 2048 + threads, [&] {
+    auto* made = new cuda::Simulator<Verlet, Lbvh>(c.garment, c.body, p);
+    if (state.range(2) == 2) made->set_jacobi_passes(2);
+    return made;
+  });
   std::size_t f = static_cast<std::size_t>(sim.frame());
   for (int k = 0; k < warm_up_frames(p); ++k) sim.step(c.poses[++f % c.poses.size()]);
   sim.synchronize();
@@ -137,6 +142,7 @@ static void BM_RumbaFrame(benchmark::State& state) {
   state.counters["vertices"] = sim.num_vertices();
   state.counters["device_ms"] = device.empty() ? 0.0 : device[device.size() / 2];
   state.counters["fused"] = sim.frame_path() == FramePath::fused ? 1 : 0;
+  state.counters["passes"] = sim.jacobi_passes();
   cuda::set_threads_per_block(0);
 }
 BENCHMARK(BM_RumbaFrame)
@@ -145,6 +151,8 @@ BENCHMARK(BM_RumbaFrame)
     ->Args({kDress, 0, 0, 0})->Args({kDress, 1, 0, 0})->Args({kDress, 0, 1, 0})->Args({kDress, 1, 1, 0})
     ->Args({kSkirt100k, 0, 0, 0})->Args({kSkirt100k, 0, 1, 0})->Args({kSkirt100k, 1, 1, 0})
     ->Args({kSkirt1m, 0, 0, 0})->Args({kSkirt1m, 0, 1, 0})->Args({kSkirt2m, 0, 1, 0})
+    // Jacobi's two passes a substep on the multi-kernel path, against one.
+    ->Args({kSkirt7k, 0, 2, 0})->Args({kDress, 0, 2, 0})->Args({kSkirt100k, 0, 2, 0})
     // The fixed size of the first versions, against the automatic one.
     ->Args({kSkirt7k, 0, 0, 256})->Args({kSkirt7k, 0, 1, 256})->Args({kDress, 0, 0, 256})->Args({kDress, 0, 1, 256})
     ->UseManualTime()->Unit(benchmark::kMillisecond)->MinTime(0.3);

@@ -10,7 +10,7 @@
 #   scenes    the Rumba dress on the GPU, fused and multi-kernel, each solver, with quality
 #   profile   ncu's time of every kernel of PROFILE_FRAMES (default 12) frames of
 #             the Rumba dress (PROFILE_FRAMES - 1 stepped), multi-kernel path,
-#             each solver, caches kept between kernels, summed by stage
+#             each solver (PROFILE_SOLVERS), caches kept between kernels, summed by stage
 #             (scripts/ncu_table.py); then one frame of a 528-pair batch
 #   sanitize  compute-sanitizer memcheck on MEMCHECK_CASES (default: the fused
 #             and batch tests) and racecheck on RACECHECK_CASES (default: the
@@ -72,7 +72,7 @@ for step in $STEPS; do
       done; done ;;
     profile)
       frames=${PROFILE_FRAMES:-12}
-      for solver in gauss_seidel jacobi; do
+      for solver in ${PROFILE_SOLVERS:-gauss_seidel jacobi}; do
         TRYON_CUDA_GRAPHS=0 timeout "${PROFILE_TIMEOUT:-120}" ncu --clock-control none --cache-control none \
           --metrics gpu__time_duration.sum \
           --csv --print-units base $D --scene examples/scenes/rumba_dress.json --backend cuda --frame-path multi_kernel \

@@ -180,8 +180,9 @@ namespace {
 // or walk meets them, or the last bit of a position). There
 // both must be contacts at the same distance from the vertex, within 1e-6 m;
 // such ties are rare.
-void require_same_contacts(const std::vector<int>& cpu, const std::vector<int>& gpu, const MatrixX3f& x,
-                           const TriMesh& body, const MatrixX3f& pose) {
+// Returns the count of such ties.
+std::size_t require_same_contacts(const std::vector<int>& cpu, const std::vector<int>& gpu, const MatrixX3f& x,
+                                  const TriMesh& body, const MatrixX3f& pose) {
   REQUIRE(cpu.size() == gpu.size());
   auto corner = [&](int i) { return Vec3{pose(i, 0), pose(i, 1), pose(i, 2)}; };
   auto distance = [&](int t, Vec3 p) {
@@ -199,6 +200,7 @@ void require_same_contacts(const std::vector<int>& cpu, const std::vector<int>& 
     ++ties;
   }
   REQUIRE(ties * 100 <= cpu.size());
+  return ties;
 }
 }  // namespace
 
@@ -215,19 +217,24 @@ TEST_CASE("cuda: the GPU agrees with the CPU backend", "[cuda]") {
   Simulator<CpuBackend, Verlet, Lbvh> cpu(garment_of(cloth), body_of(sphere), p);
   GpuVerlet gpu(garment_of(cloth), body_of(sphere), p);
   int feature_points = 0;
+  std::size_t ties = 0;
   for (int f = 1; f <= 10; ++f) {
     const MatrixX3f body = moved(sphere, {0.f, 0.006f * f, 0.f});
     cpu.step(body);
     gpu.step(body);
     INFO("frame " << f);
     REQUIRE(cpu.feature_point_triangles() == gpu.feature_point_triangles());
-    require_same_contacts(cpu.contact_triangles(), gpu.contact_triangles(), gpu.positions(), sphere, body);
+    ties += require_same_contacts(cpu.contact_triangles(), gpu.contact_triangles(), gpu.positions(), sphere, body);
     feature_points += gpu.stats().feature_points;
   }
   REQUIRE(feature_points > 0);  // the stage was exercised
   const MatrixX3f a = cpu.positions(), b = gpu.positions();
   const double scale = 1.0;  // the garment is 1 m across
-  REQUIRE((a - b).cwiseAbs().maxCoeff() <= 1e-5 * scale);
+  const double difference = (a - b).cwiseAbs().maxCoeff();
+  // Printed with every run: the backends are meant to agree to the last bit.
+  WARN("solver " << solver_name(solver) << ": largest CPU-GPU position difference " << difference
+                 << " m, contacts differing at ties " << ties);
+  REQUIRE(difference <= 1e-5 * scale);
 }
 
 namespace {
