@@ -16,7 +16,8 @@
 #             and batch tests) and racecheck on RACECHECK_CASES (default: the
 #             [racecheck] cases: a small skinned batch, every phase of the
 #             block kernel, and a small garment on the cluster path), with
-#             TRYON_CUDA_GRAPHS=0 for racecheck (plain launches)
+#             TRYON_CUDA_GRAPHS=0 for racecheck (plain launches); SANITIZE_TOOLS
+#             picks the tools (default "memcheck racecheck")
 # A base version to compare with, in the same call on the same card: unpack
 # it into .base/ (`mkdir -p .base && git archive COMMIT | tar -x -C .base`)
 # and carry it too; `build` then also builds its bench_cuda, and `bench` runs
@@ -92,7 +93,7 @@ for step in $STEPS; do
       echo "== ncu, batch kernel, 528 CesiumMan pairs: exit $?"
       grep -E "duration|bytes|throughput|hit_rate|warps_active" "$OUT/ncu_batch.txt" | head -12 ;;
     sanitize)
-      for tool in memcheck racecheck; do
+      for tool in ${SANITIZE_TOOLS:-memcheck racecheck}; do
         if [ $tool = memcheck ]; then cases=${MEMCHECK_CASES:-[fused],[batch]}; else
           cases=${RACECHECK_CASES:-[racecheck]}; fi
         graphs=1; [ $tool = racecheck ] && graphs=${RACECHECK_GRAPHS:-0}
