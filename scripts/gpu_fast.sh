@@ -3,7 +3,7 @@
 # scripts/fetch_gpu_deps.sh, and carry it). STEPS picks and orders them
 # (default "build test bench scenes"); each is bounded by a timeout and logs
 # to $OUT/logs.tgz:
-#   build     test_cuda, bench_cuda and tryon-drape for sm_90
+#   build     test_cuda, bench_cuda and tryon-drape for sm_90 (BUILD_TARGETS)
 #   test      every cuda test case
 #   bench     bench_cuda: frames on the mannequin (fused and multi-kernel),
 #             batches, LBVH builds (BENCH_FILTER), medians of 3 repetitions
@@ -47,7 +47,7 @@ for step in $STEPS; do
           -DTRYON_BENCH_EMBREE=OFF > "$OUT/configure-base.log" 2>&1 &&
           timeout 300 cmake --build .base/build-gpu -j8 --target bench_cuda > "$OUT/build-base.log" 2>&1 &
       fi
-      timeout 300 cmake --build build-gpu -j16 --target test_cuda bench_cuda tryon-drape example_drape_batch > "$OUT/build.log" 2>&1 ||
+      timeout 300 cmake --build build-gpu -j16 --target ${BUILD_TARGETS:-test_cuda bench_cuda tryon-drape example_drape_batch} > "$OUT/build.log" 2>&1 ||
         { grep -E "error" -A3 "$OUT/build.log" | head -40; exit 1; }
       wait
       [ -d .base ] && { [ -x .base/build-gpu/bench/bench_cuda ] && echo "base build: ok" || echo "base build: FAILED"; }
