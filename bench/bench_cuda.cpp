@@ -108,9 +108,8 @@ static T& cached(std::map<long, std::unique_ptr<T>>& cache, long key, Make make)
 static int warm_up_frames(const SimParams& p) { return 2 * std::max(p.dbvh_rebuild_interval, p.sbvh_rebuild_interval) + 2; }
 
 // A frame of garment range(0) on the Rumba mannequin; range(1): fused,
-// range(2): the solver (0 Gauss-Seidel, 1 Jacobi, 2 Jacobi in two passes a
-// substep where the multi-kernel path would run one:
-// Simulator::set_jacobi_passes), range(3): threads a block of the
+// range(2): the solver (0 Gauss-Seidel, 1 Jacobi, 2 Jacobi in one pass a
+// substep: Simulator::set_jacobi_passes), range(3): threads a block of the
 // per-element launches (0: automatic; tryon::cuda::set_threads_per_block).
 static void BM_RumbaFrame(benchmark::State& state) {
   const bench::RumbaCase& c = rumba(static_cast<int>(state.range(0)));
@@ -123,7 +122,7 @@ static void BM_RumbaFrame(benchmark::State& state) {
   cuda::set_threads_per_block(threads);
   auto& sim = cached(sims, ((state.range(0) * 2 + state.range(1)) * 3 + state.range(2)) * 2048 + threads, [&] {
     auto* made = new cuda::Simulator<Verlet, Lbvh>(c.garment, c.body, p);
-    if (state.range(2) == 2) made->set_jacobi_passes(2);
+    if (state.range(2) == 2) made->set_jacobi_passes(1);
     return made;
   });
   std::size_t f = static_cast<std::size_t>(sim.frame());
@@ -151,7 +150,7 @@ BENCHMARK(BM_RumbaFrame)
     ->Args({kDress, 0, 0, 0})->Args({kDress, 1, 0, 0})->Args({kDress, 0, 1, 0})->Args({kDress, 1, 1, 0})
     ->Args({kSkirt100k, 0, 0, 0})->Args({kSkirt100k, 0, 1, 0})->Args({kSkirt100k, 1, 1, 0})
     ->Args({kSkirt1m, 0, 0, 0})->Args({kSkirt1m, 0, 1, 0})->Args({kSkirt2m, 0, 1, 0})
-    // Jacobi's two passes a substep on the multi-kernel path, against one.
+    // Jacobi in one pass a substep on the multi-kernel path, against two.
     ->Args({kSkirt7k, 0, 2, 0})->Args({kDress, 0, 2, 0})->Args({kSkirt100k, 0, 2, 0})
     // The fixed size of the first versions, against the automatic one.
     ->Args({kSkirt7k, 0, 0, 256})->Args({kSkirt7k, 0, 1, 256})->Args({kDress, 0, 0, 256})->Args({kDress, 0, 1, 256})

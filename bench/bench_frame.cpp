@@ -36,8 +36,8 @@ BENCHMARK(BM_CpuFrame)->Args({7000, 10})->Args({7000, 1})->Args({100000, 10})->U
 
 // The CPU reference on the mannequin: the 7K skirt (range 0 = 0) or the
 // shipped dress (1), frames of the Rumba dance; range 1: the solver
-// (0 Gauss-Seidel, 1 Jacobi, 2 Jacobi in one pass a substep where the CPU
-// runs two: Simulator::set_jacobi_passes).
+// (0 Gauss-Seidel, 1 Jacobi, 2 Jacobi in one pass a substep:
+// Simulator::set_jacobi_passes).
 static void BM_CpuRumbaFrame(benchmark::State& state) {
   const bench::RumbaCase c = state.range(0) ? bench::rumba_dress(30) : bench::rumba_skirt(56, 128, 30);
   SimParams p = c.params;

@@ -1,5 +1,4 @@
 #include <catch2/catch.hpp>
-#include <algorithm>
 #include <cmath>
 
 #include "tryon/geometry.hpp"
@@ -75,19 +74,6 @@ TEST_CASE("triangle normals and corner angles", "[geometry]") {
   REQUIRE(n == Vec3{0, 0, 1});
   REQUIRE(corner_angle({0, 0, 0}, {1, 0, 0}, {0, 1, 0}) == Approx(3.14159265f / 2));
   REQUIRE(corner_angle({1, 0, 0}, {0, 0, 0}, {0, 1, 0}) == Approx(3.14159265f / 4));
-}
-
-// The backends' shared acos is within a few float roundings of the exact
-// one over [-1, 1], ends included.
-TEST_CASE("acos_portable is close to acos", "[geometry]") {
-  REQUIRE(acos_portable(1.f) == 0.f);
-  REQUIRE(acos_portable(-1.f) == 3.14159265f);
-  double worst = 0.0;
-  for (int k = -100000; k <= 100000; ++k) {
-    const float x = static_cast<float>(k) / 100000.f;
-    worst = std::max(worst, std::fabs(static_cast<double>(acos_portable(x)) - std::acos(static_cast<double>(x))));
-  }
-  REQUIRE(worst < 1e-6);
 }
 
 TEST_CASE("swept box covers both poses", "[geometry]") {

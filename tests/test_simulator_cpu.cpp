@@ -236,7 +236,7 @@ TEST_CASE("cpu: the Jacobi solver", "[sim][jacobi]") {
         q.iterations = iterations;
         const BatchPair s = batch_pair(k);
         CpuVerlet two(s.garment, s.body, q), one(s.garment, s.body, q);
-        REQUIRE(two.jacobi_passes() == 2);  // the CPU's default
+        REQUIRE(two.jacobi_passes() == 2);  // the default
         one.set_jacobi_passes(1);
         REQUIRE(one.jacobi_passes() == 1);
         int feature_points = 0, contacts = 0;

@@ -156,30 +156,10 @@ TRYON_INLINE ClosestPoint closest_point_on_triangle(Vec3 p, Vec3 a, Vec3 b, Vec3
 // Unit normal of abc (counter-clockwise front); zero for a degenerate triangle.
 TRYON_INLINE Vec3 triangle_normal(Vec3 a, Vec3 b, Vec3 c) { return normalize_or_zero(cross(b - a, c - a)); }
 
-// acos of x in [-1, 1] from products, sums and one square root
-// (Abramowitz and Stegun 4.4.46, within 2e-8 before rounding). The host's and
-// CUDA's acosf differ in their last bits, which made the body's normals, and
-// so the cloth, differ between the backends; these operations round the same
-// on both (the CUDA code is built with --fmad=false; a host build that
-// contracts to FMA, such as -march=native, rounds otherwise).
-TRYON_INLINE float acos_portable(float x) {
-  const float a = fabsf(x);
-  float poly = -0.0012624911f;
-  poly = poly * a + 0.0066700901f;
-  poly = poly * a - 0.0170881256f;
-  poly = poly * a + 0.0308918810f;
-  poly = poly * a - 0.0501743046f;
-  poly = poly * a + 0.0889789874f;
-  poly = poly * a - 0.2145988016f;
-  poly = poly * a + 1.5707963050f;
-  const float r = sqrtf(1.f - a) * poly;
-  return x < 0.f ? 3.14159265f - r : r;
-}
-
 // Interior angle of a triangle at corner `at`, between the edges to p and q.
 TRYON_INLINE float corner_angle(Vec3 at, Vec3 p, Vec3 q) {
   const Vec3 e1 = normalize_or_zero(p - at), e2 = normalize_or_zero(q - at);
-  return acos_portable(fminf(fmaxf(dot(e1, e2), -1.f), 1.f));
+  return acosf(fminf(fmaxf(dot(e1, e2), -1.f), 1.f));
 }
 
 // Barycentric weights of p projected along the normal onto the plane of abc

@@ -300,12 +300,12 @@ class Simulator {
   FramePath frame_path() const { return fused_ ? FramePath::fused : FramePath::multi_kernel; }
 
   // The Jacobi solver's passes a substep, the same results to the bit
-  // either way: 2 computes each constraint's step once and then moves each
-  // vertex (one more stage a substep); 1 lets each vertex compute the steps
-  // of its constraints itself (more arithmetic, a second copy of the
-  // positions). The default is 1 on the CUDA backend's multi-kernel path,
-  // where a stage is a kernel launch, and 2 on the CPU; the fused path
-  // runs 2. Call it before the first step.
+  // either way: 2 (the default) computes each constraint's step once and
+  // then moves each vertex; 1 lets each vertex compute the steps of its
+  // constraints itself: one stage a substep instead of two (on the GPU's
+  // multi-kernel path, a kernel launch less), more arithmetic and a second
+  // copy of the positions (docs/solvers.md). The fused path runs 2. Call it
+  // before the first step.
   void set_jacobi_passes(int passes) {
     const std::string where = "Simulator::set_jacobi_passes: ";
     if (params_.solver != Solver::jacobi) throw InputError(where + "the solver is not Jacobi");
@@ -604,7 +604,7 @@ class Simulator {
   // the cluster at every size measured (docs/gpu-fast-path.md).
   void choose_frame_path() {
     if constexpr (Backend::has_fused_path) fused_ = params_.frame_path == FramePath::fused && num_vertices_ > 0;
-    choose_jacobi_passes(!fused_ && Backend::prefers_fewer_stages);
+    choose_jacobi_passes(false);  // two passes until one is measured faster on a GPU (set_jacobi_passes)
     if constexpr (Backend::has_fused_path) {
       if (fused_) {
         const FusedProgram program = fused_program(nullptr, nullptr);

@@ -19,9 +19,6 @@ class CpuBackend {
   static constexpr const char* name = "cpu";
   static constexpr bool is_device = false;
   static constexpr bool has_fused_path = false;  // see SimParams::frame_path
-  // A stage costs a barrier, not a launch: Jacobi runs two passes a substep,
-  // less arithmetic than one (Simulator::set_jacobi_passes).
-  static constexpr bool prefers_fewer_stages = false;
 
   // Owning storage; data() is the view that per-element functions receive.
   template <class T>

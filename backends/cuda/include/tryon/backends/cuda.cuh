@@ -215,9 +215,6 @@ class CudaBackend {
   static constexpr const char* name = "cuda";
   static constexpr bool is_device = true;
   static constexpr bool has_fused_path = true;  // see SimParams::frame_path
-  // A stage costs a kernel launch: Jacobi runs one pass a substep on the
-  // multi-kernel path (Simulator::set_jacobi_passes).
-  static constexpr bool prefers_fewer_stages = true;
 
   template <class T>
   class Buffer {
