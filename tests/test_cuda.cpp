@@ -321,34 +321,11 @@ TEST_CASE("cuda: results do not depend on the threads a block", "[cuda]") {
 }
 
 // Jacobi in one pass a substep gives the bits of two passes on the GPU as
-// on the CPU: pinned and free pairs, every kind of frame, both parities of
-// the substep count; the fused path refuses one pass.
+// on the CPU; the fused path refuses one pass.
 TEST_CASE("cuda: Jacobi in one pass equals two passes", "[cuda]") {
   require_device();
   using namespace scenarios;
-  for (int iterations : {25, 24}) {
-    for (int k : {0, 1}) {
-      INFO(iterations << " iterations, pair " << k);
-      SimParams p = with_path(with_solver(batch_params(), Solver::jacobi), FramePath::multi_kernel);
-      p.iterations = iterations;
-      const BatchPair s = batch_pair(k);
-      GpuVerlet two(s.garment, s.body, p), one(s.garment, s.body, p);
-      REQUIRE(two.jacobi_passes() == 2);
-      one.set_jacobi_passes(1);
-      REQUIRE(one.jacobi_passes() == 1);
-      int feature_points = 0;
-      for (int f = 1; f <= 12; ++f) {
-        two.step(s.pose(f));
-        one.step(s.pose(f));
-        REQUIRE(one.feature_point_triangles() == two.feature_point_triangles());
-        REQUIRE(one.contact_triangles() == two.contact_triangles());
-        feature_points += two.stats().feature_points;
-      }
-      REQUIRE(feature_points > 0);
-      const MatrixX3f a = one.positions(), b = two.positions();
-      REQUIRE((a - b).cwiseAbs().maxCoeff() == 0.f);
-    }
-  }
+  jacobi_one_pass_equals_two<GpuVerlet>();
   const BatchPair s = batch_pair(0);
   GpuVerlet fused(s.garment, s.body, with_path(with_solver(batch_params(), Solver::jacobi), FramePath::fused));
   REQUIRE_THROWS_WITH(fused.set_jacobi_passes(1), Catch::Contains("the fused path runs 2"));

@@ -226,35 +226,7 @@ TEST_CASE("cpu: the Jacobi solver", "[sim][jacobi]") {
   SECTION("hanging cloth") { hanging_cloth<CpuVerlet>(p); }
   SECTION("bitwise determinism") { determinism<CpuVerlet>(p); }
   SECTION("one pass a substep gives the bits of two") {
-    // Pinned (with tethers) and free pairs, feature points, every kind of
-    // frame, and both parities of the substep count (one pass alternates
-    // two buffers).
-    for (int iterations : {25, 24}) {
-      for (int k : {0, 1}) {
-        INFO(iterations << " iterations, pair " << k);
-        SimParams q = with_solver(batch_params(), Solver::jacobi);
-        q.iterations = iterations;
-        const BatchPair s = batch_pair(k);
-        CpuVerlet two(s.garment, s.body, q), one(s.garment, s.body, q);
-        REQUIRE(two.jacobi_passes() == 2);  // the default
-        one.set_jacobi_passes(1);
-        REQUIRE(one.jacobi_passes() == 1);
-        int feature_points = 0, contacts = 0;
-        for (int f = 1; f <= 12; ++f) {
-          two.step(s.pose(f));
-          one.step(s.pose(f));
-          REQUIRE(one.contact_triangles() == two.contact_triangles());
-          REQUIRE(one.feature_point_triangles() == two.feature_point_triangles());
-          feature_points += two.stats().feature_points;
-          contacts += two.stats().contacts;
-        }
-        REQUIRE(feature_points > 0);
-        REQUIRE(contacts > 0);
-        const MatrixX3f a = one.positions(), b = two.positions();
-        REQUIRE((a.array() == b.array()).all());
-        REQUIRE_THROWS_WITH(one.set_jacobi_passes(2), Catch::Contains("before the first step"));
-      }
-    }
+    jacobi_one_pass_equals_two<CpuVerlet>();
     const BatchPair s = batch_pair(0);
     CpuVerlet sim(s.garment, s.body, p);
     REQUIRE_THROWS_WITH(sim.set_jacobi_passes(3), Catch::Contains("1 or 2, not 3"));
