@@ -230,6 +230,8 @@ TEST_CASE("cpu: the Jacobi solver", "[sim][jacobi]") {
     const BatchPair s = batch_pair(0);
     CpuVerlet sim(s.garment, s.body, p);
     REQUIRE_THROWS_WITH(sim.set_jacobi_passes(3), Catch::Contains("1 or 2, not 3"));
+    sim.set_jacobi_passes(2);  // what runs already: nothing changes
+    REQUIRE(sim.jacobi_passes() == 2);
     CpuVerlet gauss_seidel(s.garment, s.body, SimParams{});
     REQUIRE(gauss_seidel.jacobi_passes() == 0);
     REQUIRE_THROWS_WITH(gauss_seidel.set_jacobi_passes(1), Catch::Contains("not Jacobi"));

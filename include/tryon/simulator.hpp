@@ -312,6 +312,8 @@ class Simulator {
     if (passes != 1 && passes != 2) throw InputError(where + "1 or 2, not " + std::to_string(passes));
     if (frame_ > 0) throw InputError(where + "call it before the first step");
     if (fused_ && passes == 1) throw InputError(where + "the fused path runs 2");
+    // Unchanged: keep the buffers, whose addresses a fused program holds.
+    if (passes == jacobi_passes()) return;
     choose_jacobi_passes(passes == 1);
   }
   // 1 or 2 with the Jacobi solver, 0 with Gauss-Seidel.
