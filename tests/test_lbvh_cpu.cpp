@@ -27,7 +27,7 @@ struct CpuTree {
                tree.boxes().to_host(), boxes);
     if (n > 1)
       check_node_records(n, tree.leaf_prim().to_host(), tree.left().to_host(), tree.right().to_host(),
-                         tree.boxes().to_host(), tree.wide_nodes().to_host());
+                         tree.boxes().to_host(), tree.nodes().to_host());
   }
   std::vector<Nearest> nearest(const Soup& s, const std::vector<Vec3>& pts, float radius) {
     std::vector<Nearest> out(pts.size());
@@ -158,7 +158,7 @@ TEST_CASE("LBVH depth stays bounded with many coincident centroids", "[bvh]") {
   const int depth = t.tree.status().depth;
   INFO("depth " << depth);
   REQUIRE(depth <= 18);  // a balanced tree over the index bits: ceil(log2(100000)) = 17
-  REQUIRE(depth + 1 <= kBvhMaxLevels);
+  REQUIRE(depth + 1 <= kBvhStackSize);
   std::vector<int> counts;
   const auto hits = t.overlaps({Aabb{{0.55f, 0.55f, 0.55f}, {0.55f, 0.55f, 0.55f}}}, 100000, counts);
   REQUIRE(counts[0] == 100000);

@@ -38,32 +38,19 @@ inline void check_tree(int n, const std::vector<unsigned>& leaf_prim, const std:
   for (int k = 1; k < 2 * n - 1; ++k) REQUIRE(reached[k] == 1);
 }
 
-// The internal nodes' records (LbvhWideNode, what the queries read) agree
-// with the tree: in place of each child, its code (an internal node, or
-// ~primitive for a leaf) and box if it is a leaf, its two children's if it
-// is internal, in tree order.
+// The internal nodes' records (what the queries read) agree with the tree:
+// each child's code (an internal node, or ~primitive for a leaf) and box.
 inline void check_node_records(int n, const std::vector<unsigned>& leaf_prim, const std::vector<int>& left,
                                const std::vector<int>& right, const std::vector<Aabb>& boxes,
-                               const std::vector<LbvhWideNode>& wide) {
-  const auto code_of = [&](int c) { return c >= n - 1 ? leaf_code(static_cast<int>(leaf_prim[c - (n - 1)])) : c; };
-  for (int i = 0; i < n - 1; ++i) {
-    std::vector<int> entries;  // tree node indices, in tree order
-    for (int c : {left[i], right[i]}) {
-      if (c >= n - 1) {
-        entries.push_back(c);
-      } else {
-        entries.push_back(left[c]);
-        entries.push_back(right[c]);
-      }
+                               const std::vector<LbvhNode>& nodes) {
+  for (int i = 0; i < n - 1; ++i)
+    for (int k = 0; k < 2; ++k) {
+      const int c = k == 0 ? left[i] : right[i];
+      const int want = c >= n - 1 ? leaf_code(static_cast<int>(leaf_prim[c - (n - 1)])) : c;
+      REQUIRE(nodes[i].child[k] == want);
+      REQUIRE(nodes[i].box[k].lo == boxes[c].lo);
+      REQUIRE(nodes[i].box[k].hi == boxes[c].hi);
     }
-    REQUIRE(wide[i].count == static_cast<int>(entries.size()));
-    for (int j = 0; j < wide[i].count; ++j) {
-      REQUIRE(wide[i].child[j] == code_of(entries[j]));
-      REQUIRE(wide[i].box(j).lo == boxes[entries[j]].lo);
-      REQUIRE(wide[i].box(j).hi == boxes[entries[j]].hi);
-    }
-    for (int j = wide[i].count; j < 4; ++j) REQUIRE(is_empty(wide[i].box(j)));
-  }
 }
 
 }  // namespace bvh_cases

@@ -83,7 +83,7 @@ LbvhSnapshot Lbvh::snapshot() const {
   if (t.size() > 1) {
     s.left = t.left().to_host();
     s.right = t.right().to_host();
-    s.wide = t.wide_nodes().to_host();
+    s.nodes = t.nodes().to_host();
   }
   return s;
 }

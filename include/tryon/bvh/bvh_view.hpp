@@ -9,56 +9,28 @@
 
 namespace tryon {
 
-// Most nodes on a root-to-leaf path that a build accepts (see Lbvh::build);
+// Traversal stack size. Build rejects trees deeper than this (see Lbvh::build);
 // keys of 30 Morton bits plus an index tie-break keep real trees far below it.
-constexpr int kBvhMaxLevels = 64;
-// Entries a traversal's stack holds: each step down two levels leaves at
-// most three of a node's four grandchildren behind.
-constexpr int kBvhTraversalStack = 3 * (kBvhMaxLevels / 2) + 1;
+constexpr int kBvhStackSize = 64;
 
-// A child code >= 0 is an internal node, < 0 the leaf of primitive ~code.
+// An internal node as a traversal reads it: both children's boxes and
+// codes in one 64-byte record, so that a step down the tree is one load (the
+// GPU's queries are bound by their chains of dependent loads). A child code
+// >= 0 is an internal node, < 0 the leaf of primitive ~code.
+struct alignas(16) LbvhNode {
+  Aabb box[2];   // left, right
+  int child[2];  // left, right
+  int pad[2];
+};
 TRYON_INLINE bool is_leaf_code(int code) { return code < 0; }
 TRYON_INLINE int leaf_code(int prim) { return ~prim; }
 
-// An internal node as the queries read it: its grandchildren, two levels in
-// one 128-byte record (a child that is a leaf stands for itself, so 2 to 4
-// entries, in tree order), their boxes and codes. A query's time on the GPU
-// is its chain of dependent loads, one a step down the tree; on the Rumba
-// body two levels a step halve the steps of a nearest query. The boxes are
-// stored by axis, so that the host computes the four distances at once;
-// unused entries hold an empty box, which no query reaches.
-struct alignas(16) LbvhWideNode {
-  float lo[3][4];  // [axis][entry]
-  float hi[3][4];
-  int child[4];
-  int count;
-  int pad[3];
-  TRYON_HD Aabb box(int k) const { return {{lo[0][k], lo[1][k], lo[2][k]}, {hi[0][k], hi[1][k], hi[2][k]}}; }
-  TRYON_HD void set_box(int k, const Aabb& b) {
-    lo[0][k] = b.lo.x, lo[1][k] = b.lo.y, lo[2][k] = b.lo.z;
-    hi[0][k] = b.hi.x, hi[1][k] = b.hi.y, hi[2][k] = b.hi.z;
-  }
-  // The squared distances from p to the four boxes (distance_squared's
-  // arithmetic).
-  TRYON_HD void distances_squared(Vec3 p, float* d2) const {
-    const float q[3] = {p.x, p.y, p.z};
-    for (int k = 0; k < 4; ++k) d2[k] = 0.f;
-    for (int a = 0; a < 3; ++a)
-      for (int k = 0; k < 4; ++k) {
-        const float below = lo[a][k] - q[a], above = q[a] - hi[a][k];
-        const float gap = below > 0.f ? below : (above > 0.f ? above : 0.f);
-        d2[k] += gap * gap;
-      }
-  }
-};
-
 // Linear BVH after Karras 2012 (tryon/bvh/lbvh.hpp), as the queries see it:
-// the root's box and n-1 internal node records, node 0 the root (the
-// records of nodes at odd depths are written but not read); a tree of one
-// primitive has no internal node.
+// the root's box and n-1 internal node records, node 0 the root; a tree of
+// one primitive has no internal node.
 struct LbvhView {
   const Aabb* boxes = nullptr;           // node boxes: boxes[0] is the root's
-  const LbvhWideNode* wide = nullptr;    // per internal node: its grandchildren
+  const LbvhNode* nodes = nullptr;       // n-1 internal nodes
   const unsigned* leaf_prim = nullptr;   // n primitives in leaf order
   int num_prims = 0;
 
@@ -77,7 +49,7 @@ struct BruteForceView {
 template <class Visit>
 TRYON_HD void query_overlap(const LbvhView& bvh, const Aabb& query, Visit&& visit) {
   if (bvh.num_prims == 0 || !overlaps(bvh.boxes[0], query)) return;
-  int stack[kBvhTraversalStack];
+  int stack[kBvhStackSize];
   int top = 0;
   stack[top++] = bvh.root();
   while (top > 0) {
@@ -86,10 +58,9 @@ TRYON_HD void query_overlap(const LbvhView& bvh, const Aabb& query, Visit&& visi
       if (!visit(~code)) return;
       continue;
     }
-    const LbvhWideNode node = bvh.wide[code];
-    // Pushed last to first, so that they come off in tree order.
-    for (int k = node.count - 1; k >= 0; --k)
-      if (overlaps(node.box(k), query)) stack[top++] = node.child[k];
+    const LbvhNode node = bvh.nodes[code];
+    if (overlaps(node.box[1], query)) stack[top++] = node.child[1];
+    if (overlaps(node.box[0], query)) stack[top++] = node.child[0];
   }
 }
 
@@ -119,8 +90,8 @@ TRYON_HD Nearest query_nearest(const LbvhView& bvh, Vec3 p, float max_distance2,
   if (bvh.num_prims == 0) return best;
   // Each entry keeps its box distance, so a pop can skip nodes that the
   // shrinking radius has since excluded.
-  int stack[kBvhTraversalStack];
-  float stack_d2[kBvhTraversalStack];
+  int stack[kBvhStackSize];
+  float stack_d2[kBvhStackSize];
   int top = 0;
   stack[top] = bvh.root();
   stack_d2[top++] = distance_squared(bvh.boxes[0], p);
@@ -135,28 +106,20 @@ TRYON_HD Nearest query_nearest(const LbvhView& bvh, Vec3 p, float max_distance2,
         best = {prim, d2};
       continue;
     }
-    const LbvhWideNode node = bvh.wide[code];
-    // The entries in range, nearest last, so that the nearest is visited
-    // first (the order changes the work, not the answer).
-    float box_d2[4];
-    node.distances_squared(p, box_d2);
-    int order[4];
-    float order_d2[4];
-    int in_range = 0;
-    for (int k = 0; k < 4; ++k) {
-      const float d2 = box_d2[k];
-      if (!(d2 <= best.distance2)) continue;  // unused entries: empty boxes, infinitely far
-      int at = in_range++;
-      for (; at > 0 && order_d2[at - 1] < d2; --at) {
-        order[at] = order[at - 1];
-        order_d2[at] = order_d2[at - 1];
-      }
-      order[at] = node.child[k];
-      order_d2[at] = d2;
+    const LbvhNode node = bvh.nodes[code];
+    const float dl = distance_squared(node.box[0], p), dr = distance_squared(node.box[1], p);
+    // Push the farther child first so that the nearer one is visited first.
+    const bool left_first = dl <= dr;
+    const int near_child = left_first ? node.child[0] : node.child[1];
+    const int far_child = left_first ? node.child[1] : node.child[0];
+    const float near_d = left_first ? dl : dr, far_d = left_first ? dr : dl;
+    if (far_d <= best.distance2) {
+      stack[top] = far_child;
+      stack_d2[top++] = far_d;
     }
-    for (int k = 0; k < in_range; ++k) {
-      stack[top] = order[k];
-      stack_d2[top++] = order_d2[k];
+    if (near_d <= best.distance2) {
+      stack[top] = near_child;
+      stack_d2[top++] = near_d;
     }
   }
   return best;

@@ -57,10 +57,12 @@ TRYON_INLINE int common_prefix(const std::uint32_t* codes, int n, int i, int j) 
 struct BuildTopology {
   const std::uint32_t* codes;
   int n;
+  const unsigned* leaf_prim;
   int* left;
   int* right;
   int* parent;
   int* sibling;
+  LbvhNode* nodes;  // their child codes
   TRYON_HD void operator()(int i) const {
     const int d = common_prefix(codes, n, i, i + 1) - common_prefix(codes, n, i, i - 1) >= 0 ? 1 : -1;
     const int delta_min = common_prefix(codes, n, i, i - d);
@@ -88,37 +90,8 @@ struct BuildTopology {
     parent[r_child] = i;
     sibling[l_child] = r_child;
     sibling[r_child] = l_child;
-  }
-};
-
-// Internal node i's record for the queries (LbvhWideNode), all but the
-// boxes, once the topology is built: its entries' codes, and where in it
-// each child's box (a leaf child) or children's boxes (an internal child)
-// go, which the refit reads as `slot`.
-struct WideTopology {
-  int n;
-  const unsigned* leaf_prim;
-  const int* left;
-  const int* right;
-  int* slot;  // per node: its first entry in its parent's record
-  LbvhWideNode* wide;
-  TRYON_HD int code_of(int node) const {
-    return node >= n - 1 ? leaf_code(static_cast<int>(leaf_prim[node - (n - 1)])) : node;
-  }
-  TRYON_HD void operator()(int i) const {
-    for (int k = 0; k < 4; ++k) wide[i].set_box(k, empty_aabb());  // the refit overwrites the used ones
-    int count = 0;
-    const int children[2] = {left[i], right[i]};
-    for (const int c : children) {
-      slot[c] = count;
-      if (c >= n - 1) {
-        wide[i].child[count++] = code_of(c);
-      } else {
-        wide[i].child[count++] = code_of(left[c]);
-        wide[i].child[count++] = code_of(right[c]);
-      }
-    }
-    wide[i].count = count;
+    nodes[i].child[0] = lo == split ? leaf_code(static_cast<int>(leaf_prim[split])) : split;
+    nodes[i].child[1] = hi == split + 1 ? leaf_code(static_cast<int>(leaf_prim[split + 1])) : split + 1;
   }
 };
 
@@ -127,20 +100,18 @@ struct WideTopology {
 // so each node is written once, after its children. The refit of a frame is
 // bound by this walk's chain of dependent steps (one a level), so a step
 // reads only what it must: the sibling's box, after one acquire-release add;
-// the parent, sibling and slot indices do not change and are read ahead of
-// it. Each box also goes where the queries read it (LbvhWideNode): a leaf's
-// into its parent's record, a node's two children's into its parent's. Heights,
-// for the tree's depth, only at a build (`height` null: a refit, whose
-// topology and depth are the build's).
+// the parent and sibling indices do not change and are read ahead of it.
+// The node's record (LbvhNode) gets both children's boxes from the same
+// thread. Heights, for the tree's depth, only at a build (`height` null: a
+// refit, whose topology and depth are the build's).
 struct RefitBoxes {
   const Aabb* prim_boxes;
   const unsigned* leaf_prim;
   const int* left;
   const int* parent;
   const int* sibling;
-  const int* slot;
   Aabb* boxes;
-  LbvhWideNode* wide;
+  LbvhNode* nodes;
   int* height;    // per node, or null
   int* arrivals;  // n-1 counters, zero on entry
   int* status;    // [0]: tree depth (written when height is set), [1]: primitives with non-finite boxes
@@ -157,16 +128,13 @@ struct RefitBoxes {
     if (height) height[node] = 0;
     int p = parent[node];
     if (p < 0 && height) status[0] = 0;
-    if (p >= 0) wide[p].set_box(slot[node], box);
     while (p >= 0) {
-      const int sib = sibling[node], next = parent[p], next_slot = next >= 0 ? slot[p] : 0;
+      const int sib = sibling[node], next = parent[p];
       const bool own_is_left = left[p] == node;
       if (atomic_add_acq_rel(&arrivals[p], 1) == 0) return;
       const Aabb sib_box = load_coherent(&boxes[sib]);
-      if (next >= 0) {
-        wide[next].set_box(next_slot + (own_is_left ? 0 : 1), box);
-        wide[next].set_box(next_slot + (own_is_left ? 1 : 0), sib_box);
-      }
+      nodes[p].box[own_is_left ? 0 : 1] = box;
+      nodes[p].box[own_is_left ? 1 : 0] = sib_box;
       box = merge(box, sib_box);
       boxes[p] = box;
       if (height) {
@@ -229,12 +197,9 @@ class Lbvh {
     be.sort_pairs(codes_.data(), leaf_prim_.data(), static_cast<std::size_t>(n), 30);
     be.fill(parent_.data(), parent_.size(), -1);
     be.fill(sibling_.data(), sibling_.size(), -1);
-    if (n > 1) {
-      be.for_each(n - 1, lbvh_detail::BuildTopology{codes_.data(), n, left_.data(), right_.data(), parent_.data(),
-                                                    sibling_.data()});
-      be.for_each(n - 1, lbvh_detail::WideTopology{n, leaf_prim_.data(), left_.data(), right_.data(), slot_.data(),
-                                                   wide_.data()});
-    }
+    if (n > 1)
+      be.for_each(n - 1, lbvh_detail::BuildTopology{codes_.data(), n, leaf_prim_.data(), left_.data(), right_.data(),
+                                                    parent_.data(), sibling_.data(), nodes_.data()});
     refit_program(prim_boxes, true).run(be);
     if (check) throw_if_invalid();
   }
@@ -255,8 +220,8 @@ class Lbvh {
     return Refit{Fill<int>{arrivals_.data(), 0}, Fill<int>{heights ? status_.data() : status_.data() + 1, 0},
                  heights ? 2 : 1,
                  lbvh_detail::RefitBoxes{prim_boxes, leaf_prim_.data(), left_.data(), parent_.data(), sibling_.data(),
-                                         slot_.data(), boxes_.data(), wide_.data(),
-                                         heights ? height_.data() : nullptr, arrivals_.data(), status_.data(), n_}};
+                                         boxes_.data(), nodes_.data(), heights ? height_.data() : nullptr,
+                                         arrivals_.data(), status_.data(), n_}};
   }
 
   // Synchronizes and reads the last build's status.
@@ -275,16 +240,16 @@ class Lbvh {
     if (s.non_finite_boxes > 0)
       throw InputError("tryon::Lbvh: " + std::to_string(s.non_finite_boxes) +
                        " primitive(s) have NaN or Inf coordinates");
-    // The traversals' stack (kBvhTraversalStack) is sized for this many levels.
-    if (s.depth + 1 > kBvhMaxLevels)
-      throw Error("tryon::Lbvh: tree depth " + std::to_string(s.depth) + " exceeds the " +
-                  std::to_string(kBvhMaxLevels - 1) + " levels that the traversals take");
+    // A stack entry per level is needed during traversal.
+    if (s.depth + 1 > kBvhStackSize)
+      throw Error("tryon::Lbvh: tree depth " + std::to_string(s.depth) + " exceeds the traversal stack of " +
+                  std::to_string(kBvhStackSize));
   }
 
   View view() const {
     View v;
     v.boxes = boxes_.data();
-    v.wide = wide_.data();
+    v.nodes = nodes_.data();
     v.leaf_prim = leaf_prim_.data();
     v.num_prims = n_;
     return v;
@@ -298,7 +263,7 @@ class Lbvh {
   const typename Backend::template Buffer<int>& parent() const { return parent_; }
   const typename Backend::template Buffer<unsigned>& leaf_prim() const { return leaf_prim_; }
   const typename Backend::template Buffer<Aabb>& boxes() const { return boxes_; }
-  const typename Backend::template Buffer<LbvhWideNode>& wide_nodes() const { return wide_; }
+  const typename Backend::template Buffer<LbvhNode>& nodes() const { return nodes_; }
 
  private:
   void resize(int n) {
@@ -308,11 +273,10 @@ class Lbvh {
     leaf_prim_.resize(n);
     left_.resize(n > 1 ? n - 1 : 1);
     right_.resize(n > 1 ? n - 1 : 1);
-    wide_.resize(n > 1 ? n - 1 : 1);
+    nodes_.resize(n > 1 ? n - 1 : 1);
     arrivals_.resize(n > 1 ? n - 1 : 1);
     parent_.resize(nodes);
     sibling_.resize(nodes);
-    slot_.resize(nodes);
     boxes_.resize(nodes);
     height_.resize(nodes);
     status_.resize(2);
@@ -328,8 +292,8 @@ class Lbvh {
   typename Backend::template Buffer<Aabb> scene_, boxes_;
   typename Backend::template Buffer<std::uint32_t> codes_;
   typename Backend::template Buffer<unsigned> leaf_prim_;
-  typename Backend::template Buffer<LbvhWideNode> wide_;
-  typename Backend::template Buffer<int> left_, right_, parent_, sibling_, slot_, height_, arrivals_, status_;
+  typename Backend::template Buffer<LbvhNode> nodes_;
+  typename Backend::template Buffer<int> left_, right_, parent_, sibling_, height_, arrivals_, status_;
 };
 
 // The brute-force policy: same interface, every primitive is tested. The

@@ -44,7 +44,7 @@ struct LbvhSnapshot {
   std::vector<unsigned> leaf_prim;
   std::vector<int> left, right, parent;
   std::vector<Aabb> boxes;
-  std::vector<LbvhWideNode> wide;  // the internal nodes' records for the queries
+  std::vector<LbvhNode> nodes;  // the internal nodes' records
   BvhStatus status;
 };
 
