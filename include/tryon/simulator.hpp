@@ -304,8 +304,8 @@ class Simulator {
   // then moves each vertex; 1 lets each vertex compute the steps of its
   // constraints itself: one stage a substep instead of two (on the GPU's
   // multi-kernel path, a kernel launch less), more arithmetic and a second
-  // copy of the positions (docs/solvers.md). The fused path runs 2. Call it
-  // before the first step.
+  // copy of the positions; it was slower on the CPU and on an H100
+  // (docs/solvers.md). The fused path runs 2. Call it before the first step.
   void set_jacobi_passes(int passes) {
     const std::string where = "Simulator::set_jacobi_passes: ";
     if (params_.solver != Solver::jacobi) throw InputError(where + "the solver is not Jacobi");
@@ -606,7 +606,7 @@ class Simulator {
   // the cluster at every size measured (docs/gpu-fast-path.md).
   void choose_frame_path() {
     if constexpr (Backend::has_fused_path) fused_ = params_.frame_path == FramePath::fused && num_vertices_ > 0;
-    choose_jacobi_passes(false);  // two passes until one is measured faster on a GPU (set_jacobi_passes)
+    choose_jacobi_passes(false);  // two passes: faster on the CPU and on an H100 (docs/solvers.md)
     if constexpr (Backend::has_fused_path) {
       if (fused_) {
         const FusedProgram program = fused_program(nullptr, nullptr);
