@@ -108,9 +108,8 @@ static T& cached(std::map<long, std::unique_ptr<T>>& cache, long key, Make make)
 static int warm_up_frames(const SimParams& p) { return 2 * std::max(p.dbvh_rebuild_interval, p.sbvh_rebuild_interval) + 2; }
 
 // A frame of garment range(0) on the Rumba mannequin; range(1): fused,
-// range(2): the solver (0 Gauss-Seidel, 1 Jacobi, 2 Jacobi in one pass a
-// substep: Simulator::set_jacobi_passes), range(3): threads a block of the
-// per-element launches (0: automatic; tryon::cuda::set_threads_per_block).
+// range(2): Jacobi, range(3): threads a block of the per-element launches
+// (0: automatic; tryon::cuda::set_threads_per_block).
 static void BM_RumbaFrame(benchmark::State& state) {
   const bench::RumbaCase& c = rumba(static_cast<int>(state.range(0)));
   SimParams p = c.params;
@@ -120,11 +119,8 @@ static void BM_RumbaFrame(benchmark::State& state) {
   static std::map<long, std::unique_ptr<cuda::Simulator<Verlet, Lbvh>>> sims;
   // The launches keep the block size of the first frames (their graphs).
   cuda::set_threads_per_block(threads);
-  auto& sim = cached(sims, ((state.range(0) * 2 + state.range(1)) * 3 + state.range(2)) * 2048 + threads, [&] {
-    auto* made = new cuda::Simulator<Verlet, Lbvh>(c.garment, c.body, p);
-    if (state.range(2) == 2) made->set_jacobi_passes(1);
-    return made;
-  });
+  auto& sim = cached(sims, 2048 * state.range(0) + 1024 * state.range(1) + 512 * state.range(2) + threads,
+                     [&] { return new cuda::Simulator<Verlet, Lbvh>(c.garment, c.body, p); });
   std::size_t f = static_cast<std::size_t>(sim.frame());
   for (int k = 0; k < warm_up_frames(p); ++k) sim.step(c.poses[++f % c.poses.size()]);
   sim.synchronize();
@@ -141,7 +137,6 @@ static void BM_RumbaFrame(benchmark::State& state) {
   state.counters["vertices"] = sim.num_vertices();
   state.counters["device_ms"] = device.empty() ? 0.0 : device[device.size() / 2];
   state.counters["fused"] = sim.frame_path() == FramePath::fused ? 1 : 0;
-  state.counters["passes"] = sim.jacobi_passes();
   cuda::set_threads_per_block(0);
 }
 BENCHMARK(BM_RumbaFrame)
@@ -150,8 +145,6 @@ BENCHMARK(BM_RumbaFrame)
     ->Args({kDress, 0, 0, 0})->Args({kDress, 1, 0, 0})->Args({kDress, 0, 1, 0})->Args({kDress, 1, 1, 0})
     ->Args({kSkirt100k, 0, 0, 0})->Args({kSkirt100k, 0, 1, 0})->Args({kSkirt100k, 1, 1, 0})
     ->Args({kSkirt1m, 0, 0, 0})->Args({kSkirt1m, 0, 1, 0})->Args({kSkirt2m, 0, 1, 0})
-    // Jacobi in one pass a substep on the multi-kernel path, against two.
-    ->Args({kSkirt7k, 0, 2, 0})->Args({kDress, 0, 2, 0})->Args({kSkirt100k, 0, 2, 0})
     // The fixed size of the first versions, against the automatic one.
     ->Args({kSkirt7k, 0, 0, 256})->Args({kSkirt7k, 0, 1, 256})->Args({kDress, 0, 0, 256})->Args({kDress, 0, 1, 256})
     ->UseManualTime()->Unit(benchmark::kMillisecond)->MinTime(0.3);

@@ -36,21 +36,17 @@ BENCHMARK(BM_CpuFrame)->Args({7000, 10})->Args({7000, 1})->Args({100000, 10})->U
 
 // The CPU reference on the mannequin: the 7K skirt (range 0 = 0) or the
 // shipped dress (1), frames of the Rumba dance; range 1: the solver
-// (0 Gauss-Seidel, 1 Jacobi, 2 Jacobi in one pass a substep:
-// Simulator::set_jacobi_passes).
+// (0 Gauss-Seidel, 1 Jacobi).
 static void BM_CpuRumbaFrame(benchmark::State& state) {
   const bench::RumbaCase c = state.range(0) ? bench::rumba_dress(30) : bench::rumba_skirt(56, 128, 30);
   SimParams p = c.params;
   p.solver = state.range(1) ? Solver::jacobi : Solver::gauss_seidel;
   Simulator<CpuBackend, Verlet, Lbvh> sim(c.garment, c.body, p);
-  if (state.range(1) == 2) sim.set_jacobi_passes(1);
   std::size_t f = 0;
   for (auto _ : state) sim.step(c.poses[++f % c.poses.size()]);
   state.counters["vertices"] = sim.num_vertices();
-  state.counters["passes"] = sim.jacobi_passes();
 }
 BENCHMARK(BM_CpuRumbaFrame)->ArgNames({"garment", "jacobi"})->Args({0, 0})->Args({0, 1})->Args({1, 0})->Args({1, 1})
-    ->Args({0, 2})->Args({1, 2})
     ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 
 BENCHMARK_MAIN();

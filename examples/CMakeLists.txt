@@ -59,10 +59,6 @@ if(TRYON_BUILD_TESTS)
             --check-inside 0 --check-depth 0.002 --check-seam-gap 0.008 --check-mean-strain 0.05)
   set_tests_properties(drape_rumba_jacobi_first_frames PROPERTIES LABELS cpu
                        PASS_REGULAR_EXPRESSION "jacobi solver.*checks: passed")
-  # The solvers side by side; it fails if Jacobi's one pass and two passes differ.
-  add_test(NAME example_compare_solvers COMMAND example_compare_solvers)
-  set_tests_properties(example_compare_solvers PROPERTIES LABELS cpu
-                       PASS_REGULAR_EXPRESSION "same positions: yes")
   # The batch example: on the CPU where there is no GPU (CI), on the GPU otherwise.
   add_test(NAME example_drape_batch COMMAND example_drape_batch 3 10)
   set_tests_properties(example_drape_batch PROPERTIES PASS_REGULAR_EXPRESSION "3 pairs x 10 frames.*pair 2: inside 0")

@@ -1,7 +1,6 @@
 // The two constraint solvers (SimParams::solver) side by side on the CPU:
 // a cloth hanging from two corners, one hanging from a row, and one draped on
-// a sphere; each row gives the edge strain and the frame time. Then Jacobi in
-// one pass a substep against two (the same positions; exit 1 if not).
+// a sphere; each row gives the edge strain and the frame time.
 //   example_compare_solvers [iterations]   (default 25)
 #include <chrono>
 #include <cstdio>
@@ -63,20 +62,5 @@ int main(int argc, char** argv) {
       report("draped on a sphere", p, sim, body.rest_vertices, 60);
     }
   }
-  // Jacobi's substep in one pass (Simulator::set_jacobi_passes(1)): each
-  // vertex computes its constraints' steps itself, one stage instead of two.
-  // The results are those of two passes, to the bit.
-  SimParams p;
-  p.solver = Solver::jacobi;
-  p.iterations = iterations;
-  const TriMesh sphere = make_sphere({0.f, 0.f, 0.f}, 0.3f, 48, 24);
-  const Body body{to_matrix(sphere.vertices), to_matrix(sphere.triangles)};
-  const Garment cloth = garment_of(make_grid(40, 40, 1.0f, 1.0f, 0.35f));
-  Sim two_passes(cloth, body, p), one_pass(cloth, body, p);
-  one_pass.set_jacobi_passes(1);
-  report("sphere, 2 passes", p, two_passes, body.rest_vertices, 60);
-  report("sphere, 1 pass", p, one_pass, body.rest_vertices, 60);
-  const bool same = (one_pass.positions().array() == two_passes.positions().array()).all();
-  std::printf("Jacobi in one pass and in two give the same positions: %s\n", same ? "yes" : "NO");
-  return same ? 0 : 1;
+  return 0;
 }

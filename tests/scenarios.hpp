@@ -373,39 +373,4 @@ inline SimParams batch_params() {
   return p;
 }
 
-// Jacobi in one pass a substep gives the bits of two passes (the default):
-// the same feature points and contacts every frame and the same positions.
-// Pinned (with tethers) and free pairs, every kind of frame, and both
-// parities of the substep count (one pass alternates two buffers).
-template <class Sim>
-void jacobi_one_pass_equals_two() {
-  for (int iterations : {25, 24}) {
-    for (int k : {0, 1}) {
-      INFO(iterations << " iterations, pair " << k);
-      SimParams p = with_solver(batch_params(), Solver::jacobi);
-      p.frame_path = FramePath::multi_kernel;
-      p.iterations = iterations;
-      const BatchPair s = batch_pair(k);
-      Sim two(s.garment, s.body, p), one(s.garment, s.body, p);
-      REQUIRE(two.jacobi_passes() == 2);
-      one.set_jacobi_passes(1);
-      REQUIRE(one.jacobi_passes() == 1);
-      int feature_points = 0, contacts = 0;
-      for (int f = 1; f <= 12; ++f) {
-        two.step(s.pose(f));
-        one.step(s.pose(f));
-        REQUIRE(one.feature_point_triangles() == two.feature_point_triangles());
-        REQUIRE(one.contact_triangles() == two.contact_triangles());
-        feature_points += two.stats().feature_points;
-        contacts += two.stats().contacts;
-      }
-      REQUIRE(feature_points > 0);
-      REQUIRE(contacts > 0);
-      const MatrixX3f a = one.positions(), b = two.positions();
-      REQUIRE((a.array() == b.array()).all());
-      REQUIRE_THROWS_WITH(one.set_jacobi_passes(2), Catch::Contains("before the first step"));
-    }
-  }
-}
-
 }  // namespace scenarios

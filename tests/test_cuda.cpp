@@ -320,27 +320,6 @@ TEST_CASE("cuda: results do not depend on the threads a block", "[cuda]") {
   REQUIRE((a - b).cwiseAbs().maxCoeff() == 0.f);
 }
 
-// Jacobi in one pass a substep gives the bits of two passes on the GPU as
-// on the CPU; the fused path refuses one pass.
-TEST_CASE("cuda: Jacobi in one pass equals two passes", "[cuda]") {
-  require_device();
-  using namespace scenarios;
-  jacobi_one_pass_equals_two<GpuVerlet>();
-  const BatchPair s = batch_pair(0);
-  const SimParams p = with_path(with_solver(batch_params(), Solver::jacobi), FramePath::fused);
-  GpuVerlet fused(s.garment, s.body, p), asked_for_two(s.garment, s.body, p);
-  REQUIRE_THROWS_WITH(fused.set_jacobi_passes(1), Catch::Contains("the fused path runs 2"));
-  // Asking for what runs already changes nothing (the fused program keeps
-  // its buffers).
-  asked_for_two.set_jacobi_passes(2);
-  for (int f = 1; f <= 4; ++f) {
-    fused.step(s.pose(f));
-    asked_for_two.step(s.pose(f));
-  }
-  REQUIRE((fused.positions() - asked_for_two.positions()).cwiseAbs().maxCoeff() == 0.f);
-}
-
-// A batch of N pairs, one launch a stage, gives the frames of N single runs.
 TEST_CASE("cuda: a batch equals single runs", "[cuda][batch]") {
   require_device();
   using namespace scenarios;

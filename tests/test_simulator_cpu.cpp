@@ -225,17 +225,6 @@ TEST_CASE("cpu: the Jacobi solver", "[sim][jacobi]") {
   }
   SECTION("hanging cloth") { hanging_cloth<CpuVerlet>(p); }
   SECTION("bitwise determinism") { determinism<CpuVerlet>(p); }
-  SECTION("one pass a substep gives the bits of two") {
-    jacobi_one_pass_equals_two<CpuVerlet>();
-    const BatchPair s = batch_pair(0);
-    CpuVerlet sim(s.garment, s.body, p);
-    REQUIRE_THROWS_WITH(sim.set_jacobi_passes(3), Catch::Contains("1 or 2, not 3"));
-    sim.set_jacobi_passes(2);  // what runs already: nothing changes
-    REQUIRE(sim.jacobi_passes() == 2);
-    CpuVerlet gauss_seidel(s.garment, s.body, SimParams{});
-    REQUIRE(gauss_seidel.jacobi_passes() == 0);
-    REQUIRE_THROWS_WITH(gauss_seidel.set_jacobi_passes(1), Catch::Contains("not Jacobi"));
-  }
   SECTION("drape on a sphere") {
     const TriMesh sphere = make_sphere({0.f, 0.f, 0.f}, 0.3f, 48, 24);
     const TriMesh cloth = make_grid(40, 40, 1.0f, 1.0f, 0.35f);

@@ -151,11 +151,9 @@ class BatchSimulator {
         shared_bytes_ = std::max(shared_bytes_, bytes);
       }
       std::vector<FusedProgram> programs;
-      for (std::size_t i = 0; i < instances_.size(); ++i) {
-        instances_[i]->choose_jacobi_passes(false);  // the batch kernel's Jacobi: two passes, one copy
+      for (std::size_t i = 0; i < instances_.size(); ++i)
         programs.push_back(instances_[i]->fused_program(packed_.data() + input_offsets_[i],
                                                         packed_joints_.data() + joint_offsets_[i]));
-      }
       programs_.upload(programs);
       backend_.template prepare_fused<FusedProgram>(shared_bytes_, jacobi());
       fused_ = true;

@@ -223,6 +223,7 @@ class Simulator {
       vertex_constraint_offsets_.upload(vc.offsets);
       vertex_constraints_.upload(vc.constraints);
       vertex_factors_.upload(vc.factors);
+      jacobi_steps_.resize(topology_.constraints.size());
     }
     pin_target_.upload(start);
     attach_.upload(attach);
@@ -298,26 +299,6 @@ class Simulator {
 
   // The path that runs the cloth stages (never `automatic`).
   FramePath frame_path() const { return fused_ ? FramePath::fused : FramePath::multi_kernel; }
-
-  // The Jacobi solver's passes a substep, the same results to the bit
-  // either way: 2 (the default) computes each constraint's step once and
-  // then moves each vertex; 1 lets each vertex compute the steps of its
-  // constraints itself: one stage a substep instead of two (on the GPU's
-  // multi-kernel path, a kernel launch less), more arithmetic and a second
-  // copy of the positions; it was slower on the CPU and on an H100
-  // (docs/solvers.md). The fused path runs 2. Call it before the first step.
-  void set_jacobi_passes(int passes) {
-    const std::string where = "Simulator::set_jacobi_passes: ";
-    if (params_.solver != Solver::jacobi) throw InputError(where + "the solver is not Jacobi");
-    if (passes != 1 && passes != 2) throw InputError(where + "1 or 2, not " + std::to_string(passes));
-    if (frame_ > 0) throw InputError(where + "call it before the first step");
-    if (fused_ && passes == 1) throw InputError(where + "the fused path runs 2");
-    // Unchanged: keep the buffers, whose addresses a fused program holds.
-    if (passes == jacobi_passes()) return;
-    choose_jacobi_passes(passes == 1);
-  }
-  // 1 or 2 with the Jacobi solver, 0 with Gauss-Seidel.
-  int jacobi_passes() const { return params_.solver != Solver::jacobi ? 0 : one_pass_jacobi_ ? 1 : 2; }
 
  private:
   friend class BatchSimulator<Backend, Integrator, BVH>;
@@ -565,29 +546,7 @@ class Simulator {
         refreshes,
         refreshes > 0 ? (n - 1 + refreshes - 1) / refreshes : 1,
         params_.feature_points,
-        params_.solver == Solver::jacobi,
-        one_pass_jacobi_ ? x_other_.data() : nullptr,
-        one_pass_jacobi_ ? x_prev_other_.data() : nullptr,
-        one_pass_jacobi_ ? entry_constraints_.data() : nullptr};
-  }
-
-  // Jacobi's buffers: one pass a substep needs a second copy of the
-  // positions (the fused kernels, which keep one copy, run two passes); two
-  // passes need a step a constraint. Gauss-Seidel needs neither.
-  void choose_jacobi_passes(bool one_pass) {
-    const bool jacobi = params_.solver == Solver::jacobi;
-    one_pass_jacobi_ = jacobi && one_pass;
-    x_other_ = Buffer<Vec3>(one_pass_jacobi_ ? num_vertices_ : 0);
-    x_prev_other_ = Buffer<Vec3>(one_pass_jacobi_ ? num_vertices_ : 0);
-    jacobi_steps_ = Buffer<JacobiStep>(jacobi && !one_pass ? topology_.constraints.size() : 0);
-    entry_constraints_ = Buffer<PackedConstraint>();
-    if (one_pass_jacobi_) {
-      const std::vector<PackedConstraint> packed = pack_constraints(topology_.constraints).packed;
-      const std::vector<int> entries = build_vertex_constraints(topology_.constraints, num_vertices_).constraints;
-      std::vector<PackedConstraint> copies(entries.size());
-      for (std::size_t e = 0; e < entries.size(); ++e) copies[e] = packed[entries[e]];
-      entry_constraints_.upload(copies);
-    }
+        params_.solver == Solver::jacobi};
   }
 
   // The whole frame as one program for the fused path; `input` and
@@ -605,9 +564,8 @@ class Simulator {
   // it. `automatic` runs a launch per stage: on an H100 that was faster than
   // the cluster at every size measured (docs/gpu-fast-path.md).
   void choose_frame_path() {
-    if constexpr (Backend::has_fused_path) fused_ = params_.frame_path == FramePath::fused && num_vertices_ > 0;
-    choose_jacobi_passes(false);  // two passes: faster on the CPU and on an H100 (docs/solvers.md)
     if constexpr (Backend::has_fused_path) {
+      fused_ = params_.frame_path == FramePath::fused && num_vertices_ > 0;
       if (fused_) {
         const FusedProgram program = fused_program(nullptr, nullptr);
         fused_program_.upload(&program, 1);
@@ -646,13 +604,9 @@ class Simulator {
   MeshReport garment_report_, body_report_;
   std::vector<Vec3> body_vertices_host_;
   Buffer<Vec3> x_, x_prev_, pin_target_;
-  // Jacobi only (choose_jacobi_passes): each constraint's step (two passes)
-  // or the second copy of the positions (one pass), and the constraints of
-  // each vertex (VertexConstraints).
-  bool one_pass_jacobi_ = false;
+  // Jacobi only: each constraint's step, and the constraints of each vertex
+  // (VertexConstraints).
   Buffer<JacobiStep> jacobi_steps_;
-  Buffer<Vec3> x_other_, x_prev_other_;
-  Buffer<PackedConstraint> entry_constraints_;  // one pass: the vertex table's constraints
   Buffer<int> vertex_constraint_offsets_, vertex_constraints_;
   Buffer<float> vertex_factors_;
   Buffer<Attachment> attach_;

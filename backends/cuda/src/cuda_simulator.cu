@@ -77,14 +77,6 @@ template <class I, template <class> class B>
 FramePath Simulator<I, B>::frame_path() const {
   return impl_->sim.frame_path();
 }
-template <class I, template <class> class B>
-void Simulator<I, B>::set_jacobi_passes(int passes) {
-  impl_->sim.set_jacobi_passes(passes);
-}
-template <class I, template <class> class B>
-int Simulator<I, B>::jacobi_passes() const {
-  return impl_->sim.jacobi_passes();
-}
 
 template <class Integrator>
 struct BatchSimulator<Integrator>::Impl {

@@ -131,12 +131,6 @@ struct ClothFrame {
   int* counters;
   int num_colours, num_vertices, num_constraints, iterations, refreshes, spacing;
   bool feature_points, use_jacobi;
-  // Jacobi in one pass a substep (JacobiOnePass) where these are set: the
-  // second pair of position buffers and the vertex table's constraints;
-  // null: two passes, in place.
-  Vec3* x_other;
-  Vec3* x_prev_other;
-  const PackedConstraint* entry_constraints;
 
   // The same frame with the positions read and written at `x` (the batch's
   // fused path points them at shared memory).
@@ -145,8 +139,6 @@ struct ClothFrame {
     f.features.x = f.integrate.x = f.project.x = f.finish.integrate.x = x;
     f.candidates.x = x;
     f.jacobi.integrate.x = f.jacobi.finish.integrate.x = x;
-    f.x_other = f.x_prev_other = nullptr;  // one copy of the positions
-    f.entry_constraints = nullptr;
     return f;
   }
 
@@ -159,9 +151,8 @@ struct ClothFrame {
     return refreshes > 0 && it > 0 && back % spacing == 0 && back / spacing < refreshes;
   }
 
-  // S fixes the solver at compile time (it must be use_jacobi's; Jacobi's
-  // two passes, which the fused kernels run); either: use_jacobi and
-  // x_other choose.
+  // S fixes the solver at compile time (it must be use_jacobi's); either:
+  // use_jacobi chooses.
   TRYON_EXEC_TEMPLATE
   template <SolverStages S = SolverStages::either, class Exec>
   TRYON_HD void run(Exec& ex) const {
@@ -174,8 +165,6 @@ struct ClothFrame {
       jacobi_substeps(ex);
     else if constexpr (S == SolverStages::gauss_seidel)
       gauss_seidel_substeps(ex);
-    else if (use_jacobi && x_other && x_prev_other && entry_constraints)
-      jacobi_one_pass_substeps(ex);
     else if (use_jacobi)
       jacobi_substeps(ex);
     else
@@ -218,44 +207,6 @@ struct ClothFrame {
         ex.for_each(num_vertices, chain(jacobi, candidates_for(iterations - it - 1)));
       else
         ex.for_each(num_vertices, jacobi);
-    }
-  }
-
-  // Substep `it` of one-pass Jacobi: it reads one pair of buffers and writes
-  // the other, alternating so that the last substep writes x and x_prev.
-  struct OnePassBuffers {
-    Vec3 *in_x, *in_prev, *out_x, *out_prev;
-  };
-  TRYON_HD OnePassBuffers one_pass_buffers(int it) const {
-    Vec3* x = jacobi.integrate.x;
-    Vec3* x_prev = jacobi.integrate.x_prev;
-    if ((iterations - 1 - it) % 2 == 0) return {x_other, x_prev_other, x, x_prev};
-    return {x, x_prev, x_other, x_prev_other};
-  }
-
-  TRYON_EXEC_TEMPLATE
-  template <class Exec>
-  TRYON_HD void jacobi_one_pass_substeps(Exec& ex) const {
-    // Substep 0 reads x unless the count of substeps is odd: then it reads
-    // the other pair, filled here.
-    if (one_pass_buffers(0).in_x == x_other)
-      ex.for_each(num_vertices, chain(candidates_for(iterations),
-                                      CopyState{jacobi.integrate.x, jacobi.integrate.x_prev, x_other, x_prev_other}));
-    else
-      ex.for_each(num_vertices, candidates_for(iterations));
-    for (int it = 0; it < iterations; ++it) {
-      const OnePassBuffers b = one_pass_buffers(it);
-      JacobiOnePass<Integrator> substep{jacobi, entry_constraints, b.out_x, b.out_prev};
-      substep.substep.integrate.x = b.in_x;
-      substep.substep.integrate.x_prev = b.in_prev;
-      if (it + 1 < iterations && refresh_before(it + 1)) {
-        ContactCandidates<View> refresh = candidates_for(iterations - it - 1);
-        refresh.x = b.out_x;  // the positions this substep wrote
-        refresh.x_prev = b.out_prev;
-        ex.for_each(num_vertices, chain(substep, refresh));
-      } else {
-        ex.for_each(num_vertices, substep);
-      }
     }
   }
 };

@@ -476,8 +476,7 @@ struct TetherCollide {
 //     neither), so it writes them in place: the positions need no second
 //     copy.
 // No thread writes another's state, so there are no atomics and no colours:
-// two stages a substep, against one a colour for Gauss-Seidel
-// (JacobiOnePass, below, does the same in one).
+// two stages a substep, against one a colour for Gauss-Seidel.
 struct JacobiStep {
   Vec3 move;       // ConstraintStep dir * lambda: the first end moves by move * weight * w
   float strength;  // ConstraintStep::strength
@@ -491,8 +490,8 @@ struct JacobiConstraintSteps {
   const float* type_stiffness;
   const float* type_compliance;
   JacobiStep* steps;  // per constraint
-  TRYON_HOT TRYON_HD void operator()(int c) const { steps[c] = step_of(constraints[c]); }
-  TRYON_HOT TRYON_HD JacobiStep step_of(const PackedConstraint& k) const {
+  TRYON_HOT TRYON_HD void operator()(int c) const {
+    const PackedConstraint k = constraints[c];
     const float stiffness = type_stiffness[k.type], compliance = type_compliance[k.type];
     ConstraintStep step;
     if (k.is_pair()) {
@@ -510,7 +509,7 @@ struct JacobiConstraintSteps {
         }
       step = ConstraintStep::of<Integrator>(g, q, w, stiffness, compliance, integrate.h, 1.f);
     }
-    return JacobiStep{step.dir * step.lambda, step.strength};
+    steps[c] = JacobiStep{step.dir * step.lambda, step.strength};
   }
 };
 
@@ -533,22 +532,14 @@ struct JacobiSubstep {
     return JacobiConstraintSteps<Integrator>{integrate, constraints, general, type_stiffness, type_compliance, steps};
   }
 
-  // Pass 2, in place.
   TRYON_HOT TRYON_HD void operator()(int i) const {
-    update(i, [&](int e) { return steps[vertex_constraints[e]]; }, integrate.x, integrate.x_prev);
-  }
-
-  // Vertex i's substep, with step_of(e) the step of the constraint of its
-  // entry e in the vertex table; the result goes to out_x[i] and out_prev[i].
-  template <class StepOf>
-  TRYON_HOT TRYON_HD void update(int i, const StepOf& step_of, Vec3* out_x, Vec3* out_prev) const {
     const float wi = integrate.inv_mass[i];
     Vec3 p = integrate.predicted(i);
     if (wi > 0.f) {
       Vec3 sum{0.f, 0.f, 0.f};
       float strength = 0.f;
       for (int e = vertex_offsets[i]; e < vertex_offsets[i + 1]; ++e) {
-        const JacobiStep step = step_of(e);
+        const JacobiStep step = steps[vertex_constraints[e]];
         sum += step.move * (vertex_factors[e] * wi);
         strength += step.strength;
       }
@@ -558,40 +549,8 @@ struct JacobiSubstep {
     }
     Vec3 p_prev = wi == 0.f ? p : integrate.x[i];
     finish.resolve(i, p, p_prev);  // fixed vertices have no tether
-    out_x[i] = p;
-    out_prev[i] = p_prev;
-  }
-};
-
-// A Jacobi substep in one pass, for executors where a stage costs a launch:
-// each vertex computes the steps of its constraints itself (a constraint is
-// computed by each vertex it moves: the same arithmetic on the same inputs
-// as pass 1, so the same bits), reads x and x_prev through
-// substep.integrate and writes out_x and out_prev, another pair of buffers
-// (its neighbours read its old state meanwhile). One stage a substep
-// instead of two, and no step buffer. The vertex table holds a copy of each
-// entry's constraint, which saves a dependent load an entry.
-template <class Integrator>
-struct JacobiOnePass {
-  JacobiSubstep<Integrator> substep;
-  const PackedConstraint* entry_constraints;  // per vertex-table entry: constraints[vertex_constraints[e]]
-  Vec3* out_x;
-  Vec3* out_prev;
-  TRYON_HOT TRYON_HD void operator()(int i) const {
-    const JacobiConstraintSteps<Integrator> pass1 = substep.constraint_steps();
-    substep.update(i, [&](int e) { return pass1.step_of(entry_constraints[e]); }, out_x, out_prev);
-  }
-};
-
-// A vertex's state copied to another pair of buffers.
-struct CopyState {
-  const Vec3* x;
-  const Vec3* x_prev;
-  Vec3* to_x;
-  Vec3* to_prev;
-  TRYON_HD void operator()(int i) const {
-    to_x[i] = x[i];
-    to_prev[i] = x_prev[i];
+    integrate.x[i] = p;
+    integrate.x_prev[i] = p_prev;
   }
 };
 

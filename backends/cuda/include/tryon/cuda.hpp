@@ -112,9 +112,6 @@ class Simulator {
   void synchronize();
   // The path the cloth stages take: fused or multi_kernel (SimParams::frame_path).
   FramePath frame_path() const;
-  // The Jacobi solver's passes a substep (tryon::Simulator::set_jacobi_passes).
-  void set_jacobi_passes(int passes);
-  int jacobi_passes() const;
 
  private:
   struct Impl;
