@@ -3,6 +3,8 @@
 
 #include <vector>
 
+#include <benchmark/benchmark.h>
+
 #include "../tests/bvh_cases.hpp"
 #include "tryon/simulator.hpp"
 
@@ -47,6 +49,26 @@ inline Scene make_scene(int body_tris, int garment_verts) {
   for (int k = 0; k < around; ++k) s.garment.pinned.push_back((rows - 1) * around + k);
   return s;
 }
+
+// The frame's stage times (FrameStats) summed over a benchmark's
+// iterations, reported as their means.
+struct StageTimes {
+  double dbvh = 0, feature_points = 0, sbvh = 0, iterations = 0;
+  void add(const FrameStats& s) {
+    dbvh += s.dbvh_ms;
+    feature_points += s.feature_points_ms;
+    sbvh += s.sbvh_ms;
+    iterations += s.iterations_ms;
+  }
+  void report(benchmark::State& state, int vertices) const {
+    const double n = static_cast<double>(state.iterations());
+    state.counters["vertices"] = vertices;
+    state.counters["dbvh_ms"] = dbvh / n;
+    state.counters["features_ms"] = feature_points / n;
+    state.counters["sbvh_ms"] = sbvh / n;
+    state.counters["iter_ms"] = iterations / n;
+  }
+};
 
 // The body at frame f of a sway: each vertex moves sideways and bobs.
 inline MatrixX3f body_pose(const Scene& s, int f) {

@@ -48,25 +48,16 @@ static void BM_CudaFrame(benchmark::State& state) {
   for (int k = 0; k < 64; ++k) poses.push_back(bench::body_pose(scene, k));
   sim.step(poses[0]);
   sim.synchronize();
-  double dbvh = 0, fp = 0, sbvh = 0, it = 0;
+  bench::StageTimes times;
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
     sim.step(poses[++f % 64]);
     sim.synchronize();
     const auto t1 = std::chrono::steady_clock::now();
     state.SetIterationTime(std::chrono::duration<double>(t1 - t0).count());
-    const FrameStats& s = sim.stats();
-    dbvh += s.dbvh_ms;
-    fp += s.feature_points_ms;
-    sbvh += s.sbvh_ms;
-    it += s.iterations_ms;
+    times.add(sim.stats());
   }
-  const double n = static_cast<double>(state.iterations());
-  state.counters["vertices"] = sim.num_vertices();
-  state.counters["dbvh_ms"] = dbvh / n;
-  state.counters["features_ms"] = fp / n;
-  state.counters["sbvh_ms"] = sbvh / n;
-  state.counters["iter_ms"] = it / n;
+  times.report(state, sim.num_vertices());
 }
 BENCHMARK(BM_CudaFrame)->Arg(7000)->Arg(100000)->UseManualTime()->Unit(benchmark::kMillisecond);
 

@@ -16,21 +16,12 @@ static void BM_CpuFrame(benchmark::State& state) {
   params.dbvh_rebuild_interval = params.sbvh_rebuild_interval = static_cast<int>(state.range(1));
   Simulator<CpuBackend, Verlet, Lbvh> sim(scene.garment, scene.body, params);
   int f = 0;
-  double dbvh = 0, fp = 0, sbvh = 0, it = 0;
+  bench::StageTimes times;
   for (auto _ : state) {
     sim.step(bench::body_pose(scene, ++f));
-    const FrameStats& s = sim.stats();
-    dbvh += s.dbvh_ms;
-    fp += s.feature_points_ms;
-    sbvh += s.sbvh_ms;
-    it += s.iterations_ms;
+    times.add(sim.stats());
   }
-  const double n = static_cast<double>(state.iterations());
-  state.counters["vertices"] = sim.num_vertices();
-  state.counters["dbvh_ms"] = dbvh / n;
-  state.counters["features_ms"] = fp / n;
-  state.counters["sbvh_ms"] = sbvh / n;
-  state.counters["iter_ms"] = it / n;
+  times.report(state, sim.num_vertices());
 }
 BENCHMARK(BM_CpuFrame)->Args({7000, 10})->Args({7000, 1})->Args({100000, 10})->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 
