@@ -17,7 +17,8 @@
 #             [racecheck] cases: a small skinned batch, every phase of the
 #             block kernel, and a small garment on the cluster path), with
 #             TRYON_CUDA_GRAPHS=0 for racecheck (plain launches); SANITIZE_TOOLS
-#             picks the tools (default "memcheck racecheck")
+#             picks the tools (default "memcheck racecheck"); SANITIZE_JOBS > 1
+#             runs each test case in its own process, that many at a time
 # A base version to compare with, in the same call on the same card: unpack
 # it into .base/ (`mkdir -p .base && git archive COMMIT | tar -x -C .base`)
 # and carry it too; `build` then also builds its bench_cuda, and `bench` runs
@@ -35,6 +36,22 @@ export LD_LIBRARY_PATH=/tmp/deps/usr/lib/x86_64-linux-gnu:${LD_LIBRARY_PATH:-}
 export CPATH=/tmp/deps/usr/include:${CPATH:-}
 nvidia-smi --query-gpu=name,driver_version --format=csv,noheader | tee "$OUT/gpu.txt"
 T=build-gpu/tests/test_cuda
+# The tool's verdict and the test's, from a compute-sanitizer log.
+sanitizer_summary() {
+  echo "$(grep -E 'ERROR SUMMARY|RACECHECK SUMMARY' "$1" | tail -1); $(grep -E '^(All tests passed|test cases)' "$1" | tail -1)"
+}
+# sanitize_case TOOL GRAPHS "INDEX NAME": one test case under the tool,
+# logged to $OUT/sanitizer-TOOL-INDEX.log (Catch reads a comma in a name as
+# "or", so commas are escaped).
+sanitize_case() {
+  local index=${3%% *} name=${3#* }
+  TRYON_CUDA_GRAPHS=$2 compute-sanitizer --tool "$1" --error-exitcode 9 "$T" "${name//,/\\,}" \
+    > "$OUT/sanitizer-$1-$index.log" 2>&1
+  local rc=$?
+  echo $rc > "$OUT/sanitizer-$1-$index.rc"  # written only by a run that ended
+  echo "  $index exit $rc ($(sanitizer_summary "$OUT/sanitizer-$1-$index.log")): $name"
+}
+export -f sanitizer_summary
 D=build-gpu/examples/tryon-drape
 for step in $STEPS; do
   start=$(date +%s)
@@ -97,9 +114,22 @@ for step in $STEPS; do
         if [ $tool = memcheck ]; then cases=${MEMCHECK_CASES:-[fused],[batch]}; else
           cases=${RACECHECK_CASES:-[racecheck]}; fi
         graphs=1; [ $tool = racecheck ] && graphs=${RACECHECK_GRAPHS:-0}
-        TRYON_CUDA_GRAPHS=$graphs timeout "${SANITIZE_TIMEOUT:-150}" compute-sanitizer --tool $tool --error-exitcode 9 $T "$cases" \
-          > "$OUT/sanitizer-$tool.log" 2>&1
-        echo "compute-sanitizer $tool: exit $? ($(grep -E 'ERROR SUMMARY|RACECHECK SUMMARY' "$OUT/sanitizer-$tool.log" | tail -1); $(grep -E '^(All tests passed|test cases)' "$OUT/sanitizer-$tool.log" | tail -1))"
+        if [ "${SANITIZE_JOBS:-1}" -gt 1 ]; then
+          # One process a test case, SANITIZE_JOBS at a time, a log each
+          # (racecheck over the whole cuda set did not fit one process's time).
+          $T "$cases" --list-test-names-only | grep -v '^$' | awk '{print NR " " $0}' > "$OUT/cases-$tool.txt"
+          export -f sanitize_case; export T OUT
+          timeout "${SANITIZE_TIMEOUT:-150}" xargs -a "$OUT/cases-$tool.txt" -P "$SANITIZE_JOBS" -d '\n' -n 1 \
+            bash -c "sanitize_case $tool $graphs \"\$1\"" _
+          while read -r index name; do
+            [ -f "$OUT/sanitizer-$tool-$index.rc" ] || echo "  $index did not finish (time limit): $name"
+          done < "$OUT/cases-$tool.txt"
+          echo "compute-sanitizer $tool: $(wc -l < "$OUT/cases-$tool.txt") test cases, one process each (above)"
+        else
+          TRYON_CUDA_GRAPHS=$graphs timeout "${SANITIZE_TIMEOUT:-150}" compute-sanitizer --tool $tool --error-exitcode 9 $T "$cases" \
+            > "$OUT/sanitizer-$tool.log" 2>&1
+          echo "compute-sanitizer $tool: exit $? ($(sanitizer_summary "$OUT/sanitizer-$tool.log"))"
+        fi
       done ;;
   esac
   echo "($step: $(( $(date +%s) - start )) s)"
