@@ -320,6 +320,7 @@ TEST_CASE("cuda: results do not depend on the threads a block", "[cuda]") {
   REQUIRE((a - b).cwiseAbs().maxCoeff() == 0.f);
 }
 
+// A batch of N pairs, one launch a stage, gives the frames of N single runs.
 TEST_CASE("cuda: a batch equals single runs", "[cuda][batch]") {
   require_device();
   using namespace scenarios;
