@@ -19,10 +19,11 @@
 #             TRYON_CUDA_GRAPHS=0 for racecheck (plain launches); SANITIZE_TOOLS
 #             picks the tools (default "memcheck racecheck"); SANITIZE_JOBS > 1
 #             runs each test case in its own process, that many at a time
-# A base version to compare with, in the same call on the same card: unpack
-# it into .base/ (`mkdir -p .base && git archive COMMIT | tar -x -C .base`)
-# and carry it too; `build` then also builds its bench_cuda, and `bench` runs
-# the base's and this tree's in turn with the same filter.
+# Base versions to compare with, in the same call on the same card: unpack
+# each into .base/, .base2/ or .base3/ (`mkdir -p .base && git archive COMMIT
+# | tar -x -C .base`; without data/, this tree's is linked in) and carry
+# them too; `build` then also builds their bench_cuda, and `bench` runs the
+# bases' and this tree's in turn with the same filter.
 set -uo pipefail
 # The logs go to /tmp/tryon-gpu-logs, and after each step into $OUT/logs.tgz (the device
 # tool brings back few files).
@@ -53,30 +54,37 @@ sanitize_case() {
 }
 export -f sanitizer_summary
 D=build-gpu/examples/tryon-drape
+BASES=$(for b in .base .base2 .base3; do [ -f $b/CMakeLists.txt ] && echo $b; done)
+# The build folders with a bench_cuda, bases first; a log name for each.
+bench_versions() {
+  for b in $BASES; do [ -x $b/build-gpu/bench/bench_cuda ] && echo $b/build-gpu; done
+  echo build-gpu
+}
+bench_name() { [ "$1" = build-gpu ] && echo bench_cuda || echo "bench_cuda_${1%%/*}" | sed 's/_\./_/'; }
 for step in $STEPS; do
   start=$(date +%s)
   case $step in
     build)
       cmake -S . -B build-gpu -DCMAKE_BUILD_TYPE=Release -DTRYON_CUDA=ON -DTRYON_CUDA_ARCHITECTURES=90 \
         -DTRYON_BENCH_EMBREE=OFF > "$OUT/configure.log" 2>&1 || { tail -20 "$OUT/configure.log"; exit 1; }
-      if [ -d .base ]; then
-        cmake -S .base -B .base/build-gpu -DCMAKE_BUILD_TYPE=Release -DTRYON_CUDA=ON -DTRYON_CUDA_ARCHITECTURES=90 \
-          -DTRYON_BENCH_EMBREE=OFF > "$OUT/configure-base.log" 2>&1 &&
-          timeout 300 cmake --build .base/build-gpu -j8 --target bench_cuda > "$OUT/build-base.log" 2>&1 &
-      fi
+      for b in $BASES; do
+        [ -e $b/data ] || ln -s "$PWD/data" $b/data
+        (cmake -S $b -B $b/build-gpu -DCMAKE_BUILD_TYPE=Release -DTRYON_CUDA=ON -DTRYON_CUDA_ARCHITECTURES=90 \
+          -DTRYON_BENCH_EMBREE=OFF > "$OUT/configure$b.log" 2>&1 &&
+          timeout 300 cmake --build $b/build-gpu -j8 --target bench_cuda > "$OUT/build$b.log" 2>&1) &
+      done
       timeout 300 cmake --build build-gpu -j16 --target ${BUILD_TARGETS:-test_cuda bench_cuda tryon-drape example_drape_batch} > "$OUT/build.log" 2>&1 ||
         { grep -E "error" -A3 "$OUT/build.log" | head -40; exit 1; }
       wait
-      [ -d .base ] && { [ -x .base/build-gpu/bench/bench_cuda ] && echo "base build: ok" || echo "base build: FAILED"; }
+      for b in $BASES; do [ -x $b/build-gpu/bench/bench_cuda ] && echo "$b build: ok" || echo "$b build: FAILED"; done
       echo "build: ok" ;;
     test)
       timeout "${TEST_TIMEOUT:-120}" $T "${TEST_CASES:-[cuda]}" > "$OUT/test_cuda.log" 2>&1
       echo "test_cuda: exit $?"; grep -E "FAILED|REQUIRE|with expansion|^  [a-z]" "$OUT/test_cuda.log" | head -30
       tail -3 "$OUT/test_cuda.log" ;;
     bench)
-      versions=build-gpu; [ -x .base/build-gpu/bench/bench_cuda ] && versions=".base/build-gpu build-gpu"
-      for v in $versions; do
-        name=bench_cuda; [ "$v" = build-gpu ] || name=bench_cuda_base
+      for v in $(bench_versions); do
+        name=$(bench_name $v)
         timeout "${BENCH_TIMEOUT:-240}" $v/bench/bench_cuda --benchmark_filter="${BENCH_FILTER:-Rumba|Cesium|LbvhBuild/1000000}" \
           --benchmark_repetitions=3 --benchmark_report_aggregates_only=true > "$OUT/$name.txt" 2>&1
         echo "$name: exit $?"; grep -E "median|device|what|rror" "$OUT/$name.txt"
@@ -109,6 +117,17 @@ for step in $STEPS; do
         --benchmark_min_time=0.01 > "$OUT/ncu_batch.txt" 2>&1
       echo "== ncu, batch kernel, 528 CesiumMan pairs: exit $?"
       grep -E "duration|bytes|throughput|hit_rate|warps_active" "$OUT/ncu_batch.txt" | head -12 ;;
+    lbvh_profile)
+      # ncu's time of each kernel of the first LBVH builds of 1M boxes, in
+      # every version: which stage of the build takes the time.
+      for v in $(bench_versions); do
+        name=$(bench_name $v)
+        timeout 120 ncu --clock-control none --metrics gpu__time_duration.sum --csv --print-units base --launch-count 40 \
+          $v/bench/bench_cuda --benchmark_filter='BM_CudaLbvhBuild/1000000/' --benchmark_min_time=0.01 \
+          > "$OUT/ncu_lbvh_$name.csv" 2>&1
+        echo "== ncu, LBVH build of 1M, $name: exit $?"
+        python3 scripts/ncu_table.py "$OUT/ncu_lbvh_$name.csv" 3 | head -16
+      done ;;
     sanitize)
       for tool in ${SANITIZE_TOOLS:-memcheck racecheck}; do
         if [ $tool = memcheck ]; then cases=${MEMCHECK_CASES:-[fused],[batch]}; else

@@ -57,6 +57,16 @@ TRYON_INLINE int atomic_add_acq_rel(int* address, int value) {
 #endif
 }
 
+TRYON_INLINE unsigned atomic_add_acq_rel(unsigned* address, unsigned value) {
+#if defined(__CUDA_ARCH__)
+  unsigned old;
+  asm volatile("atom.acq_rel.gpu.global.add.u32 %0, [%1], %2;" : "=r"(old) : "l"(address), "r"(value) : "memory");
+  return old;
+#else
+  return __atomic_fetch_add(address, value, __ATOMIC_ACQ_REL);
+#endif
+}
+
 TRYON_INLINE unsigned atomic_add(unsigned* address, unsigned value) {
 #if defined(__CUDA_ARCH__)
   return atomicAdd(address, value);

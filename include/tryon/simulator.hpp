@@ -221,9 +221,9 @@ class Simulator {
     if (params_.solver == Solver::jacobi) {
       const VertexConstraints vc = build_vertex_constraints(topology_.constraints, num_vertices_);
       vertex_constraint_offsets_.upload(vc.offsets);
-      vertex_constraints_.upload(vc.constraints);
       vertex_factors_.upload(vc.factors);
-      jacobi_steps_.resize(topology_.constraints.size());
+      constraint_entries_.upload(vc.entries);
+      jacobi_steps_.resize(vc.factors.size());
     }
     pin_target_.upload(start);
     attach_.upload(attach);
@@ -535,8 +535,8 @@ class Simulator {
                                   type_stiffness_.data(), type_compliance_.data(), h, relaxation},
         finish,
         JacobiSubstep<Integrator>{integrate, constraints_.data(), general_constraints_.data(), type_stiffness_.data(),
-                                  type_compliance_.data(), jacobi_steps_.data(), vertex_constraint_offsets_.data(),
-                                  vertex_constraints_.data(), vertex_factors_.data(), relaxation, finish},
+                                  type_compliance_.data(), constraint_entries_.data(), jacobi_steps_.data(),
+                                  vertex_constraint_offsets_.data(), vertex_factors_.data(), relaxation, finish},
         colour_offsets_.data(),
         counters_.data(),
         static_cast<int>(topology_.colour_offsets.size()) - 1,
@@ -604,11 +604,12 @@ class Simulator {
   MeshReport garment_report_, body_report_;
   std::vector<Vec3> body_vertices_host_;
   Buffer<Vec3> x_, x_prev_, pin_target_;
-  // Jacobi only: each constraint's step, and the constraints of each vertex
-  // (VertexConstraints).
+  // Jacobi only: the constraints of each vertex (VertexConstraints), and
+  // each constraint's step in each of its vertices' entries.
   Buffer<JacobiStep> jacobi_steps_;
-  Buffer<int> vertex_constraint_offsets_, vertex_constraints_;
+  Buffer<int> vertex_constraint_offsets_;
   Buffer<float> vertex_factors_;
+  Buffer<ConstraintEntries> constraint_entries_;
   Buffer<Attachment> attach_;
   Buffer<float> inv_mass_, type_stiffness_, type_compliance_, scratch_;
   Buffer<PackedConstraint> constraints_;            // the solvers' form, in colour order

@@ -82,6 +82,9 @@ struct BuildTopology {
     const int split = i + s * d + (d < 0 ? -1 : 0);
     const int leaf0 = n - 1;
     const int lo = i < j ? i : j, hi = i < j ? j : i;
+    // Every node but the root is some node's child, so these writes fill
+    // parent and sibling; the root's are set here.
+    if (i == 0) parent[0] = sibling[0] = -1;
     const int l_child = lo == split ? leaf0 + split : split;
     const int r_child = hi == split + 1 ? leaf0 + split + 1 : split + 1;
     left[i] = l_child;
@@ -101,6 +104,9 @@ struct BuildTopology {
 // bound by this walk's chain of dependent steps (one a level), so a step
 // reads only what it must: the sibling's box, after one acquire-release add;
 // the parent and sibling indices do not change and are read ahead of it.
+// Each node's counter counts both of its children's arrivals at every refit
+// since the build cleared it, so the first arrival of a refit finds it even
+// and the second odd (unsigned, so it wraps to even): no clearing a refit.
 // The node's record (LbvhNode) gets both children's boxes from the same
 // thread. Heights, for the tree's depth, only at a build (`height` null: a
 // refit, whose topology and depth are the build's).
@@ -113,7 +119,7 @@ struct RefitBoxes {
   Aabb* boxes;
   LbvhNode* nodes;
   int* height;    // per node, or null
-  int* arrivals;  // n-1 counters, zero on entry
+  unsigned* arrivals;  // n-1 counters, even on entry
   int* status;    // [0]: tree depth (written when height is set), [1]: primitives with non-finite boxes
   int n;
   TRYON_HD void operator()(int i) const {
@@ -131,7 +137,7 @@ struct RefitBoxes {
     while (p >= 0) {
       const int sib = sibling[node], next = parent[p];
       const bool own_is_left = left[p] == node;
-      if (atomic_add_acq_rel(&arrivals[p], 1) == 0) return;
+      if ((atomic_add_acq_rel(&arrivals[p], 1u) & 1u) == 0) return;
       const Aabb sib_box = load_coherent(&boxes[sib]);
       nodes[p].box[own_is_left ? 0 : 1] = box;
       nodes[p].box[own_is_left ? 1 : 0] = sib_box;
@@ -155,7 +161,6 @@ struct RefitBoxes {
 // (tryon/cloth/frame.hpp): the backend's launches, or one GPU block of the
 // fused path.
 struct LbvhRefit {
-  Fill<int> clear_arrivals;  // n-1 counters
   Fill<int> clear_status;    // the status entries that the refit writes
   int status_entries;        // 2 at a build (depth and non-finite count), 1 after (non-finite count)
   lbvh_detail::RefitBoxes boxes;
@@ -164,7 +169,6 @@ struct LbvhRefit {
   TRYON_HD void run(Exec& ex) const {
     const int n = boxes.n;
     if (n == 0) return;
-    if (n > 1) ex.for_each(n - 1, clear_arrivals);
     ex.for_each(status_entries, clear_status);
     ex.for_each(n, boxes);
   }
@@ -195,11 +199,14 @@ class Lbvh {
     be.reduce(prim_boxes, static_cast<std::size_t>(n), empty_aabb(), lbvh_detail::MergeBoxes{}, scene_.data());
     be.for_each(n, lbvh_detail::MortonKeys{prim_boxes, scene_.data(), codes_.data(), leaf_prim_.data()});
     be.sort_pairs(codes_.data(), leaf_prim_.data(), static_cast<std::size_t>(n), 30);
-    be.fill(parent_.data(), parent_.size(), -1);
-    be.fill(sibling_.data(), sibling_.size(), -1);
-    if (n > 1)
+    if (n > 1) {
       be.for_each(n - 1, lbvh_detail::BuildTopology{codes_.data(), n, leaf_prim_.data(), left_.data(), right_.data(),
                                                     parent_.data(), sibling_.data(), nodes_.data()});
+      be.fill(arrivals_.data(), arrivals_.size(), 0u);
+    } else {
+      be.fill(parent_.data(), 1, -1);  // a lone leaf is the root
+      be.fill(sibling_.data(), 1, -1);
+    }
     refit_program(prim_boxes, true).run(be);
     if (check) throw_if_invalid();
   }
@@ -217,7 +224,7 @@ class Lbvh {
   // later; valid until the next build with another primitive count. With
   // `heights` (the build's own refit) it also measures the depth.
   Refit refit_program(const Aabb* prim_boxes, bool heights = false) {
-    return Refit{Fill<int>{arrivals_.data(), 0}, Fill<int>{heights ? status_.data() : status_.data() + 1, 0},
+    return Refit{Fill<int>{heights ? status_.data() : status_.data() + 1, 0},
                  heights ? 2 : 1,
                  lbvh_detail::RefitBoxes{prim_boxes, leaf_prim_.data(), left_.data(), parent_.data(), sibling_.data(),
                                          boxes_.data(), nodes_.data(), heights ? height_.data() : nullptr,
@@ -293,7 +300,8 @@ class Lbvh {
   typename Backend::template Buffer<std::uint32_t> codes_;
   typename Backend::template Buffer<unsigned> leaf_prim_;
   typename Backend::template Buffer<LbvhNode> nodes_;
-  typename Backend::template Buffer<int> left_, right_, parent_, sibling_, height_, arrivals_, status_;
+  typename Backend::template Buffer<int> left_, right_, parent_, sibling_, height_, status_;
+  typename Backend::template Buffer<unsigned> arrivals_;  // RefitBoxes::arrivals
 };
 
 // The brute-force policy: same interface, every primitive is tested. The
