@@ -7,7 +7,8 @@
 //               inflated by the thickness; rebuilt or refitted.
 //   2. S-BVH    normals and boxes of the body at pose k; rebuilt or refitted.
 //   3. Feature  cloth vertices inside a swept prism are carried by the
-//      points   triangle that hits them (Eq. 1 and Eq. 2; FeaturePoints).
+//      points   triangle that hits them (Eq. 1 and Eq. 2; FeaturePoints);
+//               attached vertices placed on the body (PlaceAttachments).
 //   4. Contact  each cloth vertex's nearest triangle within the collision
 //               radius (ContactCandidates).
 //   5. Iterations, `iterations` times, each a substep of frame_dt/iterations:
@@ -225,7 +226,7 @@ class Simulator {
       constraint_entries_.upload(vc.entries);
       jacobi_steps_.resize(vc.factors.size());
     }
-    pin_target_.upload(start);
+    fixed_target_.upload(start);  // pins stay where they start
     attach_.upload(attach);
     inv_mass_.upload(topology_.inv_mass);
     const PackedConstraints packed = pack_constraints(topology_.constraints);
@@ -518,8 +519,7 @@ class Simulator {
     const float h = params_.frame_dt / static_cast<float>(params_.iterations);
     const float keep = fmaxf(0.f, 1.f - params_.material.damping * h);
     const int n = params_.iterations, refreshes = std::min(params_.contact_refreshes, n - 1);
-    const Integrate<Integrator> integrate{x_.data(), x_prev_.data(), inv_mass_.data(), pin_target_.data(),
-                                          attach_.data(), body_cur_.data(), body_tris_.data(), face_normals_.data(),
+    const Integrate<Integrator> integrate{x_.data(), x_prev_.data(), inv_mass_.data(), fixed_target_.data(),
                                           params_.gravity, h, keep};
     const Collide collide{inv_mass_.data(), attach_.data(), body_view(), candidate_.data(),
                           params_.thickness, params_.friction_static, params_.friction_kinetic, contact_.data()};
@@ -528,6 +528,8 @@ class Simulator {
     return ClothFrame<Integrator, View>{
         FeaturePoints<View>{x_.data(), x_prev_.data(), inv_mass_.data(), body_prev_.data(), body_cur_.data(),
                             body_tris_.data(), dbvh_.view(), params_.thickness, hit_.data()},
+        PlaceAttachments{attach_.data(), body_cur_.data(), body_tris_.data(), face_normals_.data(),
+                         fixed_target_.data()},
         ContactCandidates<View>{x_.data(), x_prev_.data(), inv_mass_.data(), attach_.data(), body_view(),
                                 sbvh_.view(), params_.collision_radius, static_cast<float>(n), candidate_.data()},
         integrate,
@@ -603,7 +605,7 @@ class Simulator {
   ClothTopology topology_;
   MeshReport garment_report_, body_report_;
   std::vector<Vec3> body_vertices_host_;
-  Buffer<Vec3> x_, x_prev_, pin_target_;
+  Buffer<Vec3> x_, x_prev_, fixed_target_;
   // Jacobi only: the constraints of each vertex (VertexConstraints), and
   // each constraint's step in each of its vertices' entries.
   Buffer<JacobiStep> jacobi_steps_;

@@ -107,7 +107,8 @@ TRYON_HD Chain<First, Then> chain(const First& first, const Then& then) {
 }
 
 // The cloth part of a frame, after both trees are up to date:
-//   1. feature points (FeaturePoints on the D-BVH), or none;
+//   1. feature points (FeaturePoints on the D-BVH), or none, with the
+//      attached vertices' places (PlaceAttachments);
 //   2. each vertex's contact candidate on the S-BVH;
 //   3. `iterations` substeps: with Gauss-Seidel, Integrate, the constraint
 //      colours (ProjectColour), TetherCollide; with Jacobi,
@@ -122,6 +123,7 @@ TRYON_HD Chain<First, Then> chain(const First& first, const Then& then) {
 template <class Integrator, class View>
 struct ClothFrame {
   FeaturePoints<View> features;
+  PlaceAttachments attachments;
   ContactCandidates<View> candidates;
   Integrate<Integrator> integrate;
   ProjectColour<Integrator> project;
@@ -156,10 +158,11 @@ struct ClothFrame {
   TRYON_EXEC_TEMPLATE
   template <SolverStages S = SolverStages::either, class Exec>
   TRYON_HD void run(Exec& ex) const {
+    // Feature points move free vertices, attachments fixed ones: one stage.
     if (feature_points)
-      ex.for_each(num_vertices, features);
+      ex.for_each(num_vertices, chain(attachments, features));
     else
-      ex.for_each(num_vertices, Fill<int>{features.hit_triangle, -1});
+      ex.for_each(num_vertices, chain(attachments, Fill<int>{features.hit_triangle, -1}));
     ex.mark(FrameMark::feature_points_done);
     if constexpr (S == SolverStages::jacobi)
       jacobi_substeps(ex);

@@ -189,6 +189,26 @@ struct FeaturePoints {
 };
 
 // ---------------------------------------------------------------- the iterations
+// Where each attached vertex is at this frame's body pose, once a frame
+// (the body does not move during a frame's iterations): the substeps then
+// read a fixed vertex's place with one load (Integrate::predicted), not
+// through its attachment, triangle and corners. Pinned vertices keep the
+// place they were given.
+struct PlaceAttachments {
+  const Attachment* attach;  // per vertex; triangle -1 when not attached
+  const Vec3* body_verts;
+  const Tri* body_tris;
+  const Vec3* body_face_normals;
+  Vec3* fixed_target;
+  TRYON_HOT TRYON_HD void operator()(int i) const {
+    const Attachment a = attach[i];
+    if (a.triangle < 0) return;
+    const Tri f = body_tris[a.triangle];
+    fixed_target[i] = body_verts[f.a] * a.u + body_verts[f.b] * a.v + body_verts[f.c] * a.w +
+                      body_face_normals[a.triangle] * a.offset;
+  }
+};
+
 // Integration of one iteration (substep h): Verlet prediction for free
 // vertices, exact placement for pinned and attached ones.
 template <class Integrator>
@@ -196,24 +216,17 @@ struct Integrate {
   Vec3* x;
   Vec3* x_prev;
   const float* inv_mass;
-  const Vec3* pin_target;      // per vertex; used where inv_mass == 0 and attach_tri < 0
-  const Attachment* attach;    // per vertex; triangle -1 when not attached
-  const Vec3* body_verts;
-  const Tri* body_tris;
-  const Vec3* body_face_normals;
+  const Vec3* fixed_target;  // per vertex; where a pinned or attached (PlaceAttachments) vertex is
   Vec3 gravity;
   float h;
   float velocity_keep;  // 1 - damping over this substep
   // Where vertex i is after this substep's prediction, from x and x_prev.
+  // All four loads are issued at once (the free and the fixed case chosen
+  // after), not the positions after the mass: one wait instead of two.
   TRYON_HOT TRYON_HD Vec3 predicted(int i) const {
-    if (inv_mass[i] == 0.f) {
-      const Attachment a = attach[i];
-      if (a.triangle < 0) return pin_target[i];
-      const Tri f = body_tris[a.triangle];
-      return body_verts[f.a] * a.u + body_verts[f.b] * a.v + body_verts[f.c] * a.w +
-             body_face_normals[a.triangle] * a.offset;
-    }
-    return Integrator::predict(x[i], x_prev[i], gravity, h, velocity_keep);
+    const float w = inv_mass[i];
+    const Vec3 xi = x[i], xp = x_prev[i], fixed = fixed_target[i];
+    return w == 0.f ? fixed : Integrator::predict(xi, xp, gravity, h, velocity_keep);
   }
   // Pinned and attached vertices are placed with no velocity.
   TRYON_HOT TRYON_HD void operator()(int i) const {
@@ -449,7 +462,7 @@ struct TetherCollide {
     if (tethers) {
       const Tether t = tethers[i];
       if (t.anchor >= 0) {
-        p = tethered(p, integrate.predicted(t.anchor), t.rest);
+        p = tethered(p, integrate.fixed_target[t.anchor], t.rest);  // an anchor is fixed
         moved = true;
       }
     }
