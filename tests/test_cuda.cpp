@@ -42,7 +42,7 @@ TEST_CASE("cuda: same Morton keys, topology and boxes as the CPU backend", "[cud
         REQUIRE(g.left == cpu.left().to_host());
         REQUIRE(g.right == cpu.right().to_host());
         check_tree(n, g.leaf_prim, g.left, g.right, g.parent, g.boxes, boxes);
-        check_node_records(n, g.leaf_prim, g.left, g.right, g.boxes, g.nodes);
+        check_node_records(n, g.leaf_prim, g.left, g.right, g.boxes, boxes, g.nodes);
       }
       const auto cb = cpu.boxes().to_host();
       REQUIRE(std::memcmp(cb.data(), g.boxes.data(), cb.size() * sizeof(Aabb)) == 0);

@@ -27,7 +27,7 @@ struct CpuTree {
                tree.boxes().to_host(), boxes);
     if (n > 1)
       check_node_records(n, tree.leaf_prim().to_host(), tree.left().to_host(), tree.right().to_host(),
-                         tree.boxes().to_host(), tree.nodes().to_host());
+                         tree.boxes().to_host(), boxes, tree.nodes().to_host());
   }
   std::vector<Nearest> nearest(const Soup& s, const std::vector<Vec3>& pts, float radius) {
     std::vector<Nearest> out(pts.size());

@@ -29,7 +29,7 @@ TRYON_INLINE int leaf_code(int prim) { return ~prim; }
 // the root's box and n-1 internal node records, node 0 the root; a tree of
 // one primitive has no internal node.
 struct LbvhView {
-  const Aabb* boxes = nullptr;           // node boxes: boxes[0] is the root's
+  const Aabb* boxes = nullptr;           // internal node boxes (or the lone leaf's): boxes[0] is the root's
   const LbvhNode* nodes = nullptr;       // n-1 internal nodes
   const unsigned* leaf_prim = nullptr;   // n primitives in leaf order
   int num_prims = 0;

@@ -98,12 +98,14 @@ struct BuildTopology {
   }
 };
 
-// One leaf: write its box, then walk up. The first child to arrive at a node
+// One leaf: walk up from its box. The first child to arrive at a node
 // stops; the second merges its box (kept in registers) with its sibling's,
 // so each node is written once, after its children. The refit of a frame is
 // bound by this walk's chain of dependent steps (one a level), so a step
 // reads only what it must: the sibling's box, after one acquire-release add;
 // the parent and sibling indices do not change and are read ahead of it.
+// Leaves' boxes are not stored: a leaf sibling's is the input's (read-only,
+// so the leaves have nothing to publish before their add).
 // Each node's counter counts both of its children's arrivals at every refit
 // since the build cleared it, so the first arrival of a refit finds it even
 // and the second odd (unsigned, so it wraps to even): no clearing a refit.
@@ -116,35 +118,43 @@ struct RefitBoxes {
   const int* left;
   const int* parent;
   const int* sibling;
-  Aabb* boxes;
+  Aabb* boxes;  // internal nodes; a lone leaf's at [0]
   LbvhNode* nodes;
-  int* height;    // per node, or null
+  int* height;         // per internal node, or null
   unsigned* arrivals;  // n-1 counters, even on entry
-  int* status;    // [0]: tree depth (written when height is set), [1]: primitives with non-finite boxes
+  int* status;         // [0]: tree depth (written when height is set), [1]: primitives with non-finite boxes
   int n;
+  // A primitive's box as its leaf's: empty where it has NaN or Inf.
+  TRYON_HD Aabb leaf_box(unsigned prim) const {
+    const Aabb b = prim_boxes[prim];
+    return is_finite(b.lo) && is_finite(b.hi) ? b : empty_aabb();
+  }
   TRYON_HD void operator()(int i) const {
-    int node = n - 1 + i;
-    Aabb box = prim_boxes[leaf_prim[i]];
-    if (!is_finite(box.lo) || !is_finite(box.hi)) {
-      atomic_add(&status[1], 1);
-      box = empty_aabb();
-    }
-    boxes[node] = box;
+    const int leaf0 = n - 1;
+    int node = leaf0 + i;
+    const unsigned prim = leaf_prim[i];
+    const Aabb input = prim_boxes[prim];
+    if (!is_finite(input.lo) || !is_finite(input.hi)) atomic_add(&status[1], 1);
+    Aabb box = leaf_box(prim);
     int h = 0;
-    if (height) height[node] = 0;
     int p = parent[node];
-    if (p < 0 && height) status[0] = 0;
+    if (p < 0) {  // a lone leaf is the root
+      boxes[0] = box;
+      if (height) status[0] = 0;
+      return;
+    }
     while (p >= 0) {
       const int sib = sibling[node], next = parent[p];
-      const bool own_is_left = left[p] == node;
+      const bool own_is_left = left[p] == node, sib_is_leaf = sib >= leaf0;
+      const unsigned sib_prim = sib_is_leaf ? leaf_prim[sib - leaf0] : 0u;
       if ((atomic_add_acq_rel(&arrivals[p], 1u) & 1u) == 0) return;
-      const Aabb sib_box = load_coherent(&boxes[sib]);
+      const Aabb sib_box = sib_is_leaf ? leaf_box(sib_prim) : load_coherent(&boxes[sib]);
       nodes[p].box[own_is_left ? 0 : 1] = box;
       nodes[p].box[own_is_left ? 1 : 0] = sib_box;
       box = merge(box, sib_box);
       boxes[p] = box;
       if (height) {
-        const int hs = load_coherent(&height[sib]);
+        const int hs = sib_is_leaf ? 0 : load_coherent(&height[sib]);
         h = 1 + (h > hs ? h : hs);
         height[p] = h;
         if (next < 0) status[0] = h;
@@ -263,7 +273,8 @@ class Lbvh {
   }
   int size() const { return n_; }
 
-  // Sorted Morton codes and node arrays, for tests and backend comparisons.
+  // Sorted Morton codes and node arrays, for tests and backend comparisons
+  // (`boxes`: the internal nodes', or a lone leaf's).
   const typename Backend::template Buffer<std::uint32_t>& codes() const { return codes_; }
   const typename Backend::template Buffer<int>& left() const { return left_; }
   const typename Backend::template Buffer<int>& right() const { return right_; }
@@ -284,8 +295,8 @@ class Lbvh {
     arrivals_.resize(n > 1 ? n - 1 : 1);
     parent_.resize(nodes);
     sibling_.resize(nodes);
-    boxes_.resize(nodes);
-    height_.resize(nodes);
+    boxes_.resize(n > 1 ? n - 1 : 1);
+    height_.resize(n > 1 ? n - 1 : 1);
     status_.resize(2);
   }
   void status_host(int* v) {

@@ -43,7 +43,7 @@ struct LbvhSnapshot {
   std::vector<std::uint32_t> codes;  // sorted Morton codes
   std::vector<unsigned> leaf_prim;
   std::vector<int> left, right, parent;
-  std::vector<Aabb> boxes;
+  std::vector<Aabb> boxes;      // the internal nodes' (or a lone leaf's)
   std::vector<LbvhNode> nodes;  // the internal nodes' records
   BvhStatus status;
 };
