@@ -481,9 +481,9 @@ struct TetherCollide {
 // The Jacobi solver (SimParams::solver): a substep in two passes.
 //  1. JacobiConstraintSteps, per constraint: its step at the predicted
 //     positions of its vertices (x and x_prev of the substep before, read
-//     only), written into each of its vertices' entries (VertexConstraints).
+//     only).
 //  2. JacobiSubstep, per vertex: its predicted position plus its parts of
-//     its constraints' steps (its own entries, in a row), averaged over their strengths and scaled by
+//     its constraints' steps, averaged over their strengths and scaled by
 //     `relaxation`; then its tether and its collision. It reads only its own
 //     vertex's x and x_prev (a tether's anchor is fixed: its prediction reads
 //     neither), so it writes them in place: the positions need no second
@@ -502,11 +502,9 @@ struct JacobiConstraintSteps {
   const DistanceConstraint* general;  // PackedConstraint::general_index
   const float* type_stiffness;
   const float* type_compliance;
-  const ConstraintEntries* entries;  // per constraint: where its vertices' copies of the step go
-  JacobiStep* steps;                 // per entry of VertexConstraints
+  JacobiStep* steps;  // per constraint
   TRYON_HOT TRYON_HD void operator()(int c) const {
     const PackedConstraint k = constraints[c];
-    const ConstraintEntries out = entries[c];
     const float stiffness = type_stiffness[k.type], compliance = type_compliance[k.type];
     ConstraintStep step;
     if (k.is_pair()) {
@@ -524,9 +522,7 @@ struct JacobiConstraintSteps {
         }
       step = ConstraintStep::of<Integrator>(g, q, w, stiffness, compliance, integrate.h, 1.f);
     }
-    const JacobiStep js{step.dir * step.lambda, step.strength};
-    for (int s = 0; s < 4; ++s)
-      if (out.entry[s] >= 0) steps[out.entry[s]] = js;
+    steps[c] = JacobiStep{step.dir * step.lambda, step.strength};
   }
 };
 
@@ -537,17 +533,16 @@ struct JacobiSubstep {
   const DistanceConstraint* general;
   const float* type_stiffness;
   const float* type_compliance;
-  const ConstraintEntries* entries;      // VertexConstraints::entries
-  JacobiStep* steps;                     // per entry, from pass 1
+  JacobiStep* steps;                     // per constraint, from pass 1
   const int* vertex_offsets;             // VertexConstraints: per vertex, num_vertices + 1
-  const float* vertex_factors;           // per entry: +-weight of the vertex in its constraint
+  const int* vertex_constraints;         // the constraints on each vertex
+  const float* vertex_factors;           // +-weight of the vertex in each
   float relaxation;
   TetherCollide<Integrator> finish;  // its positions are not used: the anchors are fixed vertices
 
   // Pass 1 of this substep.
   TRYON_HD JacobiConstraintSteps<Integrator> constraint_steps() const {
-    return JacobiConstraintSteps<Integrator>{integrate, constraints, general, type_stiffness, type_compliance, entries,
-                                             steps};
+    return JacobiConstraintSteps<Integrator>{integrate, constraints, general, type_stiffness, type_compliance, steps};
   }
 
   TRYON_HOT TRYON_HD void operator()(int i) const {
@@ -557,7 +552,7 @@ struct JacobiSubstep {
       Vec3 sum{0.f, 0.f, 0.f};
       float strength = 0.f;
       for (int e = vertex_offsets[i]; e < vertex_offsets[i + 1]; ++e) {
-        const JacobiStep step = steps[e];
+        const JacobiStep step = steps[vertex_constraints[e]];
         sum += step.move * (vertex_factors[e] * wi);
         strength += step.strength;
       }

@@ -250,24 +250,14 @@ inline ClothTopology build_cloth_topology(const std::vector<Vec3>& rest, const s
   return topo;
 }
 
-// Where a constraint's Jacobi step goes: the entry in the per-vertex list
-// (VertexConstraints) of each of its vertices, in DistanceConstraint::v
-// order; -1 where the constraint has no vertex. One 16-byte load.
-struct alignas(16) ConstraintEntries {
-  int entry[4];
-};
-static_assert(sizeof(ConstraintEntries) == 16, "ConstraintEntries: one 16-byte load");
-
 // The constraints on each vertex, for the Jacobi solver's per-vertex gather:
 // CSR over the vertices, in constraint order (so the sum over them has a
 // fixed order), with the vertex's signed weight in each (+ on the first
-// end, - on the second). The constraint pass writes each step into its
-// vertices' entries, so the gather reads its own entries in a row instead
-// of looking each constraint up first.
+// end, - on the second).
 struct VertexConstraints {
-  std::vector<int> offsets;                  // num_vertices + 1
-  std::vector<float> factors;                // per entry: +-weight of the vertex in that constraint
-  std::vector<ConstraintEntries> entries;    // per constraint
+  std::vector<int> offsets;      // num_vertices + 1
+  std::vector<int> constraints;  // constraint index
+  std::vector<float> factors;    // +-weight of the vertex in that constraint
 };
 inline VertexConstraints build_vertex_constraints(const std::vector<DistanceConstraint>& constraints, int num_vertices) {
   // Up to 4 entries a constraint, counted in int offsets: refuse, not wrap.
@@ -281,14 +271,14 @@ inline VertexConstraints build_vertex_constraints(const std::vector<DistanceCons
     for (int s = 0; s < 4; ++s)
       if (k.v[s] >= 0) ++vc.offsets[k.v[s] + 1];
   for (int i = 0; i < num_vertices; ++i) vc.offsets[i + 1] += vc.offsets[i];
+  vc.constraints.resize(vc.offsets[num_vertices]);
   vc.factors.resize(vc.offsets[num_vertices]);
-  vc.entries.assign(constraints.size(), ConstraintEntries{{-1, -1, -1, -1}});
   std::vector<int> fill(vc.offsets.begin(), vc.offsets.end() - 1);
   for (std::size_t c = 0; c < constraints.size(); ++c)
     for (int s = 0; s < 4; ++s) {
       const int v = constraints[c].v[s];
       if (v < 0) continue;
-      vc.entries[c].entry[s] = fill[v];
+      vc.constraints[fill[v]] = static_cast<int>(c);
       vc.factors[fill[v]++] = (s < 2 ? 1.f : -1.f) * constraints[c].weight[s];
     }
   return vc;
