@@ -12,6 +12,8 @@
 #             the Rumba dress (PROFILE_FRAMES - 1 stepped), multi-kernel path,
 #             each solver (PROFILE_SOLVERS), caches kept between kernels, summed by stage
 #             (scripts/ncu_table.py); then one frame of a 528-pair batch
+#   lbvh_profile  ncu's time of each kernel of the first LBVH builds of 1M
+#             boxes, in each version (bases too)
 #   sanitize  compute-sanitizer memcheck on MEMCHECK_CASES (default: the fused
 #             and batch tests) and racecheck on RACECHECK_CASES (default: the
 #             [racecheck] cases: a small skinned batch, every phase of the
