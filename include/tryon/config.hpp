@@ -47,16 +47,6 @@ TRYON_INLINE int atomic_add(int* address, int value) {
 // fetch_add with acquire-release order at device scope: the writes before it
 // are seen by the thread whose fetch_add comes after, and that thread sees
 // them (one instruction on the GPU instead of two fences around the add).
-TRYON_INLINE int atomic_add_acq_rel(int* address, int value) {
-#if defined(__CUDA_ARCH__)
-  int old;
-  asm volatile("atom.acq_rel.gpu.global.add.s32 %0, [%1], %2;" : "=r"(old) : "l"(address), "r"(value) : "memory");
-  return old;
-#else
-  return __atomic_fetch_add(address, value, __ATOMIC_ACQ_REL);
-#endif
-}
-
 TRYON_INLINE unsigned atomic_add_acq_rel(unsigned* address, unsigned value) {
 #if defined(__CUDA_ARCH__)
   unsigned old;
