@@ -1,5 +1,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <cstring>
+#include <random>
 
 #include "tree_checks.hpp"
 #include "tryon/backends/cpu.hpp"
@@ -146,6 +148,37 @@ TEST_CASE("LBVH queries equal brute force exactly, after build and refit", "[bvh
       const auto want2 = brute_overlaps(m.boxes(), queries);
       for (std::size_t q = 0; q < queries.size(); ++q) REQUIRE(hits2[q] == want2[q]);
     }
+  }
+}
+
+// The refit counters are not cleared between refits (each node's count
+// keeps its parity): refits in a row, on alternating boxes, each give the
+// same boxes and records as the first refit on those boxes.
+TEST_CASE("refits in a row give the boxes of the same topology's first refit", "[bvh]") {
+  const Soup s = make_soup(5000, Layout::random, 77);
+  Soup m = s;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> d(-0.05f, 0.05f);
+  for (Vec3& v : m.verts) v += Vec3{d(rng), d(rng), d(rng)};
+  CpuTree t;
+  t.build(s.boxes());
+  const auto built_boxes = t.tree.boxes().to_host();
+  const auto built_nodes = t.tree.nodes().to_host();
+  t.refit(m.boxes());
+  const auto moved_boxes = t.tree.boxes().to_host();
+  const auto moved_nodes = t.tree.nodes().to_host();
+  REQUIRE(std::memcmp(built_boxes.data(), moved_boxes.data(), built_boxes.size() * sizeof(Aabb)) != 0);
+  for (int r = 0; r < 7; ++r) {
+    INFO("refit " << r);
+    const bool moved = r % 2 == 1;
+    t.refit(moved ? m.boxes() : s.boxes());
+    t.check();
+    const auto boxes = t.tree.boxes().to_host();
+    const auto nodes = t.tree.nodes().to_host();
+    const auto& want_boxes = moved ? moved_boxes : built_boxes;
+    const auto& want_nodes = moved ? moved_nodes : built_nodes;
+    REQUIRE(std::memcmp(boxes.data(), want_boxes.data(), boxes.size() * sizeof(Aabb)) == 0);
+    REQUIRE(std::memcmp(nodes.data(), want_nodes.data(), nodes.size() * sizeof(LbvhNode)) == 0);
   }
 }
 
