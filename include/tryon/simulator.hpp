@@ -223,8 +223,8 @@ class Simulator {
       const VertexConstraints vc = build_vertex_constraints(topology_.constraints, num_vertices_);
       vertex_constraint_offsets_.upload(vc.offsets);
       vertex_constraints_.upload(vc.constraints);
-      vertex_factors_.upload(vc.factors);
       jacobi_steps_.resize(topology_.constraints.size());
+      jacobi_predicted_.resize(num_vertices_);
     }
     fixed_target_.upload(start);  // pins stay where they start
     attach_.upload(attach);
@@ -537,8 +537,8 @@ class Simulator {
                                   type_stiffness_.data(), type_compliance_.data(), h, relaxation},
         finish,
         JacobiSubstep<Integrator>{integrate, constraints_.data(), general_constraints_.data(), type_stiffness_.data(),
-                                  type_compliance_.data(), jacobi_steps_.data(), vertex_constraint_offsets_.data(),
-                                  vertex_constraints_.data(), vertex_factors_.data(), relaxation, finish},
+                                  type_compliance_.data(), jacobi_predicted_.data(), jacobi_steps_.data(),
+                                  vertex_constraint_offsets_.data(), vertex_constraints_.data(), relaxation, finish},
         colour_offsets_.data(),
         counters_.data(),
         static_cast<int>(topology_.colour_offsets.size()) - 1,
@@ -606,11 +606,12 @@ class Simulator {
   MeshReport garment_report_, body_report_;
   std::vector<Vec3> body_vertices_host_;
   Buffer<Vec3> x_, x_prev_, fixed_target_;
-  // Jacobi only: each constraint's step, and the constraints of each vertex
-  // (VertexConstraints).
+  // Jacobi only: each vertex's prediction, each constraint's step, and the
+  // constraints of each vertex (VertexConstraints).
+  Buffer<JacobiPrediction> jacobi_predicted_;
   Buffer<JacobiStep> jacobi_steps_;
-  Buffer<int> vertex_constraint_offsets_, vertex_constraints_;
-  Buffer<float> vertex_factors_;
+  Buffer<int> vertex_constraint_offsets_;
+  Buffer<VertexConstraint> vertex_constraints_;
   Buffer<Attachment> attach_;
   Buffer<float> inv_mass_, type_stiffness_, type_compliance_, scratch_;
   Buffer<PackedConstraint> constraints_;            // the solvers' form, in colour order

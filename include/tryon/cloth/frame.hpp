@@ -203,7 +203,7 @@ struct ClothFrame {
   TRYON_EXEC_TEMPLATE
   template <class Exec>
   TRYON_HD void jacobi_substeps(Exec& ex) const {
-    ex.for_each(num_vertices, candidates_for(iterations));
+    ex.for_each(num_vertices, chain(candidates_for(iterations), jacobi.first_predictions()));
     for (int it = 0; it < iterations; ++it) {
       ex.for_each(num_constraints, jacobi.constraint_steps());
       if (it + 1 < iterations && refresh_before(it + 1))

@@ -480,47 +480,73 @@ struct TetherCollide {
 
 // The Jacobi solver (SimParams::solver): a substep in two passes.
 //  1. JacobiConstraintSteps, per constraint: its step at the predicted
-//     positions of its vertices (x and x_prev of the substep before, read
-//     only).
+//     positions of its vertices (JacobiPrediction, read only).
 //  2. JacobiSubstep, per vertex: its predicted position plus its parts of
 //     its constraints' steps, averaged over their strengths and scaled by
 //     `relaxation`; then its tether and its collision. It reads only its own
-//     vertex's x and x_prev (a tether's anchor is fixed: its prediction reads
-//     neither), so it writes them in place: the positions need no second
-//     copy.
+//     vertex's state (a tether's anchor is fixed: its prediction reads
+//     neither x nor x_prev), so it writes x and x_prev in place, and then its
+//     prediction for the next substep.
 // No thread writes another's state, so there are no atomics and no colours:
 // two stages a substep, against one a colour for Gauss-Seidel.
-struct JacobiStep {
+//
+// Each record that a pass reads at another element's index is 16 bytes,
+// aligned: one vector load on a GPU instead of one load a float. Those reads
+// are scattered, and a thread's scattered loads, not its arithmetic, are
+// what a pass costs.
+struct alignas(16) JacobiStep {
   Vec3 move;       // ConstraintStep dir * lambda: the first end moves by move * weight * w
   float strength;  // ConstraintStep::strength
+};
+static_assert(sizeof(JacobiStep) == 16, "JacobiStep: one 16-byte load");
+
+// A vertex's position after the coming substep's prediction
+// (Integrate::predicted) and its inverse mass: what a constraint reads of
+// each of its vertices, in one load where Integrate::predicted makes four.
+struct alignas(16) JacobiPrediction {
+  Vec3 x;
+  float inv_mass;
+};
+static_assert(sizeof(JacobiPrediction) == 16, "JacobiPrediction: one 16-byte load");
+
+// Each vertex's prediction for the first substep of a frame.
+template <class Integrator>
+struct JacobiPredict {
+  Integrate<Integrator> integrate;
+  JacobiPrediction* out;
+  TRYON_HOT TRYON_HD void operator()(int i) const {
+    out[i] = JacobiPrediction{integrate.predicted(i), integrate.inv_mass[i]};
+  }
 };
 
 template <class Integrator>
 struct JacobiConstraintSteps {
-  Integrate<Integrator> integrate;  // x, x_prev: the substep's input
+  const JacobiPrediction* predicted;  // per vertex: this substep's
   const PackedConstraint* constraints;
   const DistanceConstraint* general;  // PackedConstraint::general_index
   const float* type_stiffness;
   const float* type_compliance;
+  float h;
   JacobiStep* steps;  // per constraint
   TRYON_HOT TRYON_HD void operator()(int c) const {
     const PackedConstraint k = constraints[c];
     const float stiffness = type_stiffness[k.type], compliance = type_compliance[k.type];
     ConstraintStep step;
     if (k.is_pair()) {
-      step = ConstraintStep::between<Integrator>(integrate.predicted(k.a), integrate.predicted(k.b),
-                                                 integrate.inv_mass[k.a] + integrate.inv_mass[k.b], k.rest,
-                                                 stiffness, compliance, integrate.h, 1.f);
+      const JacobiPrediction a = predicted[k.a], b = predicted[k.b];
+      step = ConstraintStep::between<Integrator>(a.x, b.x, a.inv_mass + b.inv_mass, k.rest, stiffness, compliance, h,
+                                                 1.f);
     } else {
       const DistanceConstraint g = general[k.general_index()];
       Vec3 q[4] = {};
       float w[4] = {};
       for (int s = 0; s < 4; ++s)
         if (g.v[s] >= 0) {
-          q[s] = integrate.predicted(g.v[s]);
-          w[s] = integrate.inv_mass[g.v[s]];
+          const JacobiPrediction v = predicted[g.v[s]];
+          q[s] = v.x;
+          w[s] = v.inv_mass;
         }
-      step = ConstraintStep::of<Integrator>(g, q, w, stiffness, compliance, integrate.h, 1.f);
+      step = ConstraintStep::of<Integrator>(g, q, w, stiffness, compliance, h, 1.f);
     }
     steps[c] = JacobiStep{step.dir * step.lambda, step.strength};
   }
@@ -533,27 +559,34 @@ struct JacobiSubstep {
   const DistanceConstraint* general;
   const float* type_stiffness;
   const float* type_compliance;
-  JacobiStep* steps;                     // per constraint, from pass 1
-  const int* vertex_offsets;             // VertexConstraints: per vertex, num_vertices + 1
-  const int* vertex_constraints;         // the constraints on each vertex
-  const float* vertex_factors;           // +-weight of the vertex in each
+  JacobiPrediction* predicted;  // per vertex: in, this substep's; out, the next one's
+  JacobiStep* steps;            // per constraint, from pass 1
+  const int* vertex_offsets;    // VertexConstraints: per vertex, num_vertices + 1
+  const VertexConstraint* vertex_constraints;  // the constraints on each vertex
   float relaxation;
   TetherCollide<Integrator> finish;  // its positions are not used: the anchors are fixed vertices
 
-  // Pass 1 of this substep.
+  // Each vertex's prediction for the first substep of a frame.
+  TRYON_HD JacobiPredict<Integrator> first_predictions() const {
+    return JacobiPredict<Integrator>{integrate, predicted};
+  }
+  // Pass 1 of a substep.
   TRYON_HD JacobiConstraintSteps<Integrator> constraint_steps() const {
-    return JacobiConstraintSteps<Integrator>{integrate, constraints, general, type_stiffness, type_compliance, steps};
+    return JacobiConstraintSteps<Integrator>{predicted,       constraints, general,   type_stiffness,
+                                             type_compliance, integrate.h, steps};
   }
 
   TRYON_HOT TRYON_HD void operator()(int i) const {
-    const float wi = integrate.inv_mass[i];
-    Vec3 p = integrate.predicted(i);
+    const JacobiPrediction own = predicted[i];
+    const float wi = own.inv_mass;
+    Vec3 p = own.x;
     if (wi > 0.f) {
       Vec3 sum{0.f, 0.f, 0.f};
       float strength = 0.f;
       for (int e = vertex_offsets[i]; e < vertex_offsets[i + 1]; ++e) {
-        const JacobiStep step = steps[vertex_constraints[e]];
-        sum += step.move * (vertex_factors[e] * wi);
+        const VertexConstraint entry = vertex_constraints[e];
+        const JacobiStep step = steps[entry.constraint];
+        sum += step.move * (entry.factor * wi);
         strength += step.strength;
       }
       // Averaging keeps a vertex pulled by many stiff constraints from
@@ -564,6 +597,12 @@ struct JacobiSubstep {
     finish.resolve(i, p, p_prev);  // fixed vertices have no tether
     integrate.x[i] = p;
     integrate.x_prev[i] = p_prev;
+    // What Integrate::predicted gives at the next substep from the x and
+    // x_prev just written (a fixed vertex's place holds for the frame).
+    predicted[i] = JacobiPrediction{
+        wi == 0.f ? integrate.fixed_target[i]
+                  : Integrator::predict(p, p_prev, integrate.gravity, integrate.h, integrate.velocity_keep),
+        wi};
   }
 };
 

@@ -254,10 +254,15 @@ inline ClothTopology build_cloth_topology(const std::vector<Vec3>& rest, const s
 // CSR over the vertices, in constraint order (so the sum over them has a
 // fixed order), with the vertex's signed weight in each (+ on the first
 // end, - on the second).
+struct alignas(8) VertexConstraint {  // aligned: one 8-byte load
+  int constraint;  // constraint index
+  float factor;    // +-weight of the vertex in that constraint
+};
+static_assert(sizeof(VertexConstraint) == 8, "VertexConstraint: one 8-byte load");
+
 struct VertexConstraints {
-  std::vector<int> offsets;      // num_vertices + 1
-  std::vector<int> constraints;  // constraint index
-  std::vector<float> factors;    // +-weight of the vertex in that constraint
+  std::vector<int> offsets;                  // num_vertices + 1
+  std::vector<VertexConstraint> constraints;
 };
 inline VertexConstraints build_vertex_constraints(const std::vector<DistanceConstraint>& constraints, int num_vertices) {
   // Up to 4 entries a constraint, counted in int offsets: refuse, not wrap.
@@ -272,14 +277,13 @@ inline VertexConstraints build_vertex_constraints(const std::vector<DistanceCons
       if (k.v[s] >= 0) ++vc.offsets[k.v[s] + 1];
   for (int i = 0; i < num_vertices; ++i) vc.offsets[i + 1] += vc.offsets[i];
   vc.constraints.resize(vc.offsets[num_vertices]);
-  vc.factors.resize(vc.offsets[num_vertices]);
   std::vector<int> fill(vc.offsets.begin(), vc.offsets.end() - 1);
   for (std::size_t c = 0; c < constraints.size(); ++c)
     for (int s = 0; s < 4; ++s) {
       const int v = constraints[c].v[s];
       if (v < 0) continue;
-      vc.constraints[fill[v]] = static_cast<int>(c);
-      vc.factors[fill[v]++] = (s < 2 ? 1.f : -1.f) * constraints[c].weight[s];
+      vc.constraints[fill[v]++] =
+          VertexConstraint{static_cast<int>(c), (s < 2 ? 1.f : -1.f) * constraints[c].weight[s]};
     }
   return vc;
 }
