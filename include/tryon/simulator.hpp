@@ -220,7 +220,19 @@ class Simulator {
     x_.upload(start);
     x_prev_.upload(start);
     if (params_.solver == Solver::jacobi) {
-      const VertexConstraints vc = build_vertex_constraints(topology_.constraints, num_vertices_);
+      // The first pass runs the constraints in jacobi_pass_order; the
+      // gather sums them in the order of the topology's.
+      const std::vector<int> order = jacobi_pass_order(topology_.constraints);
+      std::vector<DistanceConstraint> in_order(order.size());
+      std::vector<int> slot_of(order.size());
+      for (std::size_t j = 0; j < order.size(); ++j) {
+        in_order[j] = topology_.constraints[order[j]];
+        slot_of[order[j]] = static_cast<int>(j);
+      }
+      const PackedConstraints packed = pack_constraints(in_order);
+      jacobi_constraints_.upload(packed.packed);
+      jacobi_general_constraints_.upload(packed.general);
+      const VertexConstraints vc = build_vertex_constraints(topology_.constraints, num_vertices_, slot_of);
       vertex_constraint_offsets_.upload(vc.offsets);
       vertex_constraints_.upload(vc.constraints);
       jacobi_steps_.resize(topology_.constraints.size());
@@ -536,7 +548,8 @@ class Simulator {
         ProjectColour<Integrator>{x_.data(), inv_mass_.data(), constraints_.data(), general_constraints_.data(),
                                   type_stiffness_.data(), type_compliance_.data(), h, relaxation},
         finish,
-        JacobiSubstep<Integrator>{integrate, constraints_.data(), general_constraints_.data(), type_stiffness_.data(),
+        JacobiSubstep<Integrator>{integrate, jacobi_constraints_.data(), jacobi_general_constraints_.data(),
+                                  type_stiffness_.data(),
                                   type_compliance_.data(), jacobi_predicted_.data(), jacobi_steps_.data(),
                                   vertex_constraint_offsets_.data(), vertex_constraints_.data(), relaxation, finish},
         colour_offsets_.data(),
@@ -606,8 +619,11 @@ class Simulator {
   MeshReport garment_report_, body_report_;
   std::vector<Vec3> body_vertices_host_;
   Buffer<Vec3> x_, x_prev_, fixed_target_;
-  // Jacobi only: each vertex's prediction, each constraint's step, and the
-  // constraints of each vertex (VertexConstraints).
+  // Jacobi only: the constraints in the first pass's order, each vertex's
+  // prediction, each constraint's step, and the constraints of each vertex
+  // (VertexConstraints).
+  Buffer<PackedConstraint> jacobi_constraints_;
+  Buffer<DistanceConstraint> jacobi_general_constraints_;
   Buffer<JacobiPrediction> jacobi_predicted_;
   Buffer<JacobiStep> jacobi_steps_;
   Buffer<int> vertex_constraint_offsets_;

@@ -264,7 +264,10 @@ struct VertexConstraints {
   std::vector<int> offsets;                  // num_vertices + 1
   std::vector<VertexConstraint> constraints;
 };
-inline VertexConstraints build_vertex_constraints(const std::vector<DistanceConstraint>& constraints, int num_vertices) {
+// `slot_of[c]`: where the solver keeps constraint c's step (its place in
+// jacobi_pass_order); the entries stay in the order of c.
+inline VertexConstraints build_vertex_constraints(const std::vector<DistanceConstraint>& constraints, int num_vertices,
+                                                  const std::vector<int>& slot_of) {
   // Up to 4 entries a constraint, counted in int offsets: refuse, not wrap.
   constexpr std::size_t kMaxConstraints = static_cast<std::size_t>(INT32_MAX) / 4;
   if (constraints.size() > kMaxConstraints)
@@ -283,9 +286,28 @@ inline VertexConstraints build_vertex_constraints(const std::vector<DistanceCons
       const int v = constraints[c].v[s];
       if (v < 0) continue;
       vc.constraints[fill[v]++] =
-          VertexConstraint{static_cast<int>(c), (s < 2 ? 1.f : -1.f) * constraints[c].weight[s]};
+          VertexConstraint{slot_of[c], (s < 2 ? 1.f : -1.f) * constraints[c].weight[s]};
     }
   return vc;
+}
+
+// The order in which the Jacobi solver's first pass takes the constraints:
+// by their lowest vertex (ties: in their order), so that a GPU warp's
+// constraints share vertices and read neighbouring ones. The colour order,
+// which Gauss-Seidel needs, spreads each colour's few constraints over the
+// whole garment. Returns the constraint indices in that order.
+inline std::vector<int> jacobi_pass_order(const std::vector<DistanceConstraint>& constraints) {
+  std::vector<int> lowest(constraints.size());
+  for (std::size_t c = 0; c < constraints.size(); ++c) {
+    int v = INT32_MAX;
+    for (int s = 0; s < 4; ++s)
+      if (constraints[c].v[s] >= 0) v = std::min(v, constraints[c].v[s]);
+    lowest[c] = v;
+  }
+  std::vector<int> order(constraints.size());
+  for (std::size_t c = 0; c < order.size(); ++c) order[c] = static_cast<int>(c);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return lowest[a] < lowest[b]; });
+  return order;
 }
 
 // A long-range attachment (Kim, Chentanez and Mueller 2012): a free vertex
