@@ -15,10 +15,20 @@ namespace tryon {
 // that a contact reads one record instead of following triangle -> corners ->
 // normal -> neighbour, a chain of dependent loads that bounds the GPU's
 // per-vertex stages.
-struct BodyTriangle {
-  Vec3 corner[3];
-  Vec3 normal[7];   // by TriangleFeature: face, vertices a, b, c, edges ab, bc, ca
-  int neighbor[3];  // the triangles across ab, bc, ca; -1 on a border
+//
+// The record is made of 16-byte aligned parts, each one vector load on a
+// GPU where a Vec3 is three: the contacts read these records at scattered
+// triangles, and there each load is a separate memory transaction.
+struct alignas(16) Vec3Int {
+  Vec3 v;
+  int i;
+};
+static_assert(sizeof(Vec3Int) == 16, "Vec3Int: one 16-byte load");
+
+struct alignas(16) BodyTriangle {
+  Vec3Int corner[3];  // .v: corners a, b, c; .i: the triangles across ab, bc, ca (-1 on a border)
+  Vec3Int normal[7];  // .v: by TriangleFeature: face, vertices a, b, c, edges ab, bc, ca; .i: 0
+  TRYON_HD int neighbor(int k) const { return corner[k].i; }
 };
 
 // The body at one pose, as the contacts see it.
@@ -73,21 +83,21 @@ struct BodyTriangles {
   Aabb* boxes;
   TRYON_HD void operator()(int t) const {
     const Tri f = tris[t];
-    BodyTriangle& r = out[t];
-    r.corner[0] = verts[f.a];
-    r.corner[1] = verts[f.b];
-    r.corner[2] = verts[f.c];
+    BodyTriangle r;
+    const Vec3 corner[3] = {verts[f.a], verts[f.b], verts[f.c]};
     const Vec3 n = face_normals[t];
-    r.normal[static_cast<int>(TriangleFeature::face)] = n;
-    r.normal[static_cast<int>(TriangleFeature::vertex_a)] = vertex_normals[f.a];
-    r.normal[static_cast<int>(TriangleFeature::vertex_b)] = vertex_normals[f.b];
-    r.normal[static_cast<int>(TriangleFeature::vertex_c)] = vertex_normals[f.c];
+    r.normal[static_cast<int>(TriangleFeature::face)] = Vec3Int{n, 0};
+    r.normal[static_cast<int>(TriangleFeature::vertex_a)] = Vec3Int{vertex_normals[f.a], 0};
+    r.normal[static_cast<int>(TriangleFeature::vertex_b)] = Vec3Int{vertex_normals[f.b], 0};
+    r.normal[static_cast<int>(TriangleFeature::vertex_c)] = Vec3Int{vertex_normals[f.c], 0};
     for (int k = 0; k < 3; ++k) {
       const int nb = edge_neighbor[3 * t + k];
-      r.neighbor[k] = nb;
-      r.normal[static_cast<int>(TriangleFeature::edge_ab) + k] = nb >= 0 ? normalize_or_zero(n + face_normals[nb]) : n;
+      r.corner[k] = Vec3Int{corner[k], nb};
+      r.normal[static_cast<int>(TriangleFeature::edge_ab) + k] =
+          Vec3Int{nb >= 0 ? normalize_or_zero(n + face_normals[nb]) : n, 0};
     }
-    boxes[t] = triangle_aabb(r.corner[0], r.corner[1], r.corner[2]);
+    out[t] = r;
+    boxes[t] = triangle_aabb(corner[0], corner[1], corner[2]);
   }
 };
 
@@ -113,15 +123,17 @@ struct BodyContact {
 };
 
 TRYON_INLINE float point_triangle_distance2(const BodyView& body, int t, Vec3 p) {
-  const Vec3* c = body.triangles[t].corner;
-  return length_squared(p - closest_point_on_triangle(p, c[0], c[1], c[2]).point);
+  const BodyTriangle& tri = body.triangles[t];
+  const Vec3Int a = tri.corner[0], b = tri.corner[1], c = tri.corner[2];
+  return length_squared(p - closest_point_on_triangle(p, a.v, b.v, c.v).point);
 }
 
 // Signed distance to one body triangle, with the pseudo-normal of its closest feature.
 TRYON_INLINE BodyContact triangle_contact(const BodyView& body, int t, Vec3 p) {
   const BodyTriangle& tri = body.triangles[t];
-  const ClosestPoint cp = closest_point_on_triangle(p, tri.corner[0], tri.corner[1], tri.corner[2]);
-  const Vec3 n = tri.normal[static_cast<int>(cp.feature)];
+  const Vec3Int a = tri.corner[0], b = tri.corner[1], c = tri.corner[2];
+  const ClosestPoint cp = closest_point_on_triangle(p, a.v, b.v, c.v);
+  const Vec3 n = Vec3Int(tri.normal[static_cast<int>(cp.feature)]).v;
   const float d = length(p - cp.point);
   return BodyContact{t, dot(p - cp.point, n) < 0.f ? -d : d, cp.point, n, cp.feature};
 }
@@ -401,7 +413,7 @@ struct Collide {
       BodyContact next_c = c;
       float next_d2 = d2;
       for (int k = 0; k < 3; ++k) {
-        const int nb = body.triangles[t].neighbor[k];
+        const int nb = body.triangles[t].neighbor(k);
         if (!across[k] || nb < 0) continue;
         const BodyContact cn = triangle_contact(body, nb, p);
         const float dn = length_squared(p - cn.point);
