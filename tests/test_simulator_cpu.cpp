@@ -246,3 +246,80 @@ TEST_CASE("cpu: the Jacobi solver", "[sim][jacobi]") {
     REQUIRE((jx - gx).cwiseAbs().maxCoeff() > 1e-3);
   }
 }
+
+// A Jacobi substep leaves the next substep's predictions (JacobiPrediction)
+// exactly as Integrate::predicted makes them from the positions it wrote (the
+// first pass reads those records instead of the positions), and the order in
+// which the first pass takes the constraints changes no bit (the gather sums
+// in the topology's order). A chain of three vertices (the first pinned) and
+// a stitch-like general constraint, stepped by hand with the per-element
+// functions.
+TEST_CASE("cpu: Jacobi substeps: the next predictions, and any pass order gives the same bits", "[sim][jacobi]") {
+  const std::vector<DistanceConstraint> constraints = {
+      {{0, -1, 1, -1}, {1.f, 0.f, 1.f, 0.f}, 1.f, kStretch},
+      {{1, -1, 2, -1}, {1.f, 0.f, 1.f, 0.f}, 1.f, kStretch},
+      {{3, -1, 1, 2}, {1.f, 0.f, 0.5f, 0.5f}, 0.f, kSeam}};  // vertex 3 to the middle of (1, 2)
+  // The pass order that the simulator uses: by lowest vertex, ties in order.
+  REQUIRE(jacobi_pass_order(constraints) == std::vector<int>{0, 1, 2});
+  // Reversed: the one on vertex 0 first, then the two whose lowest vertex is 1, in their order.
+  REQUIRE(jacobi_pass_order({constraints[2], constraints[1], constraints[0]}) == std::vector<int>{2, 0, 1});
+
+  // Three substeps with the first pass over the constraints in `order`; the positions after.
+  auto run = [&](const std::vector<int>& order) {
+    std::vector<Vec3> x = {{0.f, 0.f, 0.f}, {1.2f, 0.1f, 0.f}, {2.5f, -0.2f, 0.1f}, {1.1f, 0.5f, 0.f}};
+    std::vector<Vec3> x_prev = {{0.f, 0.f, 0.f}, {1.1f, 0.1f, 0.f}, {2.6f, -0.1f, 0.1f}, {1.1f, 0.4f, 0.f}};
+    const std::vector<float> inv_mass = {0.f, 1.f, 2.f, 1.f};
+    const std::vector<Vec3> fixed_target = {{0.f, 0.1f, 0.f}, {}, {}, {}};  // the pin's place this frame
+    std::vector<DistanceConstraint> in_order;
+    std::vector<int> slot_of(constraints.size());
+    for (std::size_t j = 0; j < order.size(); ++j) {
+      in_order.push_back(constraints[order[j]]);
+      slot_of[order[j]] = static_cast<int>(j);
+    }
+    const PackedConstraints packed = pack_constraints(in_order);
+    REQUIRE(packed.general.size() == 1);
+    const VertexConstraints vc = build_vertex_constraints(constraints, 4, slot_of);
+    REQUIRE(vc.offsets == std::vector<int>{0, 1, 4, 6, 7});
+    REQUIRE(vc.constraints[3].constraint == slot_of[2]);  // vertex 1: an end of the stitch, weight 0.5
+    REQUIRE(vc.constraints[3].factor == -0.5f);
+    const std::vector<float> stiffness(kConstraintTypes, 1.f), compliance(kConstraintTypes, 0.f);
+    std::vector<int> candidate(4, -1), contact(4, -1);
+    const std::vector<Attachment> attach(4, Attachment{-1, -1, 0.f, 0.f, 0.f, 0.f});
+    std::vector<JacobiPrediction> predicted(4);
+    std::vector<JacobiStep> steps(constraints.size());
+    const Integrate<Verlet> integrate{x.data(), x_prev.data(), inv_mass.data(), fixed_target.data(),
+                                      Vec3{0.f, -9.81f, 0.f}, 0.004f, 0.99f};
+    const Collide collide{inv_mass.data(), attach.data(), BodyView{nullptr, 0}, candidate.data(), 0.01f, 0.f, 0.f,
+                          contact.data()};  // no candidates: no collision
+    const TetherCollide<Verlet> finish{integrate, nullptr, collide};
+    const JacobiSubstep<Verlet> substep{integrate, packed.packed.data(), packed.general.data(), stiffness.data(),
+                                        compliance.data(), predicted.data(), steps.data(), vc.offsets.data(),
+                                        vc.constraints.data(), 1.f, finish};
+    auto require_predictions = [&] {
+      for (int i = 0; i < 4; ++i) {
+        INFO("vertex " << i);
+        REQUIRE(predicted[i].x == integrate.predicted(i));  // bitwise
+        REQUIRE(predicted[i].inv_mass == inv_mass[i]);
+      }
+    };
+    for (int i = 0; i < 4; ++i) substep.first_predictions()(i);
+    require_predictions();
+    for (int s = 0; s < 3; ++s) {
+      INFO("substep " << s);
+      for (int c = 0; c < 3; ++c) substep.constraint_steps()(c);
+      for (int i = 0; i < 4; ++i) substep(i);
+      REQUIRE(x[0] == fixed_target[0]);  // the pin sits at its place, with no velocity
+      REQUIRE(x_prev[0] == fixed_target[0]);
+      require_predictions();
+    }
+    // The chain was stretched (1.2 and 1.3 m against 1 m): the substeps pulled it in.
+    REQUIRE(length(x[1] - x[0]) < 1.15f);
+    REQUIRE(length(x[2] - x[1]) < 1.25f);
+    return x;
+  };
+  const std::vector<Vec3> in_topology_order = run({0, 1, 2});
+  for (const std::vector<int>& order : {std::vector<int>{2, 0, 1}, std::vector<int>{1, 2, 0}}) {
+    const std::vector<Vec3> x = run(order);
+    for (int i = 0; i < 4; ++i) REQUIRE(x[i] == in_topology_order[i]);  // bitwise
+  }
+}
