@@ -109,7 +109,8 @@ TRYON_HD Chain<First, Then> chain(const First& first, const Then& then) {
 // The cloth part of a frame, after both trees are up to date:
 //   1. feature points (FeaturePoints on the D-BVH), or none, with the
 //      attached vertices' places (PlaceAttachments);
-//   2. each vertex's contact candidate on the S-BVH;
+//   2. each vertex's contact candidate on the S-BVH (with Jacobi, and its
+//      prediction for the first substep);
 //   3. `iterations` substeps: with Gauss-Seidel, Integrate, the constraint
 //      colours (ProjectColour), TetherCollide; with Jacobi,
 //      JacobiConstraintSteps and JacobiSubstep. The candidates are found

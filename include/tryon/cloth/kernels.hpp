@@ -567,12 +567,12 @@ struct JacobiConstraintSteps {
 template <class Integrator>
 struct JacobiSubstep {
   Integrate<Integrator> integrate;  // x, x_prev: this substep's input, and where its result goes
-  const PackedConstraint* constraints;
+  const PackedConstraint* constraints;  // in the first pass's order (jacobi_pass_order)
   const DistanceConstraint* general;
   const float* type_stiffness;
   const float* type_compliance;
   JacobiPrediction* predicted;  // per vertex: in, this substep's; out, the next one's
-  JacobiStep* steps;            // per constraint, from pass 1
+  JacobiStep* steps;            // per constraint (in the first pass's order), from pass 1
   const int* vertex_offsets;    // VertexConstraints: per vertex, num_vertices + 1
   const VertexConstraint* vertex_constraints;  // the constraints on each vertex
   float relaxation;
