@@ -6,7 +6,8 @@
 #   build     test_cuda, bench_cuda and tryon-drape for sm_90 (BUILD_TARGETS)
 #   test      every cuda test case
 #   bench     bench_cuda: frames on the mannequin (fused and multi-kernel),
-#             batches, LBVH builds (BENCH_FILTER), medians of 3 repetitions
+#             batches, LBVH builds (BENCH_FILTER), medians of 3 repetitions;
+#             then BENCH_TREE_FILTER, if set, on this tree only
 #   scenes    the Rumba dress on the GPU, fused and multi-kernel, each solver, with quality
 #   profile   ncu's time of every kernel of PROFILE_FRAMES (default 12) frames of
 #             the Rumba dress (PROFILE_FRAMES - 1 stepped), multi-kernel path,
@@ -90,7 +91,13 @@ for step in $STEPS; do
         timeout "${BENCH_TIMEOUT:-240}" $v/bench/bench_cuda --benchmark_filter="${BENCH_FILTER:-Rumba|Cesium|LbvhBuild/1000000}" \
           --benchmark_repetitions=3 --benchmark_report_aggregates_only=true > "$OUT/$name.txt" 2>&1
         echo "$name: exit $?"; grep -E "median|device|what|rror" "$OUT/$name.txt"
-      done ;;
+      done
+      # Benchmarks for this tree alone (long ones that the bases need not repeat).
+      if [ -n "${BENCH_TREE_FILTER:-}" ]; then
+        timeout "${BENCH_TIMEOUT:-240}" build-gpu/bench/bench_cuda --benchmark_filter="$BENCH_TREE_FILTER" \
+          --benchmark_repetitions=3 --benchmark_report_aggregates_only=true > "$OUT/bench_cuda_tree.txt" 2>&1
+        echo "bench_cuda_tree: exit $?"; grep -E "median|device|what|rror" "$OUT/bench_cuda_tree.txt"
+      fi ;;
     scenes)
       for path in fused multi_kernel; do for solver in gauss_seidel jacobi; do
         timeout 90 $D --scene examples/scenes/rumba_dress.json --backend cuda --frame-path $path --solver $solver \
