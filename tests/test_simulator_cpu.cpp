@@ -1,5 +1,7 @@
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+
 #include "scenarios.hpp"
 #include "tryon/attach.hpp"
 #include "tryon/backends/cpu.hpp"
@@ -270,17 +272,14 @@ TEST_CASE("cpu: Jacobi substeps: the next predictions, and any pass order gives 
     std::vector<Vec3> x_prev = {{0.f, 0.f, 0.f}, {1.1f, 0.1f, 0.f}, {2.6f, -0.1f, 0.1f}, {1.1f, 0.4f, 0.f}};
     const std::vector<float> inv_mass = {0.f, 1.f, 2.f, 1.f};
     const std::vector<Vec3> fixed_target = {{0.f, 0.1f, 0.f}, {}, {}, {}};  // the pin's place this frame
-    std::vector<DistanceConstraint> in_order;
-    std::vector<int> slot_of(constraints.size());
-    for (std::size_t j = 0; j < order.size(); ++j) {
-      in_order.push_back(constraints[order[j]]);
-      slot_of[order[j]] = static_cast<int>(j);
-    }
-    const PackedConstraints packed = pack_constraints(in_order);
+    const JacobiTables tables = build_jacobi_tables(constraints, 4, order);
+    const PackedConstraints& packed = tables.pass;
+    const VertexConstraints& vc = tables.vertices;
     REQUIRE(packed.general.size() == 1);
-    const VertexConstraints vc = build_vertex_constraints(constraints, 4, slot_of);
     REQUIRE(vc.offsets == std::vector<int>{0, 1, 4, 6, 7});
-    REQUIRE(vc.constraints[3].constraint == slot_of[2]);  // vertex 1: an end of the stitch, weight 0.5
+    // Vertex 1: an end of the stitch (weight 0.5), whose step is where the order puts constraint 2.
+    const int stitch_slot = static_cast<int>(std::find(order.begin(), order.end(), 2) - order.begin());
+    REQUIRE(vc.constraints[3].constraint == stitch_slot);
     REQUIRE(vc.constraints[3].factor == -0.5f);
     const std::vector<float> stiffness(kConstraintTypes, 1.f), compliance(kConstraintTypes, 0.f);
     std::vector<int> candidate(4, -1), contact(4, -1);
@@ -317,6 +316,8 @@ TEST_CASE("cpu: Jacobi substeps: the next predictions, and any pass order gives 
     REQUIRE(length(x[2] - x[1]) < 1.25f);
     return x;
   };
+  REQUIRE_THROWS_WITH(build_jacobi_tables(constraints, 4, {0, 1}), Catch::Contains("2 entries for 3 constraints"));
+  REQUIRE_THROWS_WITH(build_jacobi_tables(constraints, 4, {0, 2, 2}), Catch::Contains("not a permutation"));
   const std::vector<Vec3> in_topology_order = run({0, 1, 2});
   for (const std::vector<int>& order : {std::vector<int>{2, 0, 1}, std::vector<int>{1, 2, 0}}) {
     const std::vector<Vec3> x = run(order);

@@ -222,19 +222,12 @@ class Simulator {
     if (params_.solver == Solver::jacobi) {
       // The first pass runs the constraints in jacobi_pass_order; the
       // gather sums them in the order of the topology's.
-      const std::vector<int> order = jacobi_pass_order(topology_.constraints);
-      std::vector<DistanceConstraint> in_order(order.size());
-      std::vector<int> slot_of(order.size());
-      for (std::size_t j = 0; j < order.size(); ++j) {
-        in_order[j] = topology_.constraints[order[j]];
-        slot_of[order[j]] = static_cast<int>(j);
-      }
-      const PackedConstraints packed = pack_constraints(in_order);
-      jacobi_constraints_.upload(packed.packed);
-      jacobi_general_constraints_.upload(packed.general);
-      const VertexConstraints vc = build_vertex_constraints(topology_.constraints, num_vertices_, slot_of);
-      vertex_constraint_offsets_.upload(vc.offsets);
-      vertex_constraints_.upload(vc.constraints);
+      const JacobiTables jt = build_jacobi_tables(topology_.constraints, num_vertices_,
+                                                  jacobi_pass_order(topology_.constraints));
+      jacobi_constraints_.upload(jt.pass.packed);
+      jacobi_general_constraints_.upload(jt.pass.general);
+      vertex_constraint_offsets_.upload(jt.vertices.offsets);
+      vertex_constraints_.upload(jt.vertices.constraints);
       jacobi_steps_.resize(topology_.constraints.size());
       jacobi_predicted_.resize(num_vertices_);
     }

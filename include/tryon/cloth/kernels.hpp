@@ -610,7 +610,10 @@ struct JacobiSubstep {
     integrate.x[i] = p;
     integrate.x_prev[i] = p_prev;
     // What Integrate::predicted gives at the next substep from the x and
-    // x_prev just written (a fixed vertex's place holds for the frame).
+    // x_prev just written (a fixed vertex's place holds for the frame). Its
+    // choice is written out here on values in registers: a helper shared
+    // with predicted() changed the code of the fused kernels (PTX), which
+    // no GPU run has measured.
     predicted[i] = JacobiPrediction{
         wi == 0.f ? integrate.fixed_target[i]
                   : Integrator::predict(p, p_prev, integrate.gravity, integrate.h, integrate.velocity_keep),

@@ -310,6 +310,31 @@ inline std::vector<int> jacobi_pass_order(const std::vector<DistanceConstraint>&
   return order;
 }
 
+// What the Jacobi solver reads of the constraints: the constraints in the
+// first pass's `order` (a permutation of their indices; the simulator's is
+// jacobi_pass_order), and each vertex's entries, which point at the steps'
+// places in that order but stay in the constraints' own order.
+struct JacobiTables {
+  PackedConstraints pass;
+  VertexConstraints vertices;
+};
+inline JacobiTables build_jacobi_tables(const std::vector<DistanceConstraint>& constraints, int num_vertices,
+                                        const std::vector<int>& order) {
+  if (order.size() != constraints.size())
+    throw InputError("tryon: the Jacobi pass order has " + std::to_string(order.size()) + " entries for " +
+                     std::to_string(constraints.size()) + " constraints");
+  std::vector<DistanceConstraint> in_order(order.size());
+  std::vector<int> slot_of(order.size(), -1);
+  for (std::size_t j = 0; j < order.size(); ++j) {
+    const int c = order[j];
+    if (c < 0 || c >= static_cast<int>(order.size()) || slot_of[c] >= 0)
+      throw InputError("tryon: the Jacobi pass order is not a permutation (entry " + std::to_string(j) + ")");
+    in_order[j] = constraints[c];
+    slot_of[c] = static_cast<int>(j);
+  }
+  return JacobiTables{pack_constraints(in_order), build_vertex_constraints(constraints, num_vertices, slot_of)};
+}
+
 // A long-range attachment (Kim, Chentanez and Mueller 2012): a free vertex
 // may be no farther from its anchor (the nearest pinned or attached vertex
 // along the fabric) than the rest path length between them.
