@@ -21,7 +21,13 @@
 #             block kernel, and a small garment on the cluster path), with
 #             TRYON_CUDA_GRAPHS=0 for racecheck (plain launches); SANITIZE_TOOLS
 #             picks the tools (default "memcheck racecheck"); SANITIZE_JOBS > 1
-#             runs each test case in its own process, that many at a time
+#             runs each test case in its own process, that many at a time;
+#             RACECHECK_KERNELS (substrings of kernel names, spaces between)
+#             has racecheck instrument only the kernels named (racecheck
+#             checks shared memory alone, so the others cannot have a hazard
+#             it reports; step shared_kernels lists which kernels have any)
+#   shared_kernels  every kernel of test_cuda with static shared memory
+#             (cuobjdump), and whether RACECHECK_KERNELS names it
 # Base versions to compare with, in the same call on the same card: unpack
 # each into .base/, .base2/ or .base3/ (`mkdir -p .base && git archive COMMIT
 # | tar -x -C .base`; without data/, this tree's is linked in) and carry
@@ -48,8 +54,9 @@ sanitizer_summary() {
 # logged to $OUT/sanitizer-TOOL-INDEX.log (Catch reads a comma in a name as
 # "or", so commas are escaped).
 sanitize_case() {
-  local index=${3%% *} name=${3#* }
-  TRYON_CUDA_GRAPHS=$2 compute-sanitizer --tool "$1" --error-exitcode 9 "$T" "${name//,/\\,}" \
+  local index=${3%% *} name=${3#* } filters=()
+  if [ "$1" = racecheck ]; then for k in ${RACECHECK_KERNELS:-}; do filters+=(--kernel-name "kns=$k"); done; fi
+  TRYON_CUDA_GRAPHS=$2 compute-sanitizer --tool "$1" "${filters[@]}" --error-exitcode 9 "$T" "${name//,/\\,}" \
     > "$OUT/sanitizer-$1-$index.log" 2>&1
   local rc=$?
   echo $rc > "$OUT/sanitizer-$1-$index.rc"  # written only by a run that ended
@@ -137,6 +144,16 @@ for step in $STEPS; do
         echo "== ncu, LBVH build of 1M, $name: exit $?"
         python3 scripts/ncu_table.py "$OUT/ncu_lbvh_$name.csv" 3 | head -16
       done ;;
+    shared_kernels)
+      # Kernels with static shared memory (the fused batch kernel's dynamic
+      # shared memory does not show here: it is named by its kernel).
+      cuobjdump -res-usage $T 2>&1 | awk '/Function/ {name=$2} /SHARED:/ {for (i=1;i<=NF;i++) if ($i ~ /^SHARED:/) {split($i,a,":"); if (a[2]+0 > 0) print a[2], name}}' \
+        | sort -u > "$OUT/shared_kernels.txt"
+      echo "kernels of test_cuda with static shared memory: $(wc -l < "$OUT/shared_kernels.txt")"
+      while read -r bytes name; do
+        named=no; for k in ${RACECHECK_KERNELS:-}; do [[ $name == *"$k"* ]] && named=yes; done
+        echo "  $bytes B, named: $named, $(echo "${name%:}" | c++filt | cut -c1-110)"
+      done < "$OUT/shared_kernels.txt" ;;
     sanitize)
       for tool in ${SANITIZE_TOOLS:-memcheck racecheck}; do
         if [ $tool = memcheck ]; then cases=${MEMCHECK_CASES:-[fused],[batch]}; else
@@ -146,7 +163,8 @@ for step in $STEPS; do
           # One process a test case, SANITIZE_JOBS at a time, a log each
           # (racecheck over the whole cuda set did not fit one process's time).
           $T "$cases" --list-test-names-only | grep -v '^$' | awk '{print NR " " $0}' > "$OUT/cases-$tool.txt"
-          export -f sanitize_case; export T OUT
+          export -f sanitize_case; export T OUT RACECHECK_KERNELS
+          [ $tool = racecheck ] && [ -n "${RACECHECK_KERNELS:-}" ] && echo "racecheck instruments only kernels named by: $RACECHECK_KERNELS"
           timeout "${SANITIZE_TIMEOUT:-150}" xargs -a "$OUT/cases-$tool.txt" -P "$SANITIZE_JOBS" -d '\n' -n 1 \
             bash -c "sanitize_case $tool $graphs \"\$1\"" _
           while read -r index name; do
