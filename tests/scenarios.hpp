@@ -219,6 +219,29 @@ void determinism(const SimParams& p = SimParams{}) {
   REQUIRE(std::memcmp(a.data(), b.data(), sizeof(float) * a.size()) == 0);
 }
 
+// A frame's stage times: each is positive and within the frame's total.
+// Run in order (the CPU: `sequential`), the four stages are disjoint parts
+// of the frame, so they add up to no more than its total; a stage timed
+// from the wrong point (the S-BVH from the frame's start, over the D-BVH)
+// breaks that. On a GPU the D-BVH branch runs beside the S-BVH's.
+template <class Sim>
+void stage_times(bool sequential) {
+  const TriMesh sphere = make_sphere({0.f, 0.f, 0.f}, 0.3f, 32, 16);
+  const TriMesh cloth = make_grid(30, 30, 1.0f, 1.0f, 0.32f);
+  Sim sim(garment_of(cloth), body_of(sphere), SimParams{});
+  for (int f = 1; f <= 12; ++f) {  // refits, and rebuilds: the D-BVH's at frames 1 and 11, the S-BVH's at 10
+    sim.step(moved(sphere, {0.f, 0.004f * f, 0.f}));
+    const FrameStats s = sim.stats();
+    INFO("frame " << f << ": D-BVH " << s.dbvh_ms << ", feature points " << s.feature_points_ms << ", S-BVH "
+                  << s.sbvh_ms << ", iterations " << s.iterations_ms << ", total " << s.total_ms << " ms");
+    for (double stage : {s.dbvh_ms, s.feature_points_ms, s.sbvh_ms, s.iterations_ms}) {
+      REQUIRE(stage > 0.0);
+      REQUIRE(stage <= s.total_ms);
+    }
+    if (sequential) REQUIRE(s.dbvh_ms + s.feature_points_ms + s.sbvh_ms + s.iterations_ms <= s.total_ms * (1 + 1e-9));
+  }
+}
+
 template <class Sim>
 void bad_input() {
   const TriMesh sphere = make_sphere({0.f, 0.f, 0.f}, 0.3f, 16, 8);

@@ -139,6 +139,10 @@ TEST_CASE("cuda: determinism", "[cuda]") {
   scenarios::determinism<GpuVerlet>();
   scenarios::determinism<GpuVerlet>(scenarios::jacobi_params());
 }
+TEST_CASE("cuda: stage times lie within the frame", "[cuda]") {
+  require_device();
+  scenarios::stage_times<GpuVerlet>(false);  // the D-BVH's branch runs beside the S-BVH's
+}
 TEST_CASE("cuda: bad input", "[cuda]") {
   require_device();
   scenarios::bad_input<GpuVerlet>();

@@ -77,6 +77,7 @@ TEST_CASE("cpu: feature points stop tunnelling under fast motion", "[sim]") {
 TEST_CASE("cpu: attached vertices follow the body", "[sim]") { scenarios::attachment<CpuVerlet>(); }
 TEST_CASE("cpu: two runs are bitwise equal", "[sim]") { scenarios::determinism<CpuVerlet>(); }
 TEST_CASE("cpu: bad input gives clear errors", "[sim]") { scenarios::bad_input<CpuVerlet>(); }
+TEST_CASE("cpu: stage times lie within the frame", "[sim]") { scenarios::stage_times<CpuVerlet>(true); }
 TEST_CASE("cpu: a skinned body is posed on the backend", "[sim]") { scenarios::skinned_body<CpuVerlet>(); }
 
 TEST_CASE("cpu: the LBVH and brute-force policies give the same simulation", "[sim]") {

@@ -79,6 +79,12 @@ inline MatrixX3i to_matrix(const std::vector<Tri>& t) {
   return m;
 }
 
+// A frame's stage times run from the frame's start to its end in two
+// branches: the D-BVH then the feature points, beside the S-BVH (with the
+// body's normals); the iterations start once both have ended. On a GPU the
+// branches run at the same time, so total_ms is less than the sum; on the
+// CPU they run one after the other. On the fused path the feature points
+// are timed with the iterations.
 struct FrameStats {
   int frame = 0;
   double dbvh_ms = 0, feature_points_ms = 0, sbvh_ms = 0, iterations_ms = 0, total_ms = 0;
@@ -346,14 +352,30 @@ class Simulator {
     ++frame_;
     const Rebuilds r = rebuilds_for(frame_);
     backend_->replay(frame_graphs_[(r.dbvh ? 1 : 0) + (r.sbvh ? 2 : 0)], [&] {
-      backend_->record(events_[0]);
-      body_pose_frame().swept_boxes(*backend_);
-      if (params_.feature_points) update_tree(dbvh_, r.dbvh, swept_boxes_.data());
-      backend_->record(events_[1]);
-      update_body_pose(r.sbvh);
-      backend_->record(events_[2]);
+      backend_->record(events_[kFrameStart]);
+      // Two branches, at once on a GPU backend (each of a small garment's
+      // stages fills a fraction of the device): the D-BVH and the feature
+      // points read no normal, triangle record or S-BVH; the body's pose and
+      // the S-BVH read no cloth state.
+      backend_->fork_join(
+          [&] {
+            body_pose_frame().swept_boxes(*backend_);
+            if (params_.feature_points) update_tree(dbvh_, r.dbvh, swept_boxes_.data());
+            backend_->record(events_[kDbvhDone]);
+            if (!fused_) {  // else the fused kernel drives the cloth itself
+              LaunchExec<Backend> ex{*backend_, topology_.colour_offsets, flags_.data()};
+              cloth_frame().drive(ex);
+            }
+            backend_->record(events_[kDriveDone]);
+          },
+          [&] {
+            backend_->record(events_[kSbvhStart]);
+            update_body_pose(r.sbvh);
+            backend_->record(events_[kSbvhDone]);
+          });
+      backend_->record(events_[kTreesDone]);
       run_cloth();
-      backend_->record(events_[4]);
+      backend_->record(events_[kFrameEnd]);
     });
     stats_valid_ = false;
     stage_times_ = true;
@@ -366,17 +388,17 @@ class Simulator {
       tree.refit(boxes, num_body_tris_, false);
   }
 
-  // Steps 3 to 5 of the frame, fused or a launch per stage.
+  // The cloth's iterations once both trees are up to date: fused (with the
+  // feature points), or a launch per stage.
   void run_cloth() {
     if constexpr (Backend::has_fused_path) {
       if (fused_) {
-        backend_->record(events_[3]);  // the fused kernel holds the feature points
         backend_->run_cluster(fused_program_.data(), kFusedCloth, cluster_blocks_, params_.solver == Solver::jacobi);
         return;
       }
     }
-    LaunchExec<Backend> ex{*backend_, topology_.colour_offsets, flags_.data(), &events_[3]};
-    cloth_frame().run(ex);
+    LaunchExec<Backend> ex{*backend_, topology_.colour_offsets, flags_.data()};
+    cloth_frame().solve(ex);
   }
 
  public:
@@ -389,11 +411,11 @@ class Simulator {
       FrameStats s;
       s.frame = frame_;
       if (stage_times_) {
-        s.dbvh_ms = backend_->elapsed_ms(events_[0], events_[1]);
-        s.sbvh_ms = backend_->elapsed_ms(events_[1], events_[2]);
-        s.feature_points_ms = backend_->elapsed_ms(events_[2], events_[3]);
-        s.iterations_ms = backend_->elapsed_ms(events_[3], events_[4]);
-        s.total_ms = backend_->elapsed_ms(events_[0], events_[4]);
+        s.dbvh_ms = backend_->elapsed_ms(events_[kFrameStart], events_[kDbvhDone]);
+        s.feature_points_ms = backend_->elapsed_ms(events_[kDbvhDone], events_[kDriveDone]);
+        s.sbvh_ms = backend_->elapsed_ms(events_[kSbvhStart], events_[kSbvhDone]);
+        s.iterations_ms = backend_->elapsed_ms(events_[kTreesDone], events_[kFrameEnd]);
+        s.total_ms = backend_->elapsed_ms(events_[kFrameStart], events_[kFrameEnd]);
       }
       const std::vector<int> c = counters_.to_host();
       s.feature_points = c[0];
@@ -637,7 +659,9 @@ class Simulator {
   Buffer<BodyTriangle> body_triangles_;
   Buffer<Aabb> tri_boxes_, swept_boxes_;
   Buffer<int> hit_, candidate_, contact_, flags_, counters_, colour_offsets_;
-  typename Backend::Event events_[5];
+  // Where a frame's stage times are taken (stats()).
+  enum FramePoint { kFrameStart, kDbvhDone, kDriveDone, kSbvhStart, kSbvhDone, kTreesDone, kFrameEnd, kFramePoints };
+  typename Backend::Event events_[kFramePoints];
   typename Backend::Graph frame_graphs_[4];  // by the trees a frame rebuilds: D-BVH 1, S-BVH 2
   bool fused_ = false;
   Buffer<FusedProgram> fused_program_;

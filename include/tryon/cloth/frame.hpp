@@ -7,8 +7,8 @@
 //    positions in shared memory (the fused path of a batch).
 //  - the CUDA backend's ClusterExec: the same on one thread-block cluster,
 //    the positions in global memory (the fused path of a single garment).
-// An executor provides for_each(n, f), for_each_colour(offsets, colours, f),
-// count(n, per_vertex, out) and mark(stage).
+// An executor provides for_each(n, f), for_each_colour(offsets, colours, f)
+// and count(n, per_vertex, out).
 #pragma once
 
 #include <vector>
@@ -17,9 +17,6 @@
 #include "tryon/skinning.hpp"
 
 namespace tryon {
-
-// Where a frame's stage timings are taken (LaunchExec records an event).
-enum class FrameMark { feature_points_done = 0, count };
 
 namespace frame_detail {
 struct MarkNonNegative {
@@ -38,7 +35,6 @@ struct LaunchExec {
   Backend& backend;
   const std::vector<int>& colour_offsets;  // host copy, for the launch sizes
   int* flags;                              // per-vertex scratch for count()
-  typename Backend::Event* marks;          // FrameMark::count events, or null
 
   template <class F>
   void for_each(int n, const F& f) {
@@ -52,9 +48,6 @@ struct LaunchExec {
   void count(int n, const int* per_vertex, int* out) {
     backend.for_each(static_cast<std::size_t>(n), frame_detail::MarkNonNegative{per_vertex, flags});
     backend.reduce(flags, static_cast<std::size_t>(n), 0, frame_detail::SumInts{}, out);
-  }
-  void mark(FrameMark m) {
-    if (marks) backend.record(marks[static_cast<int>(m)]);
   }
 };
 
@@ -106,11 +99,13 @@ TRYON_HD Chain<First, Then> chain(const First& first, const Then& then) {
   return Chain<First, Then>{first, then};
 }
 
-// The cloth part of a frame, after both trees are up to date:
-//   1. feature points (FeaturePoints on the D-BVH), or none, with the
-//      attached vertices' places (PlaceAttachments);
-//   2. each vertex's contact candidate on the S-BVH (with Jacobi, and its
-//      prediction for the first substep);
+// The cloth part of a frame:
+//   1. feature points (FeaturePoints on the D-BVH), or none: `drive`, which
+//      needs the D-BVH alone, so that a backend may run it while the S-BVH
+//      is updated (Simulator::advance);
+//   2. once the S-BVH is up to date, `solve`: the attached vertices' places
+//      (PlaceAttachments), each vertex's contact candidate on the S-BVH
+//      (with Jacobi, and its prediction for the first substep);
 //   3. `iterations` substeps: with Gauss-Seidel, Integrate, the constraint
 //      colours (ProjectColour), TetherCollide; with Jacobi,
 //      JacobiConstraintSteps and JacobiSubstep. The candidates are found
@@ -154,17 +149,30 @@ struct ClothFrame {
     return refreshes > 0 && it > 0 && back % spacing == 0 && back / spacing < refreshes;
   }
 
-  // S fixes the solver at compile time (it must be use_jacobi's); either:
-  // use_jacobi chooses.
+  // The whole cloth part. S fixes the solver at compile time (it must be
+  // use_jacobi's); either: use_jacobi chooses.
   TRYON_EXEC_TEMPLATE
   template <SolverStages S = SolverStages::either, class Exec>
   TRYON_HD void run(Exec& ex) const {
-    // Feature points move free vertices, attachments fixed ones: one stage.
+    drive(ex);
+    solve<S>(ex);
+  }
+
+  // Step 1: it reads and writes only the free vertices' state, the body's
+  // poses and the D-BVH.
+  TRYON_EXEC_TEMPLATE
+  template <class Exec>
+  TRYON_HD void drive(Exec& ex) const {
     if (feature_points)
-      ex.for_each(num_vertices, chain(attachments, features));
+      ex.for_each(num_vertices, features);
     else
-      ex.for_each(num_vertices, chain(attachments, Fill<int>{features.hit_triangle, -1}));
-    ex.mark(FrameMark::feature_points_done);
+      ex.for_each(num_vertices, Fill<int>{features.hit_triangle, -1});
+  }
+
+  // Steps 2 to 4.
+  TRYON_EXEC_TEMPLATE
+  template <SolverStages S = SolverStages::either, class Exec>
+  TRYON_HD void solve(Exec& ex) const {
     if constexpr (S == SolverStages::jacobi)
       jacobi_substeps(ex);
     else if constexpr (S == SolverStages::gauss_seidel)
@@ -186,10 +194,13 @@ struct ClothFrame {
     return c;
   }
 
+  // A fixed vertex's place (PlaceAttachments) comes first in the first
+  // stage: that stage's other parts read it for their own vertex only, and
+  // a tether reads its anchor's in a later stage.
   TRYON_EXEC_TEMPLATE
   template <class Exec>
   TRYON_HD void gauss_seidel_substeps(Exec& ex) const {
-    ex.for_each(num_vertices, chain(candidates_for(iterations), integrate));
+    ex.for_each(num_vertices, chain(attachments, chain(candidates_for(iterations), integrate)));
     for (int it = 0; it < iterations; ++it) {
       ex.for_each_colour(colour_offsets, num_colours, project);
       if (it + 1 == iterations)
@@ -204,7 +215,7 @@ struct ClothFrame {
   TRYON_EXEC_TEMPLATE
   template <class Exec>
   TRYON_HD void jacobi_substeps(Exec& ex) const {
-    ex.for_each(num_vertices, chain(candidates_for(iterations), jacobi.first_predictions()));
+    ex.for_each(num_vertices, chain(attachments, chain(candidates_for(iterations), jacobi.first_predictions())));
     for (int it = 0; it < iterations; ++it) {
       ex.for_each(num_constraints, jacobi.constraint_steps());
       if (it + 1 < iterations && refresh_before(it + 1))

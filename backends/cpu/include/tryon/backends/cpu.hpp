@@ -174,6 +174,14 @@ class CpuBackend {
 
   void synchronize() {}
 
+  // Two independent parts of the work (the CUDA backend runs them on two
+  // streams at once): here one after the other, side first.
+  template <class Side, class Main>
+  void fork_join(Side&& side, Main&& main) {
+    side();
+    main();
+  }
+
   // The CPU runs a fixed sequence of work directly (the CUDA backend captures
   // it into a graph).
   struct Graph {};

@@ -15,6 +15,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "tryon/cloth/frame.hpp"
@@ -132,7 +133,6 @@ struct BlockExec {
     if (threadIdx.x == 0) *out = total;
     __syncthreads();
   }
-  __device__ void mark(FrameMark) {}
 };
 
 struct ClusterExec {
@@ -163,7 +163,6 @@ struct ClusterExec {
     if (threadIdx.x == 0) atomicAdd(out, total);
     barrier();
   }
-  __device__ void mark(FrameMark) {}
 };
 
 // Block b runs programs[b]; the cloth phase keeps the positions in dynamic
@@ -284,7 +283,7 @@ class CudaBackend {
                          (status == cudaSuccess ? "no device found" : cudaGetErrorString(status)));
     }
     // A blocking stream: synchronous copies on the legacy stream order after its work.
-    TRYON_CUDA_CHECK(cudaStreamCreate(&stream_));
+    TRYON_CUDA_CHECK(cudaStreamCreate(&lane_.stream));
     int device = 0, shared = 0;
     TRYON_CUDA_CHECK(cudaGetDevice(&device));
     TRYON_CUDA_CHECK(cudaDeviceGetAttribute(&shared, cudaDevAttrMaxSharedMemoryPerBlockOptin, device));
@@ -297,10 +296,13 @@ class CudaBackend {
   ~CudaBackend() {
     if (staging_event_) cudaEventDestroy(staging_event_);
     if (staging_) cudaFreeHost(staging_);
-    if (stream_) cudaStreamDestroy(stream_);
+    if (fork_event_) cudaEventDestroy(fork_event_);
+    if (join_event_) cudaEventDestroy(join_event_);
+    if (side_.stream) cudaStreamDestroy(side_.stream);
+    if (lane_.stream) cudaStreamDestroy(lane_.stream);
   }
 
-  cudaStream_t stream() const { return stream_; }
+  cudaStream_t stream() const { return lane_.stream; }
 
   // Threads a block for a launch over n elements: 256, halved down to 64
   // while the launch would not give every multiprocessor a block. A small
@@ -320,7 +322,7 @@ class CudaBackend {
     if (n == 0) return;
     const int block = threads_for(n);
     const int grid = static_cast<int>((n + block - 1) / block);
-    cuda_detail::for_each_kernel<<<grid, block, 0, stream_>>>(static_cast<int>(n), f);
+    cuda_detail::for_each_kernel<<<grid, block, 0, lane_.stream>>>(static_cast<int>(n), f);
     TRYON_CUDA_CHECK(cudaGetLastError());
   }
 
@@ -342,7 +344,7 @@ class CudaBackend {
       if (end - g >= 2) {
         cuda_detail::GroupRun run{end - g, {}};
         for (int k = 0; k <= run.count; ++k) run.offsets[k] = offsets[g + k];
-        cuda_detail::for_each_group_run_kernel<<<1, run_threads, 0, stream_>>>(run, f);
+        cuda_detail::for_each_group_run_kernel<<<1, run_threads, 0, lane_.stream>>>(run, f);
         TRYON_CUDA_CHECK(cudaGetLastError());
         g = end;
         continue;
@@ -350,7 +352,7 @@ class CudaBackend {
       const int n = size(g);
       if (n > 0) {
         const int block = threads_for(static_cast<std::size_t>(n));
-        cuda_detail::for_each_offset_kernel<<<(n + block - 1) / block, block, 0, stream_>>>(offsets[g], n, f);
+        cuda_detail::for_each_offset_kernel<<<(n + block - 1) / block, block, 0, lane_.stream>>>(offsets[g], n, f);
         TRYON_CUDA_CHECK(cudaGetLastError());
       }
       ++g;
@@ -364,7 +366,7 @@ class CudaBackend {
 
   template <class T>
   void copy(T* dst, const T* src, std::size_t n) {
-    if (n) TRYON_CUDA_CHECK(cudaMemcpyAsync(dst, src, n * sizeof(T), cudaMemcpyDeviceToDevice, stream_));
+    if (n) TRYON_CUDA_CHECK(cudaMemcpyAsync(dst, src, n * sizeof(T), cudaMemcpyDeviceToDevice, lane_.stream));
   }
 
   // Host memory to device memory, in stream order, without waiting for the
@@ -385,8 +387,8 @@ class CudaBackend {
       staging_bytes_ = bytes;
     }
     std::memcpy(staging_, host, bytes);
-    TRYON_CUDA_CHECK(cudaMemcpyAsync(dst, staging_, bytes, cudaMemcpyHostToDevice, stream_));
-    TRYON_CUDA_CHECK(cudaEventRecord(staging_event_, stream_));
+    TRYON_CUDA_CHECK(cudaMemcpyAsync(dst, staging_, bytes, cudaMemcpyHostToDevice, lane_.stream));
+    TRYON_CUDA_CHECK(cudaEventRecord(staging_event_, lane_.stream));
   }
 
   // The batch's fused path (cuda_detail::fused_kernel): the shared memory
@@ -411,7 +413,7 @@ class CudaBackend {
     if (count == 0) return;
     const auto kernel = blocks_per_sm == 2 ? cuda_detail::fused_kernel_for<Program, 2>(jacobi)
                                            : cuda_detail::fused_kernel_for<Program, 1>(jacobi);
-    kernel<<<count, cuda_detail::kFusedThreads, shared_bytes, stream_>>>(programs, phases);
+    kernel<<<count, cuda_detail::kFusedThreads, shared_bytes, lane_.stream>>>(programs, phases);
     TRYON_CUDA_CHECK(cudaGetLastError());
   }
 
@@ -439,7 +441,7 @@ class CudaBackend {
     cudaLaunchConfig_t config = {};
     config.gridDim = dim3(static_cast<unsigned>(cluster_blocks));
     config.blockDim = dim3(cuda_detail::kFusedThreads);
-    config.stream = stream_;
+    config.stream = lane_.stream;
     config.attrs = attribute;
     config.numAttrs = 1;
     TRYON_CUDA_CHECK(cudaLaunchKernelEx(&config, cuda_detail::cluster_kernel_for<Program>(jacobi), program, phases));
@@ -448,14 +450,16 @@ class CudaBackend {
   // Stable radix sort of (key, value) pairs on bits [0, key_bits), in place.
   void sort_pairs(std::uint32_t* keys, std::uint32_t* values, std::size_t n, int key_bits = 32) {
     if (n < 2) return;
-    scratch_keys_.resize(n);
-    scratch_values_.resize(n);
-    cub::DoubleBuffer<std::uint32_t> k(keys, scratch_keys_.data()), v(values, scratch_values_.data());
+    lane_.keys.resize(n);
+    lane_.values.resize(n);
+    cub::DoubleBuffer<std::uint32_t> k(keys, lane_.keys.data()), v(values, lane_.values.data());
     std::size_t bytes = 0;
-    TRYON_CUDA_CHECK(cub::DeviceRadixSort::SortPairs(nullptr, bytes, k, v, static_cast<int>(n), 0, key_bits, stream_));
-    temp_.resize(bytes);
     TRYON_CUDA_CHECK(
-        cub::DeviceRadixSort::SortPairs(temp_.data(), bytes, k, v, static_cast<int>(n), 0, key_bits, stream_));
+        cub::DeviceRadixSort::SortPairs(nullptr, bytes, k, v, static_cast<int>(n), 0, key_bits, lane_.stream));
+    lane_.temp.resize(bytes);
+    TRYON_CUDA_CHECK(
+        cub::DeviceRadixSort::SortPairs(lane_.temp.data(), bytes, k, v, static_cast<int>(n), 0, key_bits,
+                                        lane_.stream));
     if (k.Current() != keys) {
       copy(keys, k.Current(), n);
       copy(values, v.Current(), n);
@@ -466,34 +470,65 @@ class CudaBackend {
   void exclusive_scan(const T* in, T* out, std::size_t n) {
     if (n == 0) return;
     std::size_t bytes = 0;
-    TRYON_CUDA_CHECK(cub::DeviceScan::ExclusiveSum(nullptr, bytes, in, out, static_cast<int>(n), stream_));
-    temp_.resize(bytes);
-    TRYON_CUDA_CHECK(cub::DeviceScan::ExclusiveSum(temp_.data(), bytes, in, out, static_cast<int>(n), stream_));
+    TRYON_CUDA_CHECK(cub::DeviceScan::ExclusiveSum(nullptr, bytes, in, out, static_cast<int>(n), lane_.stream));
+    lane_.temp.resize(bytes);
+    TRYON_CUDA_CHECK(
+        cub::DeviceScan::ExclusiveSum(lane_.temp.data(), bytes, in, out, static_cast<int>(n), lane_.stream));
   }
 
   // *out = op over init and in[0..n); out is device memory, so nothing synchronizes.
   template <class T, class Op>
   void reduce(const T* in, std::size_t n, T init, Op op, T* out) {
     std::size_t bytes = 0;
-    TRYON_CUDA_CHECK(cub::DeviceReduce::Reduce(nullptr, bytes, in, out, static_cast<int>(n), op, init, stream_));
-    temp_.resize(bytes);
-    TRYON_CUDA_CHECK(cub::DeviceReduce::Reduce(temp_.data(), bytes, in, out, static_cast<int>(n), op, init, stream_));
+    TRYON_CUDA_CHECK(cub::DeviceReduce::Reduce(nullptr, bytes, in, out, static_cast<int>(n), op, init, lane_.stream));
+    lane_.temp.resize(bytes);
+    TRYON_CUDA_CHECK(
+        cub::DeviceReduce::Reduce(lane_.temp.data(), bytes, in, out, static_cast<int>(n), op, init, lane_.stream));
   }
 
   template <class T>
   T read(const T* src) {
     T value;
-    TRYON_CUDA_CHECK(cudaMemcpyAsync(&value, src, sizeof(T), cudaMemcpyDeviceToHost, stream_));
-    TRYON_CUDA_CHECK(cudaStreamSynchronize(stream_));
+    TRYON_CUDA_CHECK(cudaMemcpyAsync(&value, src, sizeof(T), cudaMemcpyDeviceToHost, lane_.stream));
+    TRYON_CUDA_CHECK(cudaStreamSynchronize(lane_.stream));
     return value;
   }
   template <class T>
   void write(T* dst, const T& value) {
-    TRYON_CUDA_CHECK(cudaMemcpyAsync(dst, &value, sizeof(T), cudaMemcpyHostToDevice, stream_));
-    TRYON_CUDA_CHECK(cudaStreamSynchronize(stream_));
+    TRYON_CUDA_CHECK(cudaMemcpyAsync(dst, &value, sizeof(T), cudaMemcpyHostToDevice, lane_.stream));
+    TRYON_CUDA_CHECK(cudaStreamSynchronize(lane_.stream));
   }
 
-  void synchronize() { TRYON_CUDA_CHECK(cudaStreamSynchronize(stream_)); }
+  void synchronize() { TRYON_CUDA_CHECK(cudaStreamSynchronize(lane_.stream)); }
+
+  // Enqueues side() on a second stream and main() on this one, so that
+  // their kernels may run at the same time (a small garment's stages each
+  // fill a fraction of the device); what is enqueued afterwards waits for
+  // both. The two must not touch the same data. Each stream has its own
+  // scratch, so either may sort, scan or reduce. Works inside a graph
+  // capture too: the side stream's work becomes a parallel branch.
+  template <class Side, class Main>
+  void fork_join(Side&& side, Main&& main) {
+    if (!side_.stream) {
+      TRYON_CUDA_CHECK(cudaStreamCreate(&side_.stream));
+      TRYON_CUDA_CHECK(cudaEventCreateWithFlags(&fork_event_, cudaEventDisableTiming));
+      TRYON_CUDA_CHECK(cudaEventCreateWithFlags(&join_event_, cudaEventDisableTiming));
+    }
+    TRYON_CUDA_CHECK(cudaEventRecord(fork_event_, lane_.stream));
+    TRYON_CUDA_CHECK(cudaStreamWaitEvent(side_.stream, fork_event_, 0));
+    {
+      // Every enqueue inside side() goes to the side stream, with its scratch.
+      struct OnSide {
+        CudaBackend& b;
+        explicit OnSide(CudaBackend& backend) : b(backend) { std::swap(b.lane_, b.side_); }
+        ~OnSide() { std::swap(b.lane_, b.side_); }
+      } on_side(*this);
+      side();
+    }
+    main();
+    TRYON_CUDA_CHECK(cudaEventRecord(join_event_, side_.stream));
+    TRYON_CUDA_CHECK(cudaStreamWaitEvent(lane_.stream, join_event_, 0));
+  }
 
   // A fixed sequence of launches, captured once into a CUDA graph and then
   // replayed: one launch instead of hundreds. The launches must read and
@@ -526,20 +561,20 @@ class CudaBackend {
     }
     if (!g.exec_) {
       cudaGraph_t graph = nullptr;
-      TRYON_CUDA_CHECK(cudaStreamBeginCapture(stream_, cudaStreamCaptureModeThreadLocal));
+      TRYON_CUDA_CHECK(cudaStreamBeginCapture(lane_.stream, cudaStreamCaptureModeThreadLocal));
       try {
         enqueue();
       } catch (...) {
-        cudaStreamEndCapture(stream_, &graph);
+        cudaStreamEndCapture(lane_.stream, &graph);
         if (graph) cudaGraphDestroy(graph);
         throw;
       }
-      TRYON_CUDA_CHECK(cudaStreamEndCapture(stream_, &graph));
+      TRYON_CUDA_CHECK(cudaStreamEndCapture(lane_.stream, &graph));
       const cudaError_t status = cudaGraphInstantiate(&g.exec_, graph, 0);
       cudaGraphDestroy(graph);
       TRYON_CUDA_CHECK(status);
     }
-    TRYON_CUDA_CHECK(cudaGraphLaunch(g.exec_, stream_));
+    TRYON_CUDA_CHECK(cudaGraphLaunch(g.exec_, lane_.stream));
   }
 
   static bool graphs_enabled() {
@@ -569,11 +604,11 @@ class CudaBackend {
   void record(Event& e) {
     if (!e.event_) TRYON_CUDA_CHECK(cudaEventCreate(&e.event_));
     cudaStreamCaptureStatus capture = cudaStreamCaptureStatusNone;
-    TRYON_CUDA_CHECK(cudaStreamIsCapturing(stream_, &capture));
+    TRYON_CUDA_CHECK(cudaStreamIsCapturing(lane_.stream, &capture));
     if (capture == cudaStreamCaptureStatusActive)
-      TRYON_CUDA_CHECK(cudaEventRecordWithFlags(e.event_, stream_, cudaEventRecordExternal));
+      TRYON_CUDA_CHECK(cudaEventRecordWithFlags(e.event_, lane_.stream, cudaEventRecordExternal));
     else
-      TRYON_CUDA_CHECK(cudaEventRecord(e.event_, stream_));
+      TRYON_CUDA_CHECK(cudaEventRecord(e.event_, lane_.stream));
   }
   double elapsed_ms(const Event& a, const Event& b) {
     if (!a.event_ || !b.event_) throw Error("tryon: elapsed_ms of an event never recorded");
@@ -584,14 +619,20 @@ class CudaBackend {
   }
 
  private:
-  cudaStream_t stream_ = nullptr;
+  // A stream with its scratch (sort_pairs, exclusive_scan, reduce).
+  struct Lane {
+    cudaStream_t stream = nullptr;
+    Buffer<std::uint32_t> keys, values;
+    Buffer<unsigned char> temp;
+  };
+  Lane lane_;  // where work is enqueued: the main stream, or the side stream within fork_join
+  Lane side_;  // the other one (created by the first fork_join)
+  cudaEvent_t fork_event_ = nullptr, join_event_ = nullptr;
   std::size_t fused_shared_limit_ = 0;
   int multiprocessors_ = 1;
   void* staging_ = nullptr;  // pinned, for upload_async
   std::size_t staging_bytes_ = 0;
   cudaEvent_t staging_event_ = nullptr;
-  Buffer<std::uint32_t> scratch_keys_, scratch_values_;
-  Buffer<unsigned char> temp_;
 };
 
 }  // namespace tryon
