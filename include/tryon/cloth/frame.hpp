@@ -111,7 +111,8 @@ TRYON_HD Chain<First, Then> chain(const First& first, const Then& then) {
 //      JacobiConstraintSteps and JacobiSubstep. The candidates are found
 //      again `refreshes` times, before the last iteration and every
 //      `spacing` back;
-//   4. the counts of feature points and contacts into counters[0] and [1].
+//   4. the count of contacts into counters[1] (`drive` counts the feature
+//      points into counters[0]).
 // The per-vertex parts between two constraint stages (TetherCollide or
 // JacobiSubstep, a refresh, the next Integrate) each read and write only
 // their own vertex's state and the body (a tether's anchor is a fixed
@@ -158,8 +159,8 @@ struct ClothFrame {
     solve<S>(ex);
   }
 
-  // Step 1: it reads and writes only the free vertices' state, the body's
-  // poses and the D-BVH.
+  // Step 1, and its count: it reads and writes only the free vertices'
+  // state, the body's poses, the D-BVH and counters[0].
   TRYON_EXEC_TEMPLATE
   template <class Exec>
   TRYON_HD void drive(Exec& ex) const {
@@ -167,6 +168,7 @@ struct ClothFrame {
       ex.for_each(num_vertices, features);
     else
       ex.for_each(num_vertices, Fill<int>{features.hit_triangle, -1});
+    ex.count(num_vertices, features.hit_triangle, &counters[0]);
   }
 
   // Steps 2 to 4.
@@ -181,7 +183,6 @@ struct ClothFrame {
       jacobi_substeps(ex);
     else
       gauss_seidel_substeps(ex);
-    ex.count(num_vertices, features.hit_triangle, &counters[0]);
     ex.count(num_vertices, finish.collide.contact, &counters[1]);
   }
 
