@@ -278,27 +278,23 @@ TEST_CASE("cpu: Jacobi substeps: the next predictions, and any pass order gives 
     const VertexConstraints& vc = tables.vertices;
     REQUIRE(packed.general.size() == 1);
     REQUIRE(vc.offsets == std::vector<int>{0, 1, 4, 6, 7});
-    // Each vertex's entries in constraint order (vertex 1: constraints 0, 1
-    // and the stitch, at weight 0.5); the stitch's step goes to its ends'
-    // entries, wherever the order puts the stitch.
-    REQUIRE(vc.factors == std::vector<float>{1.f, -1.f, 1.f, -0.5f, -1.f, -0.5f, 1.f});
+    // Vertex 1: an end of the stitch (weight 0.5), whose step is where the order puts constraint 2.
     const int stitch_slot = static_cast<int>(std::find(order.begin(), order.end(), 2) - order.begin());
-    const int* stitch_entries = tables.targets[stitch_slot].entry;
-    REQUIRE(std::vector<int>(stitch_entries, stitch_entries + 4) == std::vector<int>{6, -1, 3, 5});
+    REQUIRE(vc.constraints[3].constraint == stitch_slot);
+    REQUIRE(vc.constraints[3].factor == -0.5f);
     const std::vector<float> stiffness(kConstraintTypes, 1.f), compliance(kConstraintTypes, 0.f);
     std::vector<int> candidate(4, -1), contact(4, -1);
     const std::vector<Attachment> attach(4, Attachment{-1, -1, 0.f, 0.f, 0.f, 0.f});
     std::vector<JacobiPrediction> predicted(4);
-    std::vector<JacobiStep> steps(vc.factors.size());  // a step an entry
+    std::vector<JacobiStep> steps(constraints.size());
     const Integrate<Verlet> integrate{x.data(), x_prev.data(), inv_mass.data(), fixed_target.data(),
                                       Vec3{0.f, -9.81f, 0.f}, 0.004f, 0.99f};
     const Collide collide{inv_mass.data(), attach.data(), BodyView{nullptr, 0}, candidate.data(), 0.01f, 0.f, 0.f,
                           contact.data()};  // no candidates: no collision
     const TetherCollide<Verlet> finish{integrate, nullptr, collide};
-    const JacobiSubstep<Verlet> substep{integrate,       packed.packed.data(), packed.general.data(),
-                                        tables.targets.data(), stiffness.data(), compliance.data(),
-                                        predicted.data(), steps.data(),        vc.offsets.data(),
-                                        vc.factors.data(), 1.f,                finish};
+    const JacobiSubstep<Verlet> substep{integrate, packed.packed.data(), packed.general.data(), stiffness.data(),
+                                        compliance.data(), predicted.data(), steps.data(), vc.offsets.data(),
+                                        vc.constraints.data(), 1.f, finish};
     auto require_predictions = [&] {
       for (int i = 0; i < 4; ++i) {
         INFO("vertex " << i);

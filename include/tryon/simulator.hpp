@@ -232,10 +232,9 @@ class Simulator {
                                                   jacobi_pass_order(topology_.constraints));
       jacobi_constraints_.upload(jt.pass.packed);
       jacobi_general_constraints_.upload(jt.pass.general);
-      jacobi_targets_.upload(jt.targets);
       vertex_constraint_offsets_.upload(jt.vertices.offsets);
-      vertex_factors_.upload(jt.vertices.factors);
-      jacobi_steps_.resize(jt.vertices.factors.size());  // a step an entry
+      vertex_constraints_.upload(jt.vertices.constraints);
+      jacobi_steps_.resize(topology_.constraints.size());
       jacobi_predicted_.resize(num_vertices_);
     }
     fixed_target_.upload(start);  // pins stay where they start
@@ -564,18 +563,10 @@ class Simulator {
         ProjectColour<Integrator>{x_.data(), inv_mass_.data(), constraints_.data(), general_constraints_.data(),
                                   type_stiffness_.data(), type_compliance_.data(), h, relaxation},
         finish,
-        JacobiSubstep<Integrator>{integrate,
-                                  jacobi_constraints_.data(),
-                                  jacobi_general_constraints_.data(),
-                                  jacobi_targets_.data(),
+        JacobiSubstep<Integrator>{integrate, jacobi_constraints_.data(), jacobi_general_constraints_.data(),
                                   type_stiffness_.data(),
-                                  type_compliance_.data(),
-                                  jacobi_predicted_.data(),
-                                  jacobi_steps_.data(),
-                                  vertex_constraint_offsets_.data(),
-                                  vertex_factors_.data(),
-                                  relaxation,
-                                  finish},
+                                  type_compliance_.data(), jacobi_predicted_.data(), jacobi_steps_.data(),
+                                  vertex_constraint_offsets_.data(), vertex_constraints_.data(), relaxation, finish},
         colour_offsets_.data(),
         counters_.data(),
         static_cast<int>(topology_.colour_offsets.size()) - 1,
@@ -649,10 +640,9 @@ class Simulator {
   Buffer<PackedConstraint> jacobi_constraints_;
   Buffer<DistanceConstraint> jacobi_general_constraints_;
   Buffer<JacobiPrediction> jacobi_predicted_;
-  Buffer<StepTargets> jacobi_targets_;
   Buffer<JacobiStep> jacobi_steps_;
   Buffer<int> vertex_constraint_offsets_;
-  Buffer<float> vertex_factors_;
+  Buffer<VertexConstraint> vertex_constraints_;
   Buffer<Attachment> attach_;
   Buffer<float> inv_mass_, type_stiffness_, type_compliance_, scratch_;
   Buffer<PackedConstraint> constraints_;            // the solvers' form, in colour order

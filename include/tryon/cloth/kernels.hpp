@@ -504,10 +504,8 @@ struct TetherCollide {
 //
 // Each record that a pass reads at another element's index is 16 bytes,
 // aligned: one vector load on a GPU instead of one load a float. Those reads
-// are scattered, and a thread's chains of dependent loads, not its
-// arithmetic, are what a pass costs: so pass 1 writes each step to every
-// end's own entry (StepTargets), and pass 2 reads a vertex's steps in a row,
-// where it would read each step's index and then the step.
+// are scattered, and a thread's scattered loads, not its arithmetic, are
+// what a pass costs.
 struct alignas(16) JacobiStep {
   Vec3 move;       // ConstraintStep dir * lambda: the first end moves by move * weight * w
   float strength;  // ConstraintStep::strength
@@ -538,14 +536,12 @@ struct JacobiConstraintSteps {
   const JacobiPrediction* predicted;  // per vertex: this substep's
   const PackedConstraint* constraints;
   const DistanceConstraint* general;  // PackedConstraint::general_index
-  const StepTargets* targets;         // per constraint: the entries its step goes to
   const float* type_stiffness;
   const float* type_compliance;
   float h;
-  JacobiStep* steps;  // per vertex entry (VertexConstraints)
+  JacobiStep* steps;  // per constraint
   TRYON_HOT TRYON_HD void operator()(int c) const {
     const PackedConstraint k = constraints[c];
-    const StepTargets to = targets[c];
     const float stiffness = type_stiffness[k.type], compliance = type_compliance[k.type];
     ConstraintStep step;
     if (k.is_pair()) {
@@ -564,9 +560,7 @@ struct JacobiConstraintSteps {
         }
       step = ConstraintStep::of<Integrator>(g, q, w, stiffness, compliance, h, 1.f);
     }
-    const JacobiStep record{step.dir * step.lambda, step.strength};
-    for (int s = 0; s < 4; ++s)
-      if (to.entry[s] >= 0) steps[to.entry[s]] = record;
+    steps[c] = JacobiStep{step.dir * step.lambda, step.strength};
   }
 };
 
@@ -575,13 +569,12 @@ struct JacobiSubstep {
   Integrate<Integrator> integrate;  // x, x_prev: this substep's input, and where its result goes
   const PackedConstraint* constraints;  // in the first pass's order (jacobi_pass_order)
   const DistanceConstraint* general;
-  const StepTargets* targets;           // per constraint, in the same order
   const float* type_stiffness;
   const float* type_compliance;
   JacobiPrediction* predicted;  // per vertex: in, this substep's; out, the next one's
-  JacobiStep* steps;            // per vertex entry, from pass 1
+  JacobiStep* steps;            // per constraint (in the first pass's order), from pass 1
   const int* vertex_offsets;    // VertexConstraints: per vertex, num_vertices + 1
-  const float* vertex_factors;  // VertexConstraints::factors: per entry
+  const VertexConstraint* vertex_constraints;  // the constraints on each vertex
   float relaxation;
   TetherCollide<Integrator> finish;  // its positions are not used: the anchors are fixed vertices
 
@@ -591,8 +584,8 @@ struct JacobiSubstep {
   }
   // Pass 1 of a substep.
   TRYON_HD JacobiConstraintSteps<Integrator> constraint_steps() const {
-    return JacobiConstraintSteps<Integrator>{predicted,      constraints,     general,     targets,
-                                             type_stiffness, type_compliance, integrate.h, steps};
+    return JacobiConstraintSteps<Integrator>{predicted,       constraints, general,   type_stiffness,
+                                             type_compliance, integrate.h, steps};
   }
 
   TRYON_HOT TRYON_HD void operator()(int i) const {
@@ -603,8 +596,9 @@ struct JacobiSubstep {
       Vec3 sum{0.f, 0.f, 0.f};
       float strength = 0.f;
       for (int e = vertex_offsets[i]; e < vertex_offsets[i + 1]; ++e) {
-        const JacobiStep step = steps[e];
-        sum += step.move * (vertex_factors[e] * wi);
+        const VertexConstraint entry = vertex_constraints[e];
+        const JacobiStep step = steps[entry.constraint];
+        sum += step.move * (entry.factor * wi);
         strength += step.strength;
       }
       // Averaging keeps a vertex pulled by many stiff constraints from

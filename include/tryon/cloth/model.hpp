@@ -253,25 +253,21 @@ inline ClothTopology build_cloth_topology(const std::vector<Vec3>& rest, const s
 // The constraints on each vertex, for the Jacobi solver's per-vertex gather:
 // CSR over the vertices, in constraint order (so the sum over them has a
 // fixed order), with the vertex's signed weight in each (+ on the first
-// end, - on the second). Each entry has its own place for its constraint's
-// step: the first pass writes a step to the places of its constraint's
-// ends, so that the gather reads a vertex's steps in a row, each with one
-// load that depends on nothing before it (StepTargets).
-// Where a constraint's first-pass step goes: the entry of each of its ends
-// (DistanceConstraint::v[s]; -1 where v[s] is unused). 16 bytes, one load.
-struct alignas(16) StepTargets {
-  int entry[4];
+// end, - on the second).
+struct alignas(8) VertexConstraint {  // aligned: one 8-byte load
+  int constraint;  // constraint index
+  float factor;    // +-weight of the vertex in that constraint
 };
-static_assert(sizeof(StepTargets) == 16, "StepTargets: one 16-byte load");
+static_assert(sizeof(VertexConstraint) == 8, "VertexConstraint: one 8-byte load");
 
 struct VertexConstraints {
-  std::vector<int> offsets;          // num_vertices + 1
-  std::vector<float> factors;        // per entry: +-weight of the vertex in that constraint
-  std::vector<StepTargets> targets;  // per constraint (in the input's order): its ends' entries
+  std::vector<int> offsets;                  // num_vertices + 1
+  std::vector<VertexConstraint> constraints;
 };
-
-inline VertexConstraints build_vertex_constraints(const std::vector<DistanceConstraint>& constraints,
-                                                  int num_vertices) {
+// `slot_of[c]`: where the solver keeps constraint c's step (its place in
+// jacobi_pass_order); the entries stay in the order of c.
+inline VertexConstraints build_vertex_constraints(const std::vector<DistanceConstraint>& constraints, int num_vertices,
+                                                  const std::vector<int>& slot_of) {
   // Up to 4 entries a constraint, counted in int offsets: refuse, not wrap.
   constexpr std::size_t kMaxConstraints = static_cast<std::size_t>(INT32_MAX) / 4;
   if (constraints.size() > kMaxConstraints)
@@ -283,16 +279,14 @@ inline VertexConstraints build_vertex_constraints(const std::vector<DistanceCons
     for (int s = 0; s < 4; ++s)
       if (k.v[s] >= 0) ++vc.offsets[k.v[s] + 1];
   for (int i = 0; i < num_vertices; ++i) vc.offsets[i + 1] += vc.offsets[i];
-  vc.factors.resize(vc.offsets[num_vertices]);
-  vc.targets.assign(constraints.size(), StepTargets{{-1, -1, -1, -1}});
+  vc.constraints.resize(vc.offsets[num_vertices]);
   std::vector<int> fill(vc.offsets.begin(), vc.offsets.end() - 1);
   for (std::size_t c = 0; c < constraints.size(); ++c)
     for (int s = 0; s < 4; ++s) {
       const int v = constraints[c].v[s];
       if (v < 0) continue;
-      const int e = fill[v]++;
-      vc.factors[e] = (s < 2 ? 1.f : -1.f) * constraints[c].weight[s];
-      vc.targets[c].entry[s] = e;
+      vc.constraints[fill[v]++] =
+          VertexConstraint{slot_of[c], (s < 2 ? 1.f : -1.f) * constraints[c].weight[s]};
     }
   return vc;
 }
@@ -318,11 +312,10 @@ inline std::vector<int> jacobi_pass_order(const std::vector<DistanceConstraint>&
 
 // What the Jacobi solver reads of the constraints: the constraints in the
 // first pass's `order` (a permutation of their indices; the simulator's is
-// jacobi_pass_order) with the entries their steps go to, and each vertex's
-// entries, in the constraints' own order.
+// jacobi_pass_order), and each vertex's entries, which point at the steps'
+// places in that order but stay in the constraints' own order.
 struct JacobiTables {
   PackedConstraints pass;
-  std::vector<StepTargets> targets;  // VertexConstraints::targets in pass order
   VertexConstraints vertices;
 };
 inline JacobiTables build_jacobi_tables(const std::vector<DistanceConstraint>& constraints, int num_vertices,
@@ -330,21 +323,16 @@ inline JacobiTables build_jacobi_tables(const std::vector<DistanceConstraint>& c
   if (order.size() != constraints.size())
     throw InputError("tryon: the Jacobi pass order has " + std::to_string(order.size()) + " entries for " +
                      std::to_string(constraints.size()) + " constraints");
-  JacobiTables t;
-  t.vertices = build_vertex_constraints(constraints, num_vertices);
   std::vector<DistanceConstraint> in_order(order.size());
-  t.targets.resize(order.size());
-  std::vector<char> taken(order.size(), 0);
+  std::vector<int> slot_of(order.size(), -1);
   for (std::size_t j = 0; j < order.size(); ++j) {
     const int c = order[j];
-    if (c < 0 || c >= static_cast<int>(order.size()) || taken[c])
+    if (c < 0 || c >= static_cast<int>(order.size()) || slot_of[c] >= 0)
       throw InputError("tryon: the Jacobi pass order is not a permutation (entry " + std::to_string(j) + ")");
-    taken[c] = 1;
     in_order[j] = constraints[c];
-    t.targets[j] = t.vertices.targets[c];
+    slot_of[c] = static_cast<int>(j);
   }
-  t.pass = pack_constraints(in_order);
-  return t;
+  return JacobiTables{pack_constraints(in_order), build_vertex_constraints(constraints, num_vertices, slot_of)};
 }
 
 // A long-range attachment (Kim, Chentanez and Mueller 2012): a free vertex
