@@ -162,6 +162,7 @@ for step in $STEPS; do
         if [ "${SANITIZE_JOBS:-1}" -gt 1 ]; then
           # One process a test case, SANITIZE_JOBS at a time, a log each
           # (racecheck over the whole cuda set did not fit one process's time).
+          rm -f "$OUT"/sanitizer-$tool-*  # a warm machine keeps the last call's logs
           $T "$cases" --list-test-names-only | grep -v '^$' | awk '{print NR " " $0}' > "$OUT/cases-$tool.txt"
           export -f sanitize_case; export T OUT RACECHECK_KERNELS
           [ $tool = racecheck ] && [ -n "${RACECHECK_KERNELS:-}" ] && echo "racecheck instruments only kernels named by: $RACECHECK_KERNELS"
