@@ -3,8 +3,9 @@
 # scripts/fetch_gpu_deps.sh, and carry it). STEPS picks and orders them
 # (default "build test bench scenes"); each is bounded by a timeout and logs
 # to $OUT/logs.tgz:
-#   build     test_cuda, bench_cuda and tryon-drape for sm_90 (BUILD_TARGETS)
-#   test      every cuda test case
+#   build     test_cuda, test_cuda_backend, bench_cuda and tryon-drape for
+#             sm_90 (BUILD_TARGETS)
+#   test      every cuda test case (test_cuda, then test_cuda_backend)
 #   bench     bench_cuda: frames on the mannequin (fused and multi-kernel),
 #             batches, LBVH builds (BENCH_FILTER), medians of 3 repetitions;
 #             then BENCH_TREE_FILTER, if set, on this tree only
@@ -25,9 +26,11 @@
 #             RACECHECK_KERNELS (substrings of kernel names, spaces between)
 #             has racecheck instrument only the kernels named (racecheck
 #             checks shared memory alone, so the others cannot have a hazard
-#             it reports; step shared_kernels lists which kernels have any)
-#   shared_kernels  every kernel of test_cuda with static shared memory
-#             (cuobjdump), and whether RACECHECK_KERNELS names it
+#             it reports; step shared_kernels lists which kernels have any);
+#             then test_cuda_backend, whole, under each tool
+#   shared_kernels  every kernel of libtryon_cuda.so (what test_cuda runs)
+#             with static shared memory (cuobjdump), and whether
+#             RACECHECK_KERNELS names it
 # Base versions to compare with, in the same call on the same card: unpack
 # each into .base/, .base2/ or .base3/ (`mkdir -p .base && git archive COMMIT
 # | tar -x -C .base`; without data/, this tree's is linked in) and carry
@@ -46,6 +49,7 @@ export LD_LIBRARY_PATH=/tmp/deps/usr/lib/x86_64-linux-gnu:${LD_LIBRARY_PATH:-}
 export CPATH=/tmp/deps/usr/include:${CPATH:-}
 nvidia-smi --query-gpu=name,driver_version --format=csv,noheader | tee "$OUT/gpu.txt"
 T=build-gpu/tests/test_cuda
+TB=build-gpu/tests/test_cuda_backend
 # The tool's verdict and the test's, from a compute-sanitizer log.
 sanitizer_summary() {
   echo "$(grep -E 'ERROR SUMMARY|RACECHECK SUMMARY' "$1" | tail -1); $(grep -E '^(All tests passed|test cases)' "$1" | tail -1)"
@@ -83,7 +87,7 @@ for step in $STEPS; do
           -DTRYON_BENCH_EMBREE=OFF > "$OUT/configure$b.log" 2>&1 &&
           timeout 300 cmake --build $b/build-gpu -j8 --target bench_cuda > "$OUT/build$b.log" 2>&1) &
       done
-      timeout 300 cmake --build build-gpu -j16 --target ${BUILD_TARGETS:-test_cuda bench_cuda tryon-drape example_drape_batch} > "$OUT/build.log" 2>&1 ||
+      timeout 300 cmake --build build-gpu -j16 --target ${BUILD_TARGETS:-test_cuda test_cuda_backend bench_cuda tryon-drape example_drape_batch} > "$OUT/build.log" 2>&1 ||
         { grep -E "error" -A3 "$OUT/build.log" | head -40; exit 1; }
       wait
       for b in $BASES; do [ -x $b/build-gpu/bench/bench_cuda ] && echo "$b build: ok" || echo "$b build: FAILED"; done
@@ -91,7 +95,12 @@ for step in $STEPS; do
     test)
       timeout "${TEST_TIMEOUT:-120}" $T "${TEST_CASES:-[cuda]}" > "$OUT/test_cuda.log" 2>&1
       echo "test_cuda: exit $?"; grep -E "FAILED|REQUIRE|with expansion|^  [a-z]" "$OUT/test_cuda.log" | head -30
-      tail -3 "$OUT/test_cuda.log" ;;
+      tail -3 "$OUT/test_cuda.log"
+      if [ -x $TB ]; then
+        timeout 120 $TB > "$OUT/test_cuda_backend.log" 2>&1
+        echo "test_cuda_backend: exit $?"; grep -E "FAILED|REQUIRE|with expansion" "$OUT/test_cuda_backend.log" | head -10
+        tail -3 "$OUT/test_cuda_backend.log"
+      fi ;;
     bench)
       for v in $(bench_versions); do
         name=$(bench_name $v)
@@ -147,9 +156,9 @@ for step in $STEPS; do
     shared_kernels)
       # Kernels with static shared memory (the fused batch kernel's dynamic
       # shared memory does not show here: it is named by its kernel).
-      cuobjdump -res-usage $T 2>&1 | awk '/Function/ {name=$2} /SHARED:/ {for (i=1;i<=NF;i++) if ($i ~ /^SHARED:/) {split($i,a,":"); if (a[2]+0 > 0) print a[2], name}}' \
+      cuobjdump -res-usage build-gpu/backends/cuda/libtryon_cuda.so 2>&1 | awk '/Function/ {name=$2} /SHARED:/ {for (i=1;i<=NF;i++) if ($i ~ /^SHARED:/) {split($i,a,":"); if (a[2]+0 > 0) print a[2], name}}' \
         | sort -u > "$OUT/shared_kernels.txt"
-      echo "kernels of test_cuda with static shared memory: $(wc -l < "$OUT/shared_kernels.txt")"
+      echo "kernels of libtryon_cuda.so with static shared memory: $(wc -l < "$OUT/shared_kernels.txt") of $(cuobjdump -res-usage build-gpu/backends/cuda/libtryon_cuda.so 2>&1 | grep -c Function)"
       while read -r bytes name; do
         named=no; for k in ${RACECHECK_KERNELS:-}; do [[ $name == *"$k"* ]] && named=yes; done
         echo "  $bytes B, named: $named, $(echo "${name%:}" | c++filt | cut -c1-110)"
@@ -176,6 +185,10 @@ for step in $STEPS; do
           TRYON_CUDA_GRAPHS=$graphs timeout "${SANITIZE_TIMEOUT:-150}" compute-sanitizer --tool $tool --error-exitcode 9 $T "$cases" \
             > "$OUT/sanitizer-$tool.log" 2>&1
           echo "compute-sanitizer $tool: exit $? ($(sanitizer_summary "$OUT/sanitizer-$tool.log"))"
+        fi
+        if [ -x $TB ]; then
+          TRYON_CUDA_GRAPHS=1 timeout 120 compute-sanitizer --tool $tool --error-exitcode 9 $TB > "$OUT/sanitizer-$tool-backend.log" 2>&1
+          echo "compute-sanitizer $tool, test_cuda_backend: exit $? ($(sanitizer_summary "$OUT/sanitizer-$tool-backend.log"))"
         fi
       done ;;
   esac

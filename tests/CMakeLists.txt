@@ -26,6 +26,13 @@ if(TRYON_HAVE_CUDA)
   # g++ user would; runs only where a GPU is present (label cuda).
   tryon_add_test(test_cuda cuda test_cuda.cpp)
   target_link_libraries(test_cuda PRIVATE tryon::cuda)
+  # The backend's own primitives (graphs, streams), compiled by nvcc.
+  add_executable(test_cuda_backend test_cuda_backend.cu $<TARGET_OBJECTS:tryon_test_main>)
+  set_target_properties(test_cuda_backend PROPERTIES CUDA_ARCHITECTURES "${TRYON_CUDA_ARCHITECTURES}")
+  target_include_directories(test_cuda_backend PRIVATE ${PROJECT_SOURCE_DIR}/backends/cuda/include)
+  target_link_libraries(test_cuda_backend PRIVATE tryon::tryon Catch2::Catch2 CUDA::cudart_static)
+  target_compile_options(test_cuda_backend PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr -Xcompiler=-Wall>)
+  catch_discover_tests(test_cuda_backend PROPERTIES LABELS cuda)
 endif()
 
 # A downstream project finds the installed package and builds with g++ alone.

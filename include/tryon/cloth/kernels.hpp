@@ -128,14 +128,27 @@ TRYON_INLINE float point_triangle_distance2(const BodyView& body, int t, Vec3 p)
   return length_squared(p - closest_point_on_triangle(p, a.v, b.v, c.v).point);
 }
 
-// Signed distance to one body triangle, with the pseudo-normal of its closest feature.
-TRYON_INLINE BodyContact triangle_contact(const BodyView& body, int t, Vec3 p) {
+// A body triangle's corners, with the triangles across its edges: loaded
+// once, and then read from registers by its contact and by the walk.
+struct TriangleCorners {
+  Vec3Int corner[3];
+  TRYON_HD int neighbor(int k) const { return corner[k].i; }
+};
+TRYON_INLINE TriangleCorners load_corners(const BodyView& body, int t) {
   const BodyTriangle& tri = body.triangles[t];
-  const Vec3Int a = tri.corner[0], b = tri.corner[1], c = tri.corner[2];
-  const ClosestPoint cp = closest_point_on_triangle(p, a.v, b.v, c.v);
-  const Vec3 n = Vec3Int(tri.normal[static_cast<int>(cp.feature)]).v;
+  return TriangleCorners{{tri.corner[0], tri.corner[1], tri.corner[2]}};
+}
+
+// Signed distance to body triangle t (whose corners are k), with the
+// pseudo-normal of its closest feature.
+TRYON_INLINE BodyContact triangle_contact(const BodyView& body, int t, const TriangleCorners& k, Vec3 p) {
+  const ClosestPoint cp = closest_point_on_triangle(p, k.corner[0].v, k.corner[1].v, k.corner[2].v);
+  const Vec3 n = Vec3Int(body.triangles[t].normal[static_cast<int>(cp.feature)]).v;
   const float d = length(p - cp.point);
   return BodyContact{t, dot(p - cp.point, n) < 0.f ? -d : d, cp.point, n, cp.feature};
+}
+TRYON_INLINE BodyContact triangle_contact(const BodyView& body, int t, Vec3 p) {
+  return triangle_contact(body, t, load_corners(body, t), p);
 }
 
 // Nearest body triangle within `radius`, and p's signed distance to the body.
@@ -392,14 +405,32 @@ struct Collide {
   float mu_static;
   float mu_kinetic;
   int* contact;  // per vertex: the body triangle in contact, or -1
+
+  // What resolve() reads that does not depend on the vertex's position. A
+  // stage loads it first (ahead), before its solver's own loads, so that the
+  // two chains of dependent loads overlap instead of adding up: a small
+  // garment's stage lasts as long as its threads' longest chain.
+  struct Ahead {
+    int candidate;
+    bool attached;              // pinned vertices have no candidate
+    TriangleCorners corners{};  // the candidate's, when there is one
+  };
+  TRYON_HD Ahead ahead(int i) const {
+    Ahead a;
+    a.candidate = candidate[i];
+    a.attached = inv_mass[i] == 0.f;
+    if (a.candidate >= 0) a.corners = load_corners(body, a.candidate);
+    return a;
+  }
+
   // Vertex i at p (previous position p_prev) after the collision; whether
   // either moved. Sets candidate[i] and contact[i].
-  TRYON_HOT TRYON_HD bool resolve(int i, Vec3& p, Vec3& p_prev) const {
+  TRYON_HOT TRYON_HD bool resolve(int i, Vec3& p, Vec3& p_prev, const Ahead& a) const {
     contact[i] = -1;
-    int t = candidate[i];
-    const bool attached = inv_mass[i] == 0.f;  // pinned vertices have no candidate
+    int t = a.candidate;
     if (t < 0) return false;
-    BodyContact c = triangle_contact(body, t, p);
+    TriangleCorners corners = a.corners;
+    BodyContact c = triangle_contact(body, t, corners, p);
     for (int step = 0; step < 8; ++step) {
       // Closest to the face interior: this triangle is the local nearest. On
       // an edge or a vertex, the triangles across those edges may be nearer.
@@ -411,24 +442,28 @@ struct Collide {
       const float d2 = length_squared(p - c.point);
       int next = t;
       BodyContact next_c = c;
+      TriangleCorners next_corners = corners;
       float next_d2 = d2;
       for (int k = 0; k < 3; ++k) {
-        const int nb = body.triangles[t].neighbor(k);
+        const int nb = corners.neighbor(k);
         if (!across[k] || nb < 0) continue;
-        const BodyContact cn = triangle_contact(body, nb, p);
+        const TriangleCorners nb_corners = load_corners(body, nb);
+        const BodyContact cn = triangle_contact(body, nb, nb_corners, p);
         const float dn = length_squared(p - cn.point);
         if (dn < next_d2 || (dn == next_d2 && nb < next)) {
           next = nb;
           next_c = cn;
+          next_corners = nb_corners;
           next_d2 = dn;
         }
       }
       if (next == t) break;
       t = next;
       c = next_c;
+      corners = next_corners;
     }
     candidate[i] = t;
-    if (attached) {
+    if (a.attached) {
       const float target = 0.25f * thickness;
       if (!(c.distance < target) || c.distance < -thickness) return false;
       p += c.normal * (target - c.distance);
@@ -467,23 +502,36 @@ struct TetherCollide {
   Integrate<Integrator> integrate;  // x, x_prev: the positions Gauss-Seidel's stage updates in place
   const Tether* tethers;            // null: no long-range attachments
   Collide collide;
+
+  // What resolve() reads that does not depend on the vertex's position (see
+  // Collide::Ahead).
+  struct Ahead {
+    Tether tether{-1, 0.f};
+    Vec3 anchor{0.f, 0.f, 0.f};  // the anchor's place, when tethered
+    Collide::Ahead collide;
+  };
+  TRYON_HD Ahead ahead(int i) const {
+    Ahead a;
+    if (tethers) a.tether = tethers[i];
+    a.collide = collide.ahead(i);
+    if (a.tether.anchor >= 0) a.anchor = integrate.fixed_target[a.tether.anchor];  // an anchor is fixed
+    return a;
+  }
   // Vertex i at p (previous position p_prev), tethered and collided;
   // whether either moved.
-  TRYON_HOT TRYON_HD bool resolve(int i, Vec3& p, Vec3& p_prev) const {
+  TRYON_HOT TRYON_HD bool resolve(int i, Vec3& p, Vec3& p_prev, const Ahead& a) const {
     bool moved = false;
-    if (tethers) {
-      const Tether t = tethers[i];
-      if (t.anchor >= 0) {
-        p = tethered(p, integrate.fixed_target[t.anchor], t.rest);  // an anchor is fixed
-        moved = true;
-      }
+    if (a.tether.anchor >= 0) {
+      p = tethered(p, a.anchor, a.tether.rest);
+      moved = true;
     }
-    return collide.resolve(i, p, p_prev) || moved;
+    return collide.resolve(i, p, p_prev, a.collide) || moved;
   }
   // Gauss-Seidel's stage, after the constraint colours.
   TRYON_HOT TRYON_HD void operator()(int i) const {
+    const Ahead a = ahead(i);
     Vec3 p = integrate.x[i], p_prev = integrate.x_prev[i];
-    if (resolve(i, p, p_prev)) {
+    if (resolve(i, p, p_prev, a)) {
       integrate.x[i] = p;
       integrate.x_prev[i] = p_prev;
     }
@@ -590,6 +638,9 @@ struct JacobiSubstep {
 
   TRYON_HOT TRYON_HD void operator()(int i) const {
     const JacobiPrediction own = predicted[i];
+    // Loaded before the steps, so that their loads overlap (Collide::Ahead).
+    const typename TetherCollide<Integrator>::Ahead ahead = finish.ahead(i);
+    const Vec3 x_before = integrate.x[i];
     const float wi = own.inv_mass;
     Vec3 p = own.x;
     if (wi > 0.f) {
@@ -605,8 +656,8 @@ struct JacobiSubstep {
       // overshooting; weak ones (bending) dilute the stiff ones little.
       p += sum * (relaxation / max_f(strength, 1.f));
     }
-    Vec3 p_prev = wi == 0.f ? p : integrate.x[i];
-    finish.resolve(i, p, p_prev);  // fixed vertices have no tether
+    Vec3 p_prev = wi == 0.f ? p : x_before;
+    finish.resolve(i, p, p_prev, ahead);  // fixed vertices have no tether
     integrate.x[i] = p;
     integrate.x_prev[i] = p_prev;
     // What Integrate::predicted gives at the next substep from the x and

@@ -151,16 +151,16 @@ struct ClusterExec {
       barrier();
     }
   }
+  // Each warp adds its sum to *out once. No shared memory: the cluster
+  // kernel has none, so racecheck (which checks shared memory alone) need
+  // not instrument it.
   __device__ void count(int n, const int* per_vertex, int* out) {
-    __shared__ int total;
-    if (threadIdx.x == 0) total = 0;
     if (rank == 0) *out = 0;
     barrier();
     int mine = 0;
     for (int i = rank; i < n; i += threads) mine += per_vertex[i] >= 0 ? 1 : 0;
-    atomicAdd(&total, mine);
-    __syncthreads();
-    if (threadIdx.x == 0) atomicAdd(out, total);
+    for (int offset = 16; offset > 0; offset /= 2) mine += __shfl_down_sync(0xffffffffu, mine, offset);
+    if (threadIdx.x % 32 == 0 && mine) atomicAdd(out, mine);  // integers: any order gives the same sum
     barrier();
   }
 };
@@ -450,13 +450,13 @@ class CudaBackend {
   // Stable radix sort of (key, value) pairs on bits [0, key_bits), in place.
   void sort_pairs(std::uint32_t* keys, std::uint32_t* values, std::size_t n, int key_bits = 32) {
     if (n < 2) return;
-    lane_.keys.resize(n);
-    lane_.values.resize(n);
+    grow_scratch(lane_.keys, n);
+    grow_scratch(lane_.values, n);
     cub::DoubleBuffer<std::uint32_t> k(keys, lane_.keys.data()), v(values, lane_.values.data());
     std::size_t bytes = 0;
     TRYON_CUDA_CHECK(
         cub::DeviceRadixSort::SortPairs(nullptr, bytes, k, v, static_cast<int>(n), 0, key_bits, lane_.stream));
-    lane_.temp.resize(bytes);
+    grow_scratch(lane_.temp, bytes);
     TRYON_CUDA_CHECK(
         cub::DeviceRadixSort::SortPairs(lane_.temp.data(), bytes, k, v, static_cast<int>(n), 0, key_bits,
                                         lane_.stream));
@@ -471,7 +471,7 @@ class CudaBackend {
     if (n == 0) return;
     std::size_t bytes = 0;
     TRYON_CUDA_CHECK(cub::DeviceScan::ExclusiveSum(nullptr, bytes, in, out, static_cast<int>(n), lane_.stream));
-    lane_.temp.resize(bytes);
+    grow_scratch(lane_.temp, bytes);
     TRYON_CUDA_CHECK(
         cub::DeviceScan::ExclusiveSum(lane_.temp.data(), bytes, in, out, static_cast<int>(n), lane_.stream));
   }
@@ -481,7 +481,7 @@ class CudaBackend {
   void reduce(const T* in, std::size_t n, T init, Op op, T* out) {
     std::size_t bytes = 0;
     TRYON_CUDA_CHECK(cub::DeviceReduce::Reduce(nullptr, bytes, in, out, static_cast<int>(n), op, init, lane_.stream));
-    lane_.temp.resize(bytes);
+    grow_scratch(lane_.temp, bytes);
     TRYON_CUDA_CHECK(
         cub::DeviceReduce::Reduce(lane_.temp.data(), bytes, in, out, static_cast<int>(n), op, init, lane_.stream));
   }
@@ -546,10 +546,13 @@ class CudaBackend {
     friend class CudaBackend;
     cudaGraphExec_t exec_ = nullptr;
     bool ran_ = false;
+    std::uint64_t scratch_generation_ = 0;  // the backend's when captured
   };
   // The first call runs the work directly, which sizes any scratch buffer it
   // needs (no allocation may happen during a capture); the second captures
-  // it; later calls replay the graph.
+  // it; later calls replay the graph. A graph captured before some other
+  // work moved the scratch (grow_scratch) is captured again: it holds the
+  // freed addresses. Scratch only grows, so that capture allocates nothing.
   // TRYON_CUDA_GRAPHS=0 in the environment runs the work directly every
   // time (for sanitizers and profilers that want the plain launches).
   template <class Enqueue>
@@ -558,6 +561,11 @@ class CudaBackend {
       g.ran_ = true;
       enqueue();
       return;
+    }
+    if (g.exec_ && g.scratch_generation_ != scratch_generation_) {
+      // A launch still in flight completes; the driver frees it after.
+      TRYON_CUDA_CHECK(cudaGraphExecDestroy(g.exec_));
+      g.exec_ = nullptr;
     }
     if (!g.exec_) {
       cudaGraph_t graph = nullptr;
@@ -573,6 +581,7 @@ class CudaBackend {
       const cudaError_t status = cudaGraphInstantiate(&g.exec_, graph, 0);
       cudaGraphDestroy(graph);
       TRYON_CUDA_CHECK(status);
+      g.scratch_generation_ = scratch_generation_;
     }
     TRYON_CUDA_CHECK(cudaGraphLaunch(g.exec_, lane_.stream));
   }
@@ -625,6 +634,15 @@ class CudaBackend {
     Buffer<std::uint32_t> keys, values;
     Buffer<unsigned char> temp;
   };
+  // Grows a lane's scratch to n; a move to a new allocation starts a new
+  // generation of scratch addresses (see replay).
+  template <class T>
+  void grow_scratch(Buffer<T>& scratch, std::size_t n) {
+    const T* before = scratch.data();
+    scratch.resize(n);
+    if (before && scratch.data() != before) ++scratch_generation_;
+  }
+  std::uint64_t scratch_generation_ = 0;
   Lane lane_;  // where work is enqueued: the main stream, or the side stream within fork_join
   Lane side_;  // the other one (created by the first fork_join)
   cudaEvent_t fork_event_ = nullptr, join_event_ = nullptr;
