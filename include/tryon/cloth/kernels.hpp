@@ -614,6 +614,7 @@ struct JacobiConstraintSteps {
 
 template <class Integrator>
 struct JacobiSubstep {
+  static constexpr int kGatherBatch = 8;
   Integrate<Integrator> integrate;  // x, x_prev: this substep's input, and where its result goes
   const PackedConstraint* constraints;  // in the first pass's order (jacobi_pass_order)
   const DistanceConstraint* general;
@@ -646,11 +647,23 @@ struct JacobiSubstep {
     if (wi > 0.f) {
       Vec3 sum{0.f, 0.f, 0.f};
       float strength = 0.f;
-      for (int e = vertex_offsets[i]; e < vertex_offsets[i + 1]; ++e) {
-        const VertexConstraint entry = vertex_constraints[e];
-        const JacobiStep step = steps[entry.constraint];
-        sum += step.move * (entry.factor * wi);
-        strength += step.strength;
+      // kGatherBatch entries at a time: first all their loads, then all
+      // their steps' (each load of a batch waits for no other), then the
+      // sums in the entries' order. A vertex of a grid has 12 entries (4
+      // stretch, 4 shear, 4 bend): two batches, four rounds of loads.
+      const int begin = vertex_offsets[i], end = vertex_offsets[i + 1];
+      for (int e0 = begin; e0 < end; e0 += kGatherBatch) {
+        VertexConstraint entry[kGatherBatch];
+        JacobiStep step[kGatherBatch];
+        for (int k = 0; k < kGatherBatch; ++k)
+          if (e0 + k < end) entry[k] = vertex_constraints[e0 + k];
+        for (int k = 0; k < kGatherBatch; ++k)
+          if (e0 + k < end) step[k] = steps[entry[k].constraint];
+        for (int k = 0; k < kGatherBatch; ++k)
+          if (e0 + k < end) {
+            sum += step[k].move * (entry[k].factor * wi);
+            strength += step[k].strength;
+          }
       }
       // Averaging keeps a vertex pulled by many stiff constraints from
       // overshooting; weak ones (bending) dilute the stiff ones little.
