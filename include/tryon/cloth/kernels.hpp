@@ -653,8 +653,8 @@ struct JacobiSubstep {
       // stretch, 4 shear, 4 bend): two batches, four rounds of loads.
       const int begin = vertex_offsets[i], end = vertex_offsets[i + 1];
       for (int e0 = begin; e0 < end; e0 += kGatherBatch) {
-        VertexConstraint entry[kGatherBatch];
-        JacobiStep step[kGatherBatch];
+        VertexConstraint entry[kGatherBatch] = {};
+        JacobiStep step[kGatherBatch] = {};
         for (int k = 0; k < kGatherBatch; ++k)
           if (e0 + k < end) entry[k] = vertex_constraints[e0 + k];
         for (int k = 0; k < kGatherBatch; ++k)
