@@ -324,8 +324,11 @@ TEST_CASE("cuda: results do not depend on the threads a block", "[cuda]") {
   REQUIRE((a - b).cwiseAbs().maxCoeff() == 0.f);
 }
 
+namespace {
 // A batch of N pairs, one launch a stage, gives the frames of N single runs.
-TEST_CASE("cuda: a batch equals single runs", "[cuda][batch]") {
+// A test case for each solver and blocks a multiprocessor, so that each can
+// run under compute-sanitizer in a process of its own.
+void require_batch_equals_singles(Solver solver, int blocks_per_sm) {
   require_device();
   using namespace scenarios;
   const int pairs = 6, frames = 20;
@@ -333,8 +336,6 @@ TEST_CASE("cuda: a batch equals single runs", "[cuda][batch]") {
   const std::vector<BatchPair>& scenes = b.pairs;
   const std::vector<Garment>& garments = b.garments;
   const std::vector<Body>& bodies = b.bodies;
-  const Solver solver = GENERATE(Solver::gauss_seidel, Solver::jacobi);
-  const int blocks_per_sm = GENERATE(1, 2);
   INFO("solver " << solver_name(solver) << ", blocks per multiprocessor " << blocks_per_sm);
   const SimParams p = with_solver(batch_params(), solver);
   cuda::BatchSimulator<Verlet> batch(garments, bodies, p);
@@ -362,6 +363,20 @@ TEST_CASE("cuda: a batch equals single runs", "[cuda][batch]") {
   for (int k = 0; k < pairs; ++k) require_close(batch.positions(k), singles[k]->positions());
   REQUIRE_THROWS_WITH(batch.step({scenes[0].pose(1)}), Catch::Contains("1 poses for 6 pairs"));
   REQUIRE_THROWS_WITH(batch.set_blocks_per_sm(1), Catch::Contains("before the first step"));
+}
+}  // namespace
+
+TEST_CASE("cuda: a batch equals single runs, Gauss-Seidel, 1 block a multiprocessor", "[cuda][batch]") {
+  require_batch_equals_singles(Solver::gauss_seidel, 1);
+}
+TEST_CASE("cuda: a batch equals single runs, Gauss-Seidel, 2 blocks a multiprocessor", "[cuda][batch]") {
+  require_batch_equals_singles(Solver::gauss_seidel, 2);
+}
+TEST_CASE("cuda: a batch equals single runs, Jacobi, 1 block a multiprocessor", "[cuda][batch]") {
+  require_batch_equals_singles(Solver::jacobi, 1);
+}
+TEST_CASE("cuda: a batch equals single runs, Jacobi, 2 blocks a multiprocessor", "[cuda][batch]") {
+  require_batch_equals_singles(Solver::jacobi, 2);
 }
 
 // A garment whose positions do not fit in a block's shared memory: a single
