@@ -154,11 +154,17 @@ for step in $STEPS; do
         python3 scripts/ncu_table.py "$OUT/ncu_lbvh_$name.csv" 3 | head -16
       done ;;
     shared_kernels)
-      # Kernels with static shared memory (the fused batch kernel's dynamic
-      # shared memory does not show here: it is named by its kernel).
-      cuobjdump -res-usage build-gpu/backends/cuda/libtryon_cuda.so 2>&1 | awk '/Function/ {name=$2} /SHARED:/ {for (i=1;i<=NF;i++) if ($i ~ /^SHARED:/) {split($i,a,":"); if (a[2]+0 > 0) print a[2], name}}' \
-        | sort -u > "$OUT/shared_kernels.txt"
-      echo "kernels of libtryon_cuda.so with static shared memory: $(wc -l < "$OUT/shared_kernels.txt") of $(cuobjdump -res-usage build-gpu/backends/cuda/libtryon_cuda.so 2>&1 | grep -c Function)"
+      # Kernels with static shared memory of their own (the fused batch
+      # kernel's dynamic shared memory does not show here: it is named by its
+      # kernel). cuobjdump's SHARED includes the block's reserved shared
+      # memory (1 KB on sm_90, what a kernel with none shows), so the value
+      # that most of the library's kernels show is taken as that reserve.
+      lib=build-gpu/backends/cuda/libtryon_cuda.so
+      cuobjdump -res-usage $lib 2>&1 | awk '/Function/ {name=$2} /SHARED:/ {for (i=1;i<=NF;i++) if ($i ~ /^SHARED:/) {split($i,a,":"); print a[2]+0, name}}' \
+        | sort -u > "$OUT/kernels_shared.txt"
+      reserve=$(awk '{print $1}' "$OUT/kernels_shared.txt" | sort -n | uniq -c | sort -rn | awk 'NR == 1 {print $2}')
+      awk -v r="$reserve" '$1 > r' "$OUT/kernels_shared.txt" > "$OUT/shared_kernels.txt"
+      echo "kernels of $lib: $(wc -l < "$OUT/kernels_shared.txt"); with shared memory beyond the ${reserve} B that every one shows: $(wc -l < "$OUT/shared_kernels.txt")"
       while read -r bytes name; do
         named=no; for k in ${RACECHECK_KERNELS:-}; do [[ $name == *"$k"* ]] && named=yes; done
         echo "  $bytes B, named: $named, $(echo "${name%:}" | c++filt | cut -c1-110)"
