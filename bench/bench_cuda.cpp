@@ -100,22 +100,18 @@ static int warm_up_frames(const SimParams& p) { return 2 * std::max(p.dbvh_rebui
 
 // A frame of garment range(0) on the Rumba mannequin; range(1): fused,
 // range(2): Jacobi, range(3): threads a block of the per-element launches
-// (0: automatic; tryon::cuda::set_threads_per_block), range(4): programmatic
-// dependent launch (tryon::cuda::set_programmatic_launch).
+// (0: automatic; tryon::cuda::set_threads_per_block).
 static void BM_RumbaFrame(benchmark::State& state) {
   const bench::RumbaCase& c = rumba(static_cast<int>(state.range(0)));
   SimParams p = c.params;
   p.frame_path = state.range(1) ? FramePath::fused : FramePath::multi_kernel;
   p.solver = state.range(2) ? Solver::jacobi : Solver::gauss_seidel;
   const int threads = static_cast<int>(state.range(3));
-  const bool programmatic = state.range(4) != 0;
   static std::map<long, std::unique_ptr<cuda::Simulator<Verlet, Lbvh>>> sims;
-  // The launches keep the block size and the launch kind of the first
-  // frames (their graphs).
+  // The launches keep the block size of the first frames (their graphs).
   cuda::set_threads_per_block(threads);
-  cuda::set_programmatic_launch(programmatic);
-  const long key = (((state.range(0) * 2 + state.range(1)) * 2 + state.range(2)) * 2 + state.range(4)) * 2048 + threads;
-  auto& sim = cached(sims, key, [&] { return new cuda::Simulator<Verlet, Lbvh>(c.garment, c.body, p); });
+  auto& sim = cached(sims, 2048 * state.range(0) + 1024 * state.range(1) + 512 * state.range(2) + threads,
+                     [&] { return new cuda::Simulator<Verlet, Lbvh>(c.garment, c.body, p); });
   std::size_t f = static_cast<std::size_t>(sim.frame());
   for (int k = 0; k < warm_up_frames(p); ++k) sim.step(c.poses[++f % c.poses.size()]);
   sim.synchronize();
@@ -133,19 +129,15 @@ static void BM_RumbaFrame(benchmark::State& state) {
   state.counters["device_ms"] = device.empty() ? 0.0 : device[device.size() / 2];
   state.counters["fused"] = sim.frame_path() == FramePath::fused ? 1 : 0;
   cuda::set_threads_per_block(0);
-  cuda::set_programmatic_launch(true);
 }
 BENCHMARK(BM_RumbaFrame)
-    ->ArgNames({"garment", "fused", "jacobi", "threads", "pdl"})
-    ->Args({kSkirt7k, 0, 0, 0, 1})->Args({kSkirt7k, 1, 0, 0, 1})->Args({kSkirt7k, 0, 1, 0, 1})->Args({kSkirt7k, 1, 1, 0, 1})
-    ->Args({kDress, 0, 0, 0, 1})->Args({kDress, 1, 0, 0, 1})->Args({kDress, 0, 1, 0, 1})->Args({kDress, 1, 1, 0, 1})
-    ->Args({kSkirt100k, 0, 0, 0, 1})->Args({kSkirt100k, 0, 1, 0, 1})->Args({kSkirt100k, 1, 1, 0, 1})
-    ->Args({kSkirt1m, 0, 0, 0, 1})->Args({kSkirt1m, 0, 1, 0, 1})->Args({kSkirt2m, 0, 1, 0, 1})
-    // Plain launches, against the programmatic ones above.
-    ->Args({kSkirt7k, 0, 0, 0, 0})->Args({kSkirt7k, 0, 1, 0, 0})->Args({kDress, 0, 0, 0, 0})->Args({kDress, 0, 1, 0, 0})
-    ->Args({kSkirt100k, 0, 0, 0, 0})->Args({kSkirt100k, 0, 1, 0, 0})->Args({kSkirt1m, 0, 1, 0, 0})
+    ->ArgNames({"garment", "fused", "jacobi", "threads"})
+    ->Args({kSkirt7k, 0, 0, 0})->Args({kSkirt7k, 1, 0, 0})->Args({kSkirt7k, 0, 1, 0})->Args({kSkirt7k, 1, 1, 0})
+    ->Args({kDress, 0, 0, 0})->Args({kDress, 1, 0, 0})->Args({kDress, 0, 1, 0})->Args({kDress, 1, 1, 0})
+    ->Args({kSkirt100k, 0, 0, 0})->Args({kSkirt100k, 0, 1, 0})->Args({kSkirt100k, 1, 1, 0})
+    ->Args({kSkirt1m, 0, 0, 0})->Args({kSkirt1m, 0, 1, 0})->Args({kSkirt2m, 0, 1, 0})
     // The fixed size of the first versions, against the automatic one.
-    ->Args({kSkirt7k, 0, 0, 256, 1})->Args({kSkirt7k, 0, 1, 256, 1})->Args({kDress, 0, 0, 256, 1})->Args({kDress, 0, 1, 256, 1})
+    ->Args({kSkirt7k, 0, 0, 256})->Args({kSkirt7k, 0, 1, 256})->Args({kDress, 0, 0, 256})->Args({kDress, 0, 1, 256})
     ->UseManualTime()->Unit(benchmark::kMillisecond)->MinTime(0.3);
 
 // Times frames of a batch: prepare(f) readies frame f's input outside the

@@ -324,32 +324,6 @@ TEST_CASE("cuda: results do not depend on the threads a block", "[cuda]") {
   REQUIRE((a - b).cwiseAbs().maxCoeff() == 0.f);
 }
 
-// Programmatic dependent launch changes when a kernel's blocks start, not
-// what they compute: each waits for the kernel before it to end.
-TEST_CASE("cuda: results do not depend on programmatic dependent launch", "[cuda]") {
-  require_device();
-  using namespace scenarios;
-  REQUIRE(cuda::programmatic_launch());  // the default
-  const Solver solver = GENERATE(Solver::gauss_seidel, Solver::jacobi);
-  INFO("solver " << solver_name(solver));
-  const SimParams p = with_path(with_solver(batch_params(), solver), FramePath::multi_kernel);
-  const BatchPair s = batch_pair(0);
-  GpuVerlet plain(s.garment, s.body, p), programmatic(s.garment, s.body, p);
-  for (int f = 1; f <= 12; ++f) {
-    // The setting is read at launch (and kept by the graphs captured then).
-    cuda::set_programmatic_launch(false);
-    REQUIRE_FALSE(cuda::programmatic_launch());
-    plain.step(s.pose(f));
-    plain.synchronize();
-    cuda::set_programmatic_launch(true);
-    programmatic.step(s.pose(f));
-    REQUIRE(plain.feature_point_triangles() == programmatic.feature_point_triangles());
-    REQUIRE(plain.contact_triangles() == programmatic.contact_triangles());
-  }
-  const MatrixX3f a = plain.positions(), b = programmatic.positions();
-  REQUIRE((a - b).cwiseAbs().maxCoeff() == 0.f);
-}
-
 namespace {
 // A batch of N pairs, one launch a stage, gives the frames of N single runs.
 // A test case for each solver and blocks a multiprocessor, so that each can

@@ -29,8 +29,6 @@ void set_threads_per_block(int threads) {
   cuda_detail::threads_per_block_setting() = threads;
 }
 int threads_per_block() { return cuda_detail::threads_per_block_setting().load(); }
-void set_programmatic_launch(bool on) { cuda_detail::programmatic_launch_setting() = on; }
-bool programmatic_launch() { return cuda_detail::programmatic_launch_setting().load(); }
 
 std::string device_name() {
   int device = 0;

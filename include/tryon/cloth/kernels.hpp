@@ -614,7 +614,7 @@ struct JacobiConstraintSteps {
 
 template <class Integrator>
 struct JacobiSubstep {
-  static constexpr int kGatherBatch = 6;
+  static constexpr int kGatherBatch = 8;
   Integrate<Integrator> integrate;  // x, x_prev: this substep's input, and where its result goes
   const PackedConstraint* constraints;  // in the first pass's order (jacobi_pass_order)
   const DistanceConstraint* general;
@@ -650,10 +650,7 @@ struct JacobiSubstep {
       // kGatherBatch entries at a time: first all their loads, then all
       // their steps' (each load of a batch waits for no other), then the
       // sums in the entries' order. A vertex of a grid has 12 entries (4
-      // stretch, 4 shear, 4 bend): two batches, four rounds of loads. Six,
-      // not eight: at eight the kernel took 88 registers a thread (ptxas,
-      // sm_90), two blocks of 256 a multiprocessor instead of three, and the
-      // 100K skirt's Jacobi frame got 13 % slower (run 16); at six, 78.
+      // stretch, 4 shear, 4 bend): two batches, four rounds of loads.
       const int begin = vertex_offsets[i], end = vertex_offsets[i + 1];
       for (int e0 = begin; e0 < end; e0 += kGatherBatch) {
         VertexConstraint entry[kGatherBatch] = {};

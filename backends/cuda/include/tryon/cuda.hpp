@@ -37,15 +37,6 @@ void set_memory_limit(std::size_t bytes);
 // and measuring knob: results do not depend on it.
 void set_threads_per_block(int threads);
 int threads_per_block();
-// Programmatic dependent launch of the per-element kernels, for the whole
-// program (on by default): on an sm_90 device or later, each such kernel's
-// blocks may start while the kernel before it ends, and wait on the device
-// for it, so that the gap between two dependent kernels shrinks. No effect
-// on older devices. A simulator's frames keep the setting that was in
-// effect when their CUDA graphs were captured (its first frames). A tuning
-// and measuring knob: results do not depend on it.
-void set_programmatic_launch(bool on);
-bool programmatic_launch();
 
 // A copy of a tree built on the GPU, for checks against the CPU backend.
 struct LbvhSnapshot {

@@ -50,12 +50,6 @@ inline std::atomic<int>& threads_per_block_setting() {
   static std::atomic<int> threads{0};
   return threads;
 }
-// Programmatic dependent launch of the per-element kernels, for the whole
-// program: tryon::cuda::set_programmatic_launch.
-inline std::atomic<bool>& programmatic_launch_setting() {
-  static std::atomic<bool> on{true};
-  return on;
-}
 inline void* allocate(std::size_t bytes) {
   MemoryAccount& m = memory_account();
   const std::size_t limit = m.limit.load(), used = m.in_use.load();
@@ -74,29 +68,13 @@ inline void release(void* p, std::size_t bytes) {
   memory_account().in_use -= bytes;
 }
 
-// The first thing every per-element kernel does. Launched as a programmatic
-// dependent launch (CudaBackend::launch), a kernel's blocks may start while
-// the kernel before it in the stream is still running, so that the launch's
-// own latency overlaps that kernel's end; they wait here until it has ended
-// and its writes are visible. Then the kernel after this one may start its
-// blocks in turn (they too wait, here, for this one to end). Without that
-// launch attribute both instructions do nothing.
-__device__ inline void wait_for_previous_kernel() {
-#if defined(__CUDA_ARCH__) && __CUDA_ARCH__ >= 900
-  asm volatile("griddepcontrol.wait;" ::: "memory");
-  asm volatile("griddepcontrol.launch_dependents;" ::: "memory");
-#endif
-}
-
 template <class F>
 __global__ void for_each_kernel(int n, F f) {
-  wait_for_previous_kernel();
   const int i = blockIdx.x * blockDim.x + threadIdx.x;
   if (i < n) f(i);
 }
 template <class F>
 __global__ void for_each_offset_kernel(int begin, int n, F f) {
-  wait_for_previous_kernel();
   const int i = blockIdx.x * blockDim.x + threadIdx.x;
   if (i < n) f(begin + i);
 }
@@ -111,7 +89,6 @@ struct GroupRun {
 };
 template <class F>
 __global__ void __launch_bounds__(kGroupRunThreads) for_each_group_run_kernel(GroupRun run, F f) {
-  wait_for_previous_kernel();
   for (int g = 0; g < run.count; ++g) {
     for (int i = run.offsets[g] + threadIdx.x; i < run.offsets[g + 1]; i += blockDim.x) f(i);
     __syncthreads();  // the next group reads what this one wrote
@@ -313,14 +290,6 @@ class CudaBackend {
     TRYON_CUDA_CHECK(cudaDeviceGetAttribute(&multiprocessors_, cudaDevAttrMultiProcessorCount, device));
     // Less what the kernel's own shared variables take (BlockExec::count).
     fused_shared_limit_ = shared > 1024 ? static_cast<std::size_t>(shared) - 1024 : 0;
-    // Programmatic dependent launch needs sm_90, in the device and in the
-    // kernels' code: a kernel compiled for an older target (its PTX run by a
-    // newer device) lacks the wait of wait_for_previous_kernel.
-    int major = 0;
-    TRYON_CUDA_CHECK(cudaDeviceGetAttribute(&major, cudaDevAttrComputeCapabilityMajor, device));
-    cudaFuncAttributes kernel{};
-    TRYON_CUDA_CHECK(cudaFuncGetAttributes(&kernel, cuda_detail::for_each_kernel<Fill<int>>));
-    programmatic_ = major >= 9 && kernel.ptxVersion >= 90;
   }
   CudaBackend(const CudaBackend&) = delete;
   CudaBackend& operator=(const CudaBackend&) = delete;
@@ -353,7 +322,8 @@ class CudaBackend {
     if (n == 0) return;
     const int block = threads_for(n);
     const int grid = static_cast<int>((n + block - 1) / block);
-    launch(cuda_detail::for_each_kernel<F>, grid, block, static_cast<int>(n), f);
+    cuda_detail::for_each_kernel<<<grid, block, 0, lane_.stream>>>(static_cast<int>(n), f);
+    TRYON_CUDA_CHECK(cudaGetLastError());
   }
 
   // Runs f(i) for the groups [offsets[g], offsets[g+1]) one after the other,
@@ -374,14 +344,16 @@ class CudaBackend {
       if (end - g >= 2) {
         cuda_detail::GroupRun run{end - g, {}};
         for (int k = 0; k <= run.count; ++k) run.offsets[k] = offsets[g + k];
-        launch(cuda_detail::for_each_group_run_kernel<F>, 1, run_threads, run, f);
+        cuda_detail::for_each_group_run_kernel<<<1, run_threads, 0, lane_.stream>>>(run, f);
+        TRYON_CUDA_CHECK(cudaGetLastError());
         g = end;
         continue;
       }
       const int n = size(g);
       if (n > 0) {
         const int block = threads_for(static_cast<std::size_t>(n));
-        launch(cuda_detail::for_each_offset_kernel<F>, (n + block - 1) / block, block, offsets[g], n, f);
+        cuda_detail::for_each_offset_kernel<<<(n + block - 1) / block, block, 0, lane_.stream>>>(offsets[g], n, f);
+        TRYON_CUDA_CHECK(cudaGetLastError());
       }
       ++g;
     }
@@ -656,24 +628,6 @@ class CudaBackend {
   }
 
  private:
-  // A per-element kernel (one that starts with wait_for_previous_kernel) on
-  // this lane's stream, as a programmatic dependent launch where the device
-  // and the setting allow it. Inside a capture the launch becomes a kernel
-  // node with a programmatic edge from the kernel before it.
-  template <class... Params, class... Args>
-  void launch(void (*kernel)(Params...), int grid, int block, const Args&... args) {
-    cudaLaunchAttribute attribute[1];
-    attribute[0].id = cudaLaunchAttributeProgrammaticStreamSerialization;
-    attribute[0].val.programmaticStreamSerializationAllowed = 1;
-    cudaLaunchConfig_t config = {};
-    config.gridDim = dim3(static_cast<unsigned>(grid));
-    config.blockDim = dim3(static_cast<unsigned>(block));
-    config.stream = lane_.stream;
-    config.attrs = attribute;
-    config.numAttrs = programmatic_ && cuda_detail::programmatic_launch_setting().load() ? 1 : 0;
-    TRYON_CUDA_CHECK(cudaLaunchKernelEx(&config, kernel, args...));
-  }
-
   // A stream with its scratch (sort_pairs, exclusive_scan, reduce).
   struct Lane {
     cudaStream_t stream = nullptr;
@@ -694,7 +648,6 @@ class CudaBackend {
   cudaEvent_t fork_event_ = nullptr, join_event_ = nullptr;
   std::size_t fused_shared_limit_ = 0;
   int multiprocessors_ = 1;
-  bool programmatic_ = false;  // the device and the kernels support programmatic dependent launch
   void* staging_ = nullptr;  // pinned, for upload_async
   std::size_t staging_bytes_ = 0;
   cudaEvent_t staging_event_ = nullptr;
