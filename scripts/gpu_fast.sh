@@ -48,8 +48,10 @@ export CMAKE_PREFIX_PATH=/tmp/deps/usr
 export LD_LIBRARY_PATH=/tmp/deps/usr/lib/x86_64-linux-gnu:${LD_LIBRARY_PATH:-}
 export CPATH=/tmp/deps/usr/include:${CPATH:-}
 nvidia-smi --query-gpu=name,driver_version --format=csv,noheader | tee "$OUT/gpu.txt"
-T=build-gpu/tests/test_cuda
-TB=build-gpu/tests/test_cuda_backend
+# TEST_CUDA, TEST_CUDA_BACKEND: other builds of the tests to run (test and
+# sanitize steps), such as ones built on another machine and carried.
+T=${TEST_CUDA:-build-gpu/tests/test_cuda}
+TB=${TEST_CUDA_BACKEND:-build-gpu/tests/test_cuda_backend}
 # The tool's verdict and the test's, from a compute-sanitizer log.
 sanitizer_summary() {
   echo "$(grep -E 'ERROR SUMMARY|RACECHECK SUMMARY' "$1" | tail -1); $(grep -E '^(All tests passed|test cases)' "$1" | tail -1)"
