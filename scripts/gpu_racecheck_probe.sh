@@ -7,7 +7,9 @@
 # sanitizer and under memcheck with graphs off, under racecheck with the
 # kernel filter (graphs off, graphs on), with fused_kernel alone, with no
 # filter, and the larger path-agreement case; then prints one line each.
-# TEST_CUDA: the test binary (default build-gpu/tests/test_cuda); LIMIT:
+# TEST_CUDA: the test binary (default build-gpu/tests/test_cuda, from
+# `STEPS=build bash scripts/gpu_fast.sh` earlier in the same call; a binary
+# built elsewhere needs its libtryon_cuda.so on LD_LIBRARY_PATH); LIMIT:
 # seconds a process (default 235). Logs in $OUT.
 set -u
 T=${TEST_CUDA:-build-gpu/tests/test_cuda}
