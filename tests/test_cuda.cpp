@@ -3,6 +3,7 @@
 // only on machines without a GPU.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <cstdlib>
 #include <memory>
 #include <string>
 
@@ -462,6 +463,9 @@ TEST_CASE("cuda: a small fused single garment for racecheck", "[cuda][fused][rac
   GpuVerlet fused(s.garment, s.body, with_path(p, FramePath::fused));
   GpuVerlet multi(s.garment, s.body, with_path(p, FramePath::multi_kernel));
   REQUIRE(fused.frame_path() == FramePath::fused);
+  REQUIRE(fused.cluster_blocks() >= 1);
+  REQUIRE(fused.cluster_blocks() <= 16);
+  REQUIRE(multi.cluster_blocks() == 0);
   for (int f = 1; f <= 6; ++f) {
     fused.step(s.pose(f));
     multi.step(s.pose(f));
@@ -469,6 +473,65 @@ TEST_CASE("cuda: a small fused single garment for racecheck", "[cuda][fused][rac
     REQUIRE(fused.contact_triangles() == multi.contact_triangles());
   }
   require_close(fused.positions(), multi.positions());
+}
+
+// Sets an environment variable for a scope, then puts back what was there.
+class ScopedEnv {
+ public:
+  ScopedEnv(const char* name, const char* value) : name_(name) {
+    const char* old = std::getenv(name);
+    had_ = old != nullptr;
+    if (had_) old_ = old;
+    setenv(name, value, 1);
+  }
+  ~ScopedEnv() {
+    if (had_)
+      setenv(name_, old_.c_str(), 1);
+    else
+      unsetenv(name_);
+  }
+  ScopedEnv(const ScopedEnv&) = delete;
+  ScopedEnv& operator=(const ScopedEnv&) = delete;
+
+ private:
+  const char* name_;
+  bool had_ = false;
+  std::string old_;
+};
+
+// TRYON_CUDA_CLUSTER_BLOCKS caps the cluster path's size (a portable size,
+// or one a tool handles); the frames match the multi-kernel path at any
+// size, and a value outside 1 to 16 is an error naming it.
+TEST_CASE("cuda: the cluster's size follows TRYON_CUDA_CLUSTER_BLOCKS", "[cuda][fused]") {
+  require_device();
+  using namespace scenarios;
+  const BatchPair s = batch_pair(0);
+  const SimParams p = batch_params();
+  GpuVerlet multi(s.garment, s.body, with_path(p, FramePath::multi_kernel));
+  std::vector<std::unique_ptr<GpuVerlet>> fused;
+  for (const char* blocks : {"1", "2", "8"}) {
+    ScopedEnv cap("TRYON_CUDA_CLUSTER_BLOCKS", blocks);
+    fused.emplace_back(new GpuVerlet(s.garment, s.body, with_path(p, FramePath::fused)));
+    REQUIRE(fused.back()->cluster_blocks() == std::atoi(blocks));
+  }
+  for (int f = 1; f <= 4; ++f) {
+    multi.step(s.pose(f));
+    for (auto& sim : fused) {
+      INFO("frame " << f << ", " << sim->cluster_blocks() << " blocks");
+      sim->step(s.pose(f));
+      REQUIRE(sim->feature_point_triangles() == multi.feature_point_triangles());
+      REQUIRE(sim->contact_triangles() == multi.contact_triangles());
+    }
+  }
+  for (auto& sim : fused) require_close(sim->positions(), multi.positions());
+  for (const char* bad : {"0", "17", "8x", "-2"}) {
+    ScopedEnv cap("TRYON_CUDA_CLUSTER_BLOCKS", bad);
+    REQUIRE_THROWS_WITH(GpuVerlet(s.garment, s.body, with_path(p, FramePath::fused)),
+                        Catch::Contains(std::string("TRYON_CUDA_CLUSTER_BLOCKS=") + bad) &&
+                            Catch::Contains("from 1 to 16"));
+  }
+  ScopedEnv none("TRYON_CUDA_CLUSTER_BLOCKS", "");  // empty: the default, up to 16
+  REQUIRE(GpuVerlet(s.garment, s.body, with_path(p, FramePath::fused)).cluster_blocks() >= 1);
 }
 
 // Small enough for compute-sanitizer's racecheck: two skinned pairs, every

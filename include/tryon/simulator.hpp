@@ -311,6 +311,9 @@ class Simulator {
 
   // The path that runs the cloth stages (never `automatic`).
   FramePath frame_path() const { return fused_ ? FramePath::fused : FramePath::multi_kernel; }
+  // The blocks of the thread-block cluster that runs the fused path (0 on
+  // the multi-kernel path).
+  int cluster_blocks() const { return fused_ ? cluster_blocks_ : 0; }
 
  private:
   friend class BatchSimulator<Backend, Integrator, BVH>;

@@ -78,6 +78,11 @@ FramePath Simulator<I, B>::frame_path() const {
   return impl_->sim.frame_path();
 }
 
+template <class I, template <class> class B>
+int Simulator<I, B>::cluster_blocks() const {
+  return impl_->sim.cluster_blocks();
+}
+
 template <class Integrator>
 struct BatchSimulator<Integrator>::Impl {
   tryon::BatchSimulator<CudaBackend, Integrator, tryon::Lbvh> batch;

@@ -112,6 +112,9 @@ class Simulator {
   void synchronize();
   // The path the cloth stages take: fused or multi_kernel (SimParams::frame_path).
   FramePath frame_path() const;
+  // The blocks of the cluster that runs the fused path (0 on multi_kernel):
+  // the largest the device runs, up to 16 or TRYON_CUDA_CLUSTER_BLOCKS.
+  int cluster_blocks() const;
 
  private:
   struct Impl;

@@ -9,6 +9,7 @@
 #include <cub/device/device_radix_sort.cuh>
 #include <cub/device/device_reduce.cuh>
 #include <cub/device/device_scan.cuh>
+#include <algorithm>
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
@@ -418,18 +419,31 @@ class CudaBackend {
   }
 
   // A single garment's fused path (cuda_detail::cluster_kernel): the
-  // largest cluster the device runs (up to 16 blocks), found once.
+  // largest cluster the device runs, up to 16 blocks or the cap that
+  // TRYON_CUDA_CLUSTER_BLOCKS sets (1 to 16), found once a simulator.
   template <class Program>
   int prepare_cluster(bool jacobi) {
+    const int cap = max_cluster_blocks();
     auto kernel = cuda_detail::cluster_kernel_for<Program>(jacobi);
-    TRYON_CUDA_CHECK(cudaFuncSetAttribute(kernel, cudaFuncAttributeNonPortableClusterSizeAllowed, 1));
+    if (cap > 8)  // sizes above 8 are non-portable: the kernel must opt in
+      TRYON_CUDA_CHECK(cudaFuncSetAttribute(kernel, cudaFuncAttributeNonPortableClusterSizeAllowed, 1));
     cudaLaunchConfig_t config = {};
-    config.gridDim = dim3(16);
+    config.gridDim = dim3(static_cast<unsigned>(cap));
     config.blockDim = dim3(cuda_detail::kFusedThreads);
     int blocks = 0;
     TRYON_CUDA_CHECK(cudaOccupancyMaxPotentialClusterSize(&blocks, kernel, &config));
     if (blocks < 1) throw BackendError("tryon: the device runs no thread-block cluster of the fused kernel");
-    return blocks;
+    return std::min(blocks, cap);
+  }
+  // The cluster path's cap on its size: TRYON_CUDA_CLUSTER_BLOCKS, else 16.
+  static int max_cluster_blocks() {
+    const char* v = std::getenv("TRYON_CUDA_CLUSTER_BLOCKS");
+    if (!v || !*v) return 16;
+    char* end = nullptr;
+    const long blocks = std::strtol(v, &end, 10);
+    if (*end != '\0' || blocks < 1 || blocks > 16)
+      throw InputError(std::string("TRYON_CUDA_CLUSTER_BLOCKS=") + v + " is not a whole number from 1 to 16");
+    return static_cast<int>(blocks);
   }
   template <class Program>
   void run_cluster(const Program* program, int phases, int cluster_blocks, bool jacobi) {
