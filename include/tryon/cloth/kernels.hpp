@@ -614,7 +614,15 @@ struct JacobiConstraintSteps {
 
 template <class Integrator>
 struct JacobiSubstep {
+  // Entries a gather batch (below). On the GPU, 8 keep that many
+  // independent loads in flight; the CPU's out-of-order cores need no batch,
+  // and there the batched loop ran a third more instructions in this stage
+  // (callgrind). Either size sums the same steps in the same order.
+#if defined(__CUDA_ARCH__)
   static constexpr int kGatherBatch = 8;
+#else
+  static constexpr int kGatherBatch = 1;
+#endif
   Integrate<Integrator> integrate;  // x, x_prev: this substep's input, and where its result goes
   const PackedConstraint* constraints;  // in the first pass's order (jacobi_pass_order)
   const DistanceConstraint* general;
