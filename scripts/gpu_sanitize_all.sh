@@ -15,6 +15,8 @@
 #       (default 540) for the racecheck cases that match LONG (default the
 #       Gauss-Seidel batches, whose block kernel racecheck instruments);
 #       TOTAL (default 560): seconds for all of them
+#   MEMCHECK_MATCH  an extended regex: memcheck only the cases it matches
+#       (default ".": all, and test_cuda_backend)
 #   EXTRA  more processes, one a line: "LOG|TOOL|ENV|CASE" (TOOL memcheck,
 #       racecheck or plain; ENV one VAR=value or empty)
 set -u
@@ -26,6 +28,7 @@ LONG_LIMIT=${LONG_LIMIT:-540}
 TOTAL=${TOTAL:-560}
 LONG=${LONG:-batch equals single runs, Gauss-Seidel}
 RACECHECK_KERNELS=${RACECHECK_KERNELS:-fused_kernel cub}
+MEMCHECK_MATCH=${MEMCHECK_MATCH:-.}
 OUT=${OUT:-/tmp/tryon-sanitize}
 LOGS=/tmp/tryon-sanitize-logs
 rm -rf "$LOGS"; mkdir -p "$LOGS" "$OUT"
@@ -72,8 +75,10 @@ for i in "${!cases[@]}"; do
   [[ ${cases[$i]} == *"$LONG"* ]] || echo "racecheck-$((i + 1))|racecheck|$LIMIT||${cases[$i]}" >> "$jobs"
 done
 echo "racecheck-backend|racecheck|$LIMIT||backend" >> "$jobs"
-for i in "${!cases[@]}"; do echo "memcheck-$((i + 1))|memcheck|$LIMIT||${cases[$i]}" >> "$jobs"; done
-echo "memcheck-backend|memcheck|$LIMIT||backend" >> "$jobs"
+for i in "${!cases[@]}"; do
+  grep -qE -- "$MEMCHECK_MATCH" <<< "${cases[$i]}" && echo "memcheck-$((i + 1))|memcheck|$LIMIT||${cases[$i]}" >> "$jobs"
+done
+[ "$MEMCHECK_MATCH" = . ] && echo "memcheck-backend|memcheck|$LIMIT||backend" >> "$jobs"
 while IFS='|' read -r log tool env name; do
   [ -n "$log" ] && echo "$log|$tool|$LIMIT|$env|$name" >> "$jobs"
 done <<< "${EXTRA:-}"
