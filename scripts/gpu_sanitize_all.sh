@@ -15,6 +15,8 @@
 #       (default 540) for the racecheck cases that match LONG (default the
 #       Gauss-Seidel batches, whose block kernel racecheck instruments);
 #       TOTAL (default 560): seconds for all of them
+#   FIRST  an extended regex: the racecheck cases it matches run first,
+#       after the long ones (default: none)
 #   MEMCHECK_MATCH  an extended regex: memcheck only the cases it matches
 #       (default ".": all, and test_cuda_backend)
 #   EXTRA  more processes, one a line: "LOG|TOOL|ENV|CASE" (TOOL memcheck,
@@ -29,6 +31,7 @@ TOTAL=${TOTAL:-560}
 LONG=${LONG:-batch equals single runs, Gauss-Seidel}
 RACECHECK_KERNELS=${RACECHECK_KERNELS:-fused_kernel cub}
 MEMCHECK_MATCH=${MEMCHECK_MATCH:-.}
+FIRST=${FIRST:-^$}
 OUT=${OUT:-/tmp/tryon-sanitize}
 LOGS=/tmp/tryon-sanitize-logs
 rm -rf "$LOGS"; mkdir -p "$LOGS" "$OUT"
@@ -71,8 +74,13 @@ for i in "${!cases[@]}"; do
   [[ ${cases[$i]} == *"$LONG"* ]] && echo "racecheck-$((i + 1))|racecheck|$LONG_LIMIT||${cases[$i]}" >> "$jobs"
 done
 echo "plain-all|plain|$LIMIT||" >> "$jobs"
-for i in "${!cases[@]}"; do
-  [[ ${cases[$i]} == *"$LONG"* ]] || echo "racecheck-$((i + 1))|racecheck|$LIMIT||${cases[$i]}" >> "$jobs"
+# The other racecheck cases, those that match FIRST ahead of the rest.
+for first in 1 0; do
+  for i in "${!cases[@]}"; do
+    [[ ${cases[$i]} == *"$LONG"* ]] && continue
+    if grep -qE -- "$FIRST" <<< "${cases[$i]}"; then m=1; else m=0; fi
+    [ $m = $first ] && echo "racecheck-$((i + 1))|racecheck|$LIMIT||${cases[$i]}" >> "$jobs"
+  done
 done
 echo "racecheck-backend|racecheck|$LIMIT||backend" >> "$jobs"
 for i in "${!cases[@]}"; do
