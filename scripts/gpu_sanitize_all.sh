@@ -17,6 +17,7 @@
 #       TOTAL (default 560): seconds for all of them
 #   FIRST  an extended regex: the racecheck cases it matches run first,
 #       after the long ones (default: none)
+#   SKIP  an extended regex: racecheck leaves out the cases it matches
 #   MEMCHECK_MATCH  an extended regex: memcheck only the cases it matches
 #       (default ".": all, and test_cuda_backend)
 #   EXTRA  more processes, one a line: "LOG|TOOL|ENV|CASE" (TOOL memcheck,
@@ -32,6 +33,7 @@ LONG=${LONG:-batch equals single runs, Gauss-Seidel}
 RACECHECK_KERNELS=${RACECHECK_KERNELS:-fused_kernel cub}
 MEMCHECK_MATCH=${MEMCHECK_MATCH:-.}
 FIRST=${FIRST:-^$}
+SKIP=${SKIP:-^$}
 OUT=${OUT:-/tmp/tryon-sanitize}
 LOGS=/tmp/tryon-sanitize-logs
 rm -rf "$LOGS"; mkdir -p "$LOGS" "$OUT"
@@ -71,13 +73,15 @@ mapfile -t cases < <("$T" '[cuda]' --list-test-names-only | grep -v '^$')
 jobs=$LOGS/jobs.txt
 : > "$jobs"
 for i in "${!cases[@]}"; do
-  [[ ${cases[$i]} == *"$LONG"* ]] && echo "racecheck-$((i + 1))|racecheck|$LONG_LIMIT||${cases[$i]}" >> "$jobs"
+  [[ ${cases[$i]} == *"$LONG"* ]] && ! grep -qE -- "$SKIP" <<< "${cases[$i]}" &&
+    echo "racecheck-$((i + 1))|racecheck|$LONG_LIMIT||${cases[$i]}" >> "$jobs"
 done
 echo "plain-all|plain|$LIMIT||" >> "$jobs"
 # The other racecheck cases, those that match FIRST ahead of the rest.
 for first in 1 0; do
   for i in "${!cases[@]}"; do
     [[ ${cases[$i]} == *"$LONG"* ]] && continue
+    grep -qE -- "$SKIP" <<< "${cases[$i]}" && continue
     if grep -qE -- "$FIRST" <<< "${cases[$i]}"; then m=1; else m=0; fi
     [ $m = $first ] && echo "racecheck-$((i + 1))|racecheck|$LIMIT||${cases[$i]}" >> "$jobs"
   done
