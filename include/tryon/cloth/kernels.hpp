@@ -616,7 +616,7 @@ template <class Integrator>
 struct JacobiSubstep {
   // Entries a gather batch (below). On the GPU, 8 keep that many
   // independent loads in flight; the CPU's out-of-order cores need no batch,
-  // and there the batched loop ran a third more instructions in this stage
+  // and there the batched loop ran a quarter more instructions in this stage
   // (callgrind). Either size sums the same steps in the same order.
 #if defined(__CUDA_ARCH__)
   static constexpr int kGatherBatch = 8;
