@@ -19,7 +19,8 @@
 #       after the long ones (default: none)
 #   SKIP  an extended regex: racecheck leaves out the cases it matches
 #   MEMCHECK_MATCH  an extended regex: memcheck only the cases it matches
-#       (default ".": all, and test_cuda_backend)
+#       (default ".": all, and test_cuda_backend); the cases SKIP and
+#       MEMCHECK_MATCH leave out are printed as "NOT RACECHECKED/MEMCHECKED"
 #   EXTRA  more processes, one a line: "LOG|TOOL|ENV|CASE" (TOOL memcheck,
 #       racecheck or plain; ENV one VAR=value or empty)
 set -u
@@ -95,6 +96,13 @@ while IFS='|' read -r log tool env name; do
   [ -n "$log" ] && echo "$log|$tool|$LIMIT|$env|$name" >> "$jobs"
 done <<< "${EXTRA:-}"
 echo "$(wc -l < "$jobs") processes, $JOBS at a time; racecheck instruments: $RACECHECK_KERNELS"
+# Name what SKIP and MEMCHECK_MATCH left out, so a narrowed pass never reads
+# as the whole set.
+for c in "${cases[@]}"; do
+  grep -qE -- "$SKIP" <<< "$c" && echo "NOT RACECHECKED (SKIP): $c"
+  grep -qE -- "$MEMCHECK_MATCH" <<< "$c" || echo "NOT MEMCHECKED (MEMCHECK_MATCH): $c"
+done
+[ "$MEMCHECK_MATCH" = . ] || echo "NOT MEMCHECKED (MEMCHECK_MATCH): test_cuda_backend"
 
 start=$(date +%s)
 timeout "$TOTAL" xargs -a "$jobs" -P "$JOBS" -d '\n' -n 1 \
