@@ -17,10 +17,10 @@
 #       TOTAL (default 560): seconds for all of them
 #   FIRST  an extended regex: the racecheck cases it matches run first,
 #       after the long ones (default: none)
+#   RACECHECK_MATCH, MEMCHECK_MATCH  extended regexes: racecheck, memcheck
+#       only the cases each matches (default ".": all, and test_cuda_backend)
 #   SKIP  an extended regex: racecheck leaves out the cases it matches
-#   MEMCHECK_MATCH  an extended regex: memcheck only the cases it matches
-#       (default ".": all, and test_cuda_backend); the cases SKIP and
-#       MEMCHECK_MATCH leave out are printed as "NOT RACECHECKED/MEMCHECKED"
+#   The cases left out are printed as "NOT RACECHECKED/MEMCHECKED".
 #   EXTRA  more processes, one a line: "LOG|TOOL|ENV|CASE" (TOOL memcheck,
 #       racecheck or plain; ENV one VAR=value or empty)
 set -u
@@ -32,6 +32,7 @@ LONG_LIMIT=${LONG_LIMIT:-540}
 TOTAL=${TOTAL:-560}
 LONG=${LONG:-batch equals single runs, Gauss-Seidel}
 RACECHECK_KERNELS=${RACECHECK_KERNELS:-fused_kernel cub}
+RACECHECK_MATCH=${RACECHECK_MATCH:-.}
 MEMCHECK_MATCH=${MEMCHECK_MATCH:-.}
 FIRST=${FIRST:-^$}
 SKIP=${SKIP:-^$}
@@ -71,10 +72,11 @@ export T TB RACECHECK_KERNELS LOGS
 # The job list, "LOG|TOOL|LIMIT|ENV|CASE" a line: the long racecheck cases
 # first, then the other racecheck cases, the memcheck cases, the extras.
 mapfile -t cases < <("$T" '[cuda]' --list-test-names-only | grep -v '^$')
+racechecked() { grep -qE -- "$RACECHECK_MATCH" <<< "$1" && ! grep -qE -- "$SKIP" <<< "$1"; }
 jobs=$LOGS/jobs.txt
 : > "$jobs"
 for i in "${!cases[@]}"; do
-  [[ ${cases[$i]} == *"$LONG"* ]] && ! grep -qE -- "$SKIP" <<< "${cases[$i]}" &&
+  [[ ${cases[$i]} == *"$LONG"* ]] && racechecked "${cases[$i]}" &&
     echo "racecheck-$((i + 1))|racecheck|$LONG_LIMIT||${cases[$i]}" >> "$jobs"
 done
 echo "plain-all|plain|$LIMIT||" >> "$jobs"
@@ -82,12 +84,12 @@ echo "plain-all|plain|$LIMIT||" >> "$jobs"
 for first in 1 0; do
   for i in "${!cases[@]}"; do
     [[ ${cases[$i]} == *"$LONG"* ]] && continue
-    grep -qE -- "$SKIP" <<< "${cases[$i]}" && continue
+    racechecked "${cases[$i]}" || continue
     if grep -qE -- "$FIRST" <<< "${cases[$i]}"; then m=1; else m=0; fi
     [ $m = $first ] && echo "racecheck-$((i + 1))|racecheck|$LIMIT||${cases[$i]}" >> "$jobs"
   done
 done
-echo "racecheck-backend|racecheck|$LIMIT||backend" >> "$jobs"
+[ "$RACECHECK_MATCH" = . ] && echo "racecheck-backend|racecheck|$LIMIT||backend" >> "$jobs"
 for i in "${!cases[@]}"; do
   grep -qE -- "$MEMCHECK_MATCH" <<< "${cases[$i]}" && echo "memcheck-$((i + 1))|memcheck|$LIMIT||${cases[$i]}" >> "$jobs"
 done
@@ -96,12 +98,12 @@ while IFS='|' read -r log tool env name; do
   [ -n "$log" ] && echo "$log|$tool|$LIMIT|$env|$name" >> "$jobs"
 done <<< "${EXTRA:-}"
 echo "$(wc -l < "$jobs") processes, $JOBS at a time; racecheck instruments: $RACECHECK_KERNELS"
-# Name what SKIP and MEMCHECK_MATCH left out, so a narrowed pass never reads
-# as the whole set.
+# Name what was left out, so a narrowed pass never reads as the whole set.
 for c in "${cases[@]}"; do
-  grep -qE -- "$SKIP" <<< "$c" && echo "NOT RACECHECKED (SKIP): $c"
+  racechecked "$c" || echo "NOT RACECHECKED (RACECHECK_MATCH, SKIP): $c"
   grep -qE -- "$MEMCHECK_MATCH" <<< "$c" || echo "NOT MEMCHECKED (MEMCHECK_MATCH): $c"
 done
+[ "$RACECHECK_MATCH" = . ] || echo "NOT RACECHECKED (RACECHECK_MATCH): test_cuda_backend"
 [ "$MEMCHECK_MATCH" = . ] || echo "NOT MEMCHECKED (MEMCHECK_MATCH): test_cuda_backend"
 
 start=$(date +%s)
