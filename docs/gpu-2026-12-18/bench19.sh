@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# Run 19's benchmarks: the batch (and the Rumba frames) of the shipped code
+# against f77e5aa, in turn in one call, on benchmarks built off the device
+# and carried in .prebuilt (bench_cuda, base/bench_cuda and base's
+# libtryon_cuda.so). The binaries name their data by the absolute paths of
+# the machine that built them (/work/main/build/data, /work/main/examples);
+# this script makes those paths here. Run from the repository root.
+set -u
+R=$(pwd -P) L=$(pwd -P)/.prebuilt M=/work/main
+[ -e $M ] || { mkdir -p /work && ln -s "$R" $M; }
+[ "$(cd $M && pwd -P)" = "$R" ] || { echo "bench19: $M is not this tree"; exit 1; }
+mkdir -p /tmp/deps; for f in .deps/*.deb; do dpkg -x "$f" /tmp/deps; done
+D=/tmp/deps/usr/lib/x86_64-linux-gnu
+[ -f $M/build/data/rumba/shell0.obj ] || cmake -DSRC=$M/data/cipc -DDEST=$M/build/data -P $M/cmake/unpack_scene.cmake || exit 1
+mkdir -p $M/.base/build && ln -sfn $M/build/data $M/.base/build/data && ln -sfn $M/examples $M/.base/examples
+OUTD=${OUT:-/tmp}/bench19; mkdir -p "$OUTD"
+FILTER=${FILTER:-Batch}
+for round in 1 2; do
+  for v in head base; do
+    if [ $v = head ]; then lib=$L bin=$L/bench_cuda; else lib=$L/base bin=$L/base/bench_cuda; fi
+    LD_LIBRARY_PATH=$lib:$D timeout ${BENCH_TIMEOUT:-120} $bin --benchmark_filter="$FILTER" \
+      --benchmark_repetitions=3 --benchmark_report_aggregates_only=true > "$OUTD/$v-$round.txt" 2>&1
+    echo "$v round $round: exit $?"
+    grep -E "median|device|rror" "$OUTD/$v-$round.txt"
+  done
+done
