@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Run 19's benchmarks: the batch (and the Rumba frames) of the shipped code
-# against f77e5aa, in turn in one call, on benchmarks built off the device
+# Run 19's benchmarks: the shipped code's against f77e5aa's (those FILTER
+# matches, default the batches), in turn, twice, in one call, on benchmarks built off the device
 # and carried in .prebuilt (bench_cuda, base/bench_cuda and base's
 # libtryon_cuda.so). The binaries name their data by the absolute paths of
 # the machine that built them (/work/main/build/data, /work/main/examples);
@@ -12,7 +12,10 @@ R=$(pwd -P) L=$(pwd -P)/.prebuilt M=/work/main
 mkdir -p /tmp/deps; for f in .deps/*.deb; do dpkg -x "$f" /tmp/deps; done
 D=/tmp/deps/usr/lib/x86_64-linux-gnu
 [ -f $M/build/data/rumba/shell0.obj ] || cmake -DSRC=$M/data/cipc -DDEST=$M/build/data -P $M/cmake/unpack_scene.cmake || exit 1
-mkdir -p $M/.base/build && ln -sfn $M/build/data $M/.base/build/data && ln -sfn $M/examples $M/.base/examples
+# f77e5aa's binaries read .base/build/data and .base/examples (the same scene).
+mkdir -p $M/.base/build
+[ -e $M/.base/build/data ] || ln -s $M/build/data $M/.base/build/data
+[ -e $M/.base/examples ] || ln -s $M/examples $M/.base/examples
 OUTD=${OUT:-/tmp}/bench19; mkdir -p "$OUTD"
 FILTER=${FILTER:-Batch}
 for round in 1 2; do
