@@ -149,6 +149,14 @@ if(TRYON_BUILD_TESTS)
   tryon_bad_input(drape_scene_unknown_key "typo_scene.json: unknown key 'thicknes' in the scene"
                   --scene ${data}/typo_scene.json)
   tryon_bad_input(drape_scene_missing "/nonexistent.json: no such file" --scene /nonexistent.json)
+  tryon_bad_input(drape_scene_garment_flag "--garment-offset describes a --garment file; with --scene, set it"
+                  --scene ${scenes}/rumba_dress.json --garment-offset 0,0.1,0)
+  tryon_bad_input(drape_negative_weld "--weld: Value -1 not in range" ${rumba} --garment ${data}/small_garment.obj --weld -1)
+  # The attachment flags override each garment of a scene (the shipped one attaches 2,620 vertices).
+  add_test(NAME drape_scene_attach_flags COMMAND ${drape} --scene ${scenes}/rumba_dress.json --backend cpu
+           --attach-above 1.3 --frames 2 --no-frames --out ${CMAKE_CURRENT_BINARY_DIR}/attach-out)
+  set_tests_properties(drape_scene_attach_flags PROPERTIES LABELS cpu
+                       PASS_REGULAR_EXPRESSION "851 stitches, 17 attached.*checks: passed")
   # --backend cuda: runs where a GPU is, and elsewhere says why it cannot (never a crash).
   if(TRYON_HAVE_CUDA)
     set(no_gpu "checks: passed|tryon-drape: error: tryon: CUDA call failed: .*")

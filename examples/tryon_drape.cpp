@@ -185,9 +185,11 @@ int main(int argc, char** argv) {
   app.add_option("--stitches", flag_garment.stitches, "OBJ with `stitch a b c ratio` lines (0-based) that sew the panels");
   app.add_option("--rest-shape", flag_garment.rest_shape, "Mesh with the garment's rest (pattern) shape");
   app.add_option("--attach-within", flag_garment.attach_within,
-                 "Attach garment vertices closer than this (m) to the body at frame 0 (0: none)");
-  app.add_option("--attach-above", flag_garment.attach_above, "Only attach vertices at least this high (y, m)");
-  app.add_option("--weld", flag_garment.weld, "Merge garment vertices closer than this (m); 0 keeps panels apart");
+                 "Attach garment vertices closer than this (m) to the body at frame 0 (0: none; with --scene, every garment)")
+      ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--attach-above", flag_garment.attach_above, "Only attach vertices at least this high (y, m; with --scene, every garment)");
+  app.add_option("--weld", flag_garment.weld, "Merge garment vertices closer than this (m); 0 keeps panels apart (with --scene, every garment)")
+      ->check(CLI::Range(0.0, 1.0));
   app.add_option("--frames", frames, "Number of body frames to use (0: all)");
   app.add_option("--loop", o.loop, "Run this many frames, looping the body (a sequence back and forth)");
   app.add_option("--fps", fps, "Body frame rate");
@@ -232,7 +234,16 @@ int main(int argc, char** argv) {
     if (!o.scene.empty()) {
       if (flag_body || !flag_garment.mesh.empty())
         throw InputError("give either --scene or --body-sequence/--body-gltf with --garment, not both");
+      // These describe one garment file; a scene names its own files.
+      for (const char* f : {"--garment-vertices", "--garment-offset", "--stitches", "--rest-shape"})
+        if (app.count(f) > 0)
+          throw InputError(std::string(f) + " describes a --garment file; with --scene, set it in the scene's garments");
       scene = io::load_scene(o.scene, o.data_dir);
+      for (io::GarmentSource& g : scene.garments) {  // these apply to every garment of the scene
+        if (app.count("--attach-within") > 0) g.attach_within = flag_garment.attach_within;
+        if (app.count("--attach-above") > 0) g.attach_above = flag_garment.attach_above;
+        if (app.count("--weld") > 0) g.weld = flag_garment.weld;
+      }
     } else {
       if (!flag_body || flag_garment.mesh.empty())
         throw InputError("give --scene, or a body (--body-sequence or --body-gltf) and --garment");
