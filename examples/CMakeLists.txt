@@ -125,6 +125,11 @@ if(TRYON_BUILD_TESTS)
   add_test(NAME drape_png_shows_both COMMAND check_png ${CMAKE_CURRENT_BINARY_DIR}/png-out/frame_0002.png 320 400)
   set_tests_properties(drape_png PROPERTIES LABELS cpu FIXTURES_SETUP drape_png)
   set_tests_properties(drape_png_shows_both PROPERTIES LABELS cpu FIXTURES_REQUIRED drape_png)
+  # A frame that the run does not reach is an error, not a missing picture.
+  add_test(NAME drape_png_frame_not_simulated COMMAND ${drape} --scene ${scenes}/rumba_dress.json --frames 4
+           --png-frames 1,5 --no-frames --out ${CMAKE_CURRENT_BINARY_DIR}/png5-out)
+  set_tests_properties(drape_png_frame_not_simulated PROPERTIES LABELS cpu
+                       PASS_REGULAR_EXPRESSION "--png-frames: frame 5 is not simulated \\(frames 1 to 3\\)")
   endif()
   # Bad input: each gives a clear error naming the file and the problem.
   set(data ${PROJECT_SOURCE_DIR}/tests/data)
@@ -151,6 +156,8 @@ if(TRYON_BUILD_TESTS)
   tryon_bad_input(drape_scene_missing "/nonexistent.json: no such file" --scene /nonexistent.json)
   tryon_bad_input(drape_scene_garment_flag "--garment-offset describes a --garment file; with --scene, set it"
                   --scene ${scenes}/rumba_dress.json --garment-offset 0,0.1,0)
+  tryon_bad_input(drape_too_many_frames "rumba_dress.json: 500 frames asked for, but the body has 121 from frame 0"
+                  --scene ${scenes}/rumba_dress.json --frames 500 --no-frames --out ${CMAKE_CURRENT_BINARY_DIR}/long-out)
   tryon_bad_input(drape_negative_weld "--weld: Value -1 not in range" ${rumba} --garment ${data}/small_garment.obj --weld -1)
   # The attachment flags override each garment of a scene (the shipped one attaches 2,620 vertices).
   add_test(NAME drape_scene_attach_flags COMMAND ${drape} --scene ${scenes}/rumba_dress.json --backend cpu

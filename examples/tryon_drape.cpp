@@ -275,6 +275,10 @@ int main(int argc, char** argv) {
     }
 
     const BodyFrames body(scene, o.loop);
+    for (int k : o.png_frames)  // frame 0 is the start pose; frames 1 to count - 1 are simulated
+      if (k < 1 || k >= body.count())
+        throw InputError("--png-frames: frame " + std::to_string(k) + " is not simulated (frames 1 to " +
+                         std::to_string(body.count() - 1) + ")");
     const std::vector<Vec3> pose0 = body.vertices(0);
     const ClothSetup cloth = build_cloth(scene, pose0, body.triangles());
     std::filesystem::create_directories(o.out);

@@ -44,7 +44,11 @@ class BodyFrames {
       throw InputError(s.path + ": frames.first is " + std::to_string(first_) + " but the body has " +
                        std::to_string(available_) + " frames");
     count_ = available_ - first_;
-    if (s.frame_count > 0) count_ = std::min(count_, s.frame_count);
+    if (s.frame_count > count_ && loop <= 0)  // never cut a run short without saying so
+      throw InputError(s.path + ": " + std::to_string(s.frame_count) + " frames asked for, but the body has " +
+                       std::to_string(count_) + " from frame " + std::to_string(first_) +
+                       " (a loop runs longer: tryon-drape --loop)");
+    if (s.frame_count > 0) count_ = s.frame_count;
     if (loop > 0) count_ = loop;  // looped: the sequence back and forth, the glTF cycle over and over
     if (count_ < 2) throw InputError(s.path + ": need at least two body frames");
     if (loop > 0 && !gltf_)  // read every frame now, so that memory stays flat during the run
