@@ -7,6 +7,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <functional>
 #include <filesystem>
 #include <fstream>
@@ -161,6 +162,22 @@ Totals run(Sim& sim, const Options& o, const BodyFrames& body, const TriMesh& cl
   return t;
 }
 
+// A number flag's sign, with a message that says what is wanted (CLI11's own
+// range checks print the whole range of the type). Text that is no number is
+// left to the conversion, which reports it.
+CLI::Validator sign_check(bool zero_allowed) {
+  const std::string want = zero_allowed ? ">= 0" : "> 0";
+  return CLI::Validator(
+      [=](std::string& text) {
+        char* end = nullptr;
+        const double v = std::strtod(text.c_str(), &end);
+        if (end == text.c_str() || *end != '\0') return std::string();
+        return (zero_allowed ? v >= 0 : v > 0) ? std::string() : "must be " + want + ", got " + text;
+      },
+      "NUMBER " + want);
+}
+const CLI::Validator non_negative = sign_check(true), positive = sign_check(false);
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -190,12 +207,14 @@ int main(int argc, char** argv) {
   app.add_option("--attach-above", flag_garment.attach_above, "Only attach vertices at least this high (y, m; with --scene, every garment)");
   app.add_option("--weld", flag_garment.weld, "Merge garment vertices closer than this (m); 0 keeps panels apart (with --scene, every garment)")
       ->check(CLI::Range(0.0, 1.0));
-  app.add_option("--frames", frames, "Number of body frames to use (0: all)");
-  app.add_option("--loop", o.loop, "Run this many frames, looping the body (a sequence back and forth)");
-  app.add_option("--fps", fps, "Body frame rate");
+  app.add_option("--frames", frames, "Number of body frames to use (0: all)")->check(non_negative);
+  app.add_option("--loop", o.loop, "Run this many frames, looping the body (a sequence back and forth)")
+      ->check(non_negative);
+  app.add_option("--fps", fps, "Body frame rate")->check(positive);
   app.add_option("--iterations", iterations, "Iterations per frame");
   app.add_option("--thickness", thickness, "Cloth-body distance kept (m)");
-  app.add_option("--contact-refreshes", contact_refreshes, "Times the contact candidates are found again in a frame");
+  app.add_option("--contact-refreshes", contact_refreshes, "Times the contact candidates are found again in a frame")
+      ->check(non_negative);
   app.add_option("--frame-path", frame_path, "GPU frame path: automatic, multi_kernel or fused (SimParams::frame_path)")
       ->check(CLI::IsMember({"automatic", "multi_kernel", "fused"}));
   app.add_option("--solver", solver, "Constraint solver: gauss_seidel or jacobi (SimParams::solver)")
@@ -211,7 +230,8 @@ int main(int argc, char** argv) {
   app.add_option("--gltf", o.gltf, "Write the cloth and body animation to this binary glTF (.glb) file");
   app.add_option("--png-frames", o.png_frames, "Render these frames to OUT/frame_NNNN.png (comma-separated)")
       ->delimiter(',');
-  app.add_option("--png-size", o.png_width, "Width of the PNG previews (the height is 1.25 times it)");
+  app.add_option("--png-size", o.png_width, "Width of the PNG previews (the height is 1.25 times it)")
+      ->check(CLI::Range(16, 8192));
   app.add_option("--metrics-csv", o.metrics_csv, "Write per-frame times and quality to this CSV file");
   app.add_flag("--write-body", o.write_body, "Also write the body per frame");
   app.add_flag("--resolve-initial", resolve_initial, "Push garment vertices that start inside the body out");
@@ -220,11 +240,13 @@ int main(int argc, char** argv) {
                "Exit with 1 unless: 0 vertices inside at every frame, max depth <= thickness/2, mean strain <= 2 %, "
                "max strain <= 10 %, stitch gap <= 2 x thickness; always checked: no NaN, no vertex faster than "
                "50 m/s, cloth within the body's box grown by 0.5 m");
-  app.add_option("--check-inside", o.check_inside, "Fail if more vertices than this are inside at any frame");
-  app.add_option("--check-depth", o.check_depth, "Fail if the penetration exceeds this (m)");
-  app.add_option("--check-mean-strain", o.check_mean_strain, "Fail if a frame's mean edge strain exceeds this");
-  app.add_option("--check-max-strain", o.check_max_strain, "Fail if any edge strain exceeds this");
-  app.add_option("--check-seam-gap", o.check_seam_gap, "Fail if a stitch opens wider than this (m)");
+  app.add_option("--check-inside", o.check_inside, "Fail if more vertices than this are inside at any frame")
+      ->check(non_negative);
+  app.add_option("--check-depth", o.check_depth, "Fail if the penetration exceeds this (m)")->check(non_negative);
+  app.add_option("--check-mean-strain", o.check_mean_strain, "Fail if a frame's mean edge strain exceeds this")
+      ->check(non_negative);
+  app.add_option("--check-max-strain", o.check_max_strain, "Fail if any edge strain exceeds this")->check(non_negative);
+  app.add_option("--check-seam-gap", o.check_seam_gap, "Fail if a stitch opens wider than this (m)")->check(non_negative);
   CLI11_PARSE(app, argc, argv);
   try {
 #ifndef TRYON_HAVE_OSMESA
@@ -254,12 +276,13 @@ int main(int argc, char** argv) {
       scene.path = "the command line";
       scene.garments = {flag_garment};
     }
-    if (frames > 0) scene.frame_count = frames;
+    if (app.count("--frames") > 0) scene.frame_count = frames;
     if (fps > 0.f) scene.fps = fps;
-    if (iterations > 0) scene.iterations = iterations;
-    if (thickness > 0.f) scene.thickness = thickness;
-    if (relaxation > 0.f) scene.relaxation = relaxation;
-    if (contact_refreshes >= 0) scene.contact_refreshes = contact_refreshes;
+    // Given values go on to SimParams::validate, which names what is wrong.
+    if (app.count("--iterations") > 0) scene.iterations = iterations;
+    if (app.count("--thickness") > 0) scene.thickness = thickness;
+    if (app.count("--relaxation") > 0) scene.relaxation = relaxation;
+    if (app.count("--contact-refreshes") > 0) scene.contact_refreshes = contact_refreshes;
     if (!frame_path.empty()) scene.frame_path = frame_path;
     if (!solver.empty()) scene.solver = solver;
     if (!material.empty()) scene.material = material;
