@@ -162,6 +162,8 @@ if(TRYON_BUILD_TESTS)
   tryon_bad_input(drape_negative_fps "--fps: must be > 0, got -3" --scene ${scenes}/rumba_dress.json --fps -3)
   tryon_bad_input(drape_bad_iterations "SimParams: iterations must be in \\[1, 10000\\], got -5"
                   --scene ${scenes}/rumba_dress.json --iterations -5 --frames 2 --no-frames --out ${CMAKE_CURRENT_BINARY_DIR}/it-out)
+  tryon_bad_input(drape_frames_and_loop "give --frames or --loop, not both" --scene ${scenes}/rumba_dress.json
+                  --frames 4 --loop 10)
   tryon_bad_input(drape_negative_weld "--weld: Value -1 not in range" ${rumba} --garment ${data}/small_garment.obj --weld -1)
   # The attachment flags override each garment of a scene (the shipped one attaches 2,620 vertices).
   add_test(NAME drape_scene_attach_flags COMMAND ${drape} --scene ${scenes}/rumba_dress.json --backend cpu

@@ -276,6 +276,7 @@ int main(int argc, char** argv) {
       scene.path = "the command line";
       scene.garments = {flag_garment};
     }
+    if (app.count("--frames") > 0 && o.loop > 0) throw InputError("give --frames or --loop, not both");
     if (app.count("--frames") > 0) scene.frame_count = frames;
     if (fps > 0.f) scene.fps = fps;
     // Given values go on to SimParams::validate, which names what is wrong.
