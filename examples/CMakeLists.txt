@@ -62,6 +62,13 @@ if(TRYON_BUILD_TESTS)
   # The batch example: on the CPU where there is no GPU (CI), on the GPU otherwise.
   add_test(NAME example_drape_batch COMMAND example_drape_batch 3 10)
   set_tests_properties(example_drape_batch PROPERTIES PASS_REGULAR_EXPRESSION "3 pairs x 10 frames.*pair 2: inside 0")
+  add_test(NAME example_drape_batch_usage COMMAND example_drape_batch 3x 10)
+  set_tests_properties(example_drape_batch_usage PROPERTIES LABELS cpu PASS_REGULAR_EXPRESSION "usage: example_drape_batch")
+  add_test(NAME example_compare_solvers COMMAND example_compare_solvers 5)
+  set_tests_properties(example_compare_solvers PROPERTIES LABELS cpu
+                       PASS_REGULAR_EXPRESSION "5 iterations a frame.*gauss_seidel.*draped on a sphere +jacobi")
+  add_test(NAME example_compare_solvers_usage COMMAND example_compare_solvers x)
+  set_tests_properties(example_compare_solvers_usage PROPERTIES LABELS cpu PASS_REGULAR_EXPRESSION "usage: example_compare_solvers")
   if(TRYON_HAVE_CUDA)
     # The shipped scene on the GPU by each frame path, with the CPU test's checks.
     foreach(path fused multi_kernel)

@@ -33,13 +33,18 @@ void report(const char* scene, const SimParams& p, Sim& sim, const MatrixX3f& bo
 }  // namespace
 
 int main(int argc, char** argv) {
-  const int iterations = argc > 1 ? std::atoi(argv[1]) : 25;
-  std::printf("%d iterations a frame\n%-22s %-13s %10s %11s %10s %10s %7s %9s\n", iterations, "scene", "solver",
+  char* end = nullptr;
+  const long iterations = argc > 1 ? std::strtol(argv[1], &end, 10) : 25;
+  if (argc > 2 || (argc > 1 && *end != '\0') || iterations < 1 || iterations > 10000) {
+    std::fprintf(stderr, "usage: example_compare_solvers [iterations, 1 to 10000]\n");
+    return 2;
+  }
+  std::printf("%ld iterations a frame\n%-22s %-13s %10s %11s %10s %10s %7s %9s\n", iterations, "scene", "solver",
               "relaxation", "strain mean", "p99 (%)", "max (%)", "inside", "ms/frame");
   for (Solver solver : {Solver::gauss_seidel, Solver::jacobi}) {
     SimParams p;
     p.solver = solver;
-    p.iterations = iterations;
+    p.iterations = static_cast<int>(iterations);
     const MatrixX3f no_body(0, 3);
     {
       const int n = 20;

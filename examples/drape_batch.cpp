@@ -57,9 +57,16 @@ struct CpuBatch {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const int pairs = argc > 1 ? std::atoi(argv[1]) : 8, frames = argc > 2 ? std::atoi(argv[2]) : 40;
-  if (pairs < 1 || frames < 1) {
-    std::fprintf(stderr, "usage: example_drape_batch [pairs >= 1] [frames >= 1]\n");
+  // Whole numbers only: "3x" or "x" is a usage error, not 3 or 0.
+  const auto count = [&](int i, long fallback) {
+    if (argc <= i) return fallback;
+    char* end = nullptr;
+    const long v = std::strtol(argv[i], &end, 10);
+    return *end == '\0' && end != argv[i] && v <= 1000000 ? v : 0L;
+  };
+  const int pairs = static_cast<int>(count(1, 8)), frames = static_cast<int>(count(2, 40));
+  if (argc > 3 || pairs < 1 || frames < 1) {
+    std::fprintf(stderr, "usage: example_drape_batch [pairs, 1 to 10^6] [frames, 1 to 10^6]\n");
     return 2;
   }
   const TriMesh sphere = make_sphere({0, 0, 0}, 0.3f, 48, 24);
