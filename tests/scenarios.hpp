@@ -204,6 +204,61 @@ void attachment() {
   }
 }
 
+// Attached vertices in a crease: bound 2 mm above the top of a lower box,
+// they end 0.5 mm inside an upper box that comes down onto them, by less
+// than the thickness, so each substep pushes them back out of it. The
+// contact candidates must be found where each substep places them, not
+// where the push left them (nearer the lower box), or the last substep's
+// collision tests the lower box alone and leaves them inside the upper one.
+template <class Sim>
+void attached_crease(const SimParams& base = SimParams{}) {
+  const float bound_height = 0.002f, depth = 0.0005f;
+  const TriMesh lower = make_box({-0.1f, -0.1f, -0.1f}, {0.1f, 0.f, 0.1f}, 2);
+  auto bodies = [&](float upper_bottom) {
+    TriMesh m = lower;
+    const TriMesh upper = make_box({-0.1f, upper_bottom, -0.1f}, {0.1f, upper_bottom + 0.1f, 0.1f}, 2);
+    const int base_index = static_cast<int>(m.vertices.size());
+    m.vertices.insert(m.vertices.end(), upper.vertices.begin(), upper.vertices.end());
+    for (Tri t : upper.triangles) m.triangles.push_back({t.a + base_index, t.b + base_index, t.c + base_index});
+    return m;
+  };
+  const TriMesh apart = bodies(0.01f), closed = bodies(bound_height - depth);
+  const TriMesh cloth = make_grid(4, 4, 0.08f, 0.08f, bound_height);
+  Garment g = garment_of(cloth);
+  // Bind every cloth vertex to the lower box's top face (normal +y) under it.
+  for (int i = 0; i < static_cast<int>(cloth.vertices.size()); ++i) {
+    const Vec3 p = cloth.vertices[i];
+    for (int t = 0; t < static_cast<int>(lower.triangles.size()); ++t) {
+      const Tri f = lower.triangles[t];
+      const Vec3 a = lower.vertices[f.a], b = lower.vertices[f.b], c = lower.vertices[f.c];
+      float u, v, w;
+      if (triangle_normal(a, b, c).y < 0.99f || !project_barycentric(p, a, b, c, u, v, w)) continue;
+      if (u < 0.f || v < 0.f || w < 0.f) continue;
+      g.attachments.push_back({i, t, u, v, w, bound_height});
+      break;
+    }
+  }
+  REQUIRE(g.attachments.size() == cloth.vertices.size());
+  SimParams p = base;
+  p.thickness = 0.004f;
+  REQUIRE(depth < p.thickness);
+  Sim sim(g, body_of(apart), p);
+  sim.step(to_matrix(apart.vertices));
+  REQUIRE(sim.measure().inside == 0);
+  for (int f = 0; f < 3; ++f) {
+    sim.step(to_matrix(closed.vertices));
+    const QualityMetrics q = sim.measure();
+    REQUIRE(q.finite);
+    REQUIRE(q.inside == 0);
+    // Pushed out below the upper box, still above the lower one.
+    const MatrixX3f x = sim.positions();
+    for (Eigen::Index i = 0; i < x.rows(); ++i) {
+      REQUIRE(x(i, 1) > 0.f);
+      REQUIRE(x(i, 1) < bound_height - depth);
+    }
+  }
+}
+
 // The same input twice gives bitwise-identical output.
 template <class Sim>
 void determinism(const SimParams& p = SimParams{}) {

@@ -135,6 +135,11 @@ TEST_CASE("cuda: attachment", "[cuda]") {
   require_device();
   scenarios::attachment<GpuVerlet>();
 }
+TEST_CASE("cuda: attached vertices in a crease end outside the body", "[cuda]") {
+  require_device();
+  scenarios::attached_crease<GpuVerlet>();
+  scenarios::attached_crease<GpuVerlet>(scenarios::jacobi_params());
+}
 TEST_CASE("cuda: determinism", "[cuda]") {
   require_device();
   scenarios::determinism<GpuVerlet>();

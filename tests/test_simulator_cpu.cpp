@@ -75,6 +75,10 @@ TEST_CASE("cpu: feature points stop tunnelling under fast motion", "[sim]") {
   REQUIRE(without.below_plate > 200);  // of 625: the plate went through the cloth
 }
 TEST_CASE("cpu: attached vertices follow the body", "[sim]") { scenarios::attachment<CpuVerlet>(); }
+TEST_CASE("cpu: attached vertices in a crease end outside the body", "[sim]") {
+  scenarios::attached_crease<CpuVerlet>();
+  scenarios::attached_crease<CpuVerlet>(scenarios::jacobi_params());
+}
 TEST_CASE("cpu: two runs are bitwise equal", "[sim]") { scenarios::determinism<CpuVerlet>(); }
 TEST_CASE("cpu: bad input gives clear errors", "[sim]") { scenarios::bad_input<CpuVerlet>(); }
 TEST_CASE("cpu: stage times lie within the frame", "[sim]") { scenarios::stage_times<CpuVerlet>(true); }

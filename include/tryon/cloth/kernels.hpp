@@ -364,6 +364,7 @@ struct ContactCandidates {
   const Vec3* x_prev;
   const float* inv_mass;
   const Attachment* attach;  // attached vertices collide too (see Collide)
+  const Vec3* fixed_target;  // where an attached vertex is this frame (PlaceAttachments)
   BodyView body;
   View sbvh;
   float radius;
@@ -372,9 +373,14 @@ struct ContactCandidates {
   TRYON_HOT TRYON_HD void operator()(int i) const {
     const int previous = candidate[i];
     candidate[i] = -1;
-    if (inv_mass[i] == 0.f && attach[i].triangle < 0) return;  // pinned: placed by the user alone
-    const Vec3 p = x[i];
-    const float reach = radius + 1.5f * substeps * length(p - x_prev[i]);
+    const bool fixed = inv_mass[i] == 0.f;
+    if (fixed && attach[i].triangle < 0) return;  // pinned: placed by the user alone
+    // An attached vertex's collision is tested where each substep places it,
+    // not where the last collision pushed it (or, in a frame's first stage,
+    // where it was last frame): in a crease, the push can bring it nearer to
+    // the other side's triangles, which would hide the one it is inside.
+    const Vec3 p = fixed ? fixed_target[i] : x[i];
+    const float reach = radius + (fixed ? 0.f : 1.5f * substeps * length(p - x_prev[i]));
     // Last frame's candidate bounds the search: the nearest triangle is no
     // farther than it, so the answer is the same and the traversal shorter.
     float r2 = reach * reach;
