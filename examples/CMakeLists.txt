@@ -64,6 +64,9 @@ if(TRYON_BUILD_TESTS)
   set_tests_properties(example_drape_batch PROPERTIES PASS_REGULAR_EXPRESSION "3 pairs x 10 frames.*pair 2: inside 0")
   add_test(NAME example_drape_batch_usage COMMAND example_drape_batch 3x 10)
   set_tests_properties(example_drape_batch_usage PROPERTIES LABELS cpu PASS_REGULAR_EXPRESSION "usage: example_drape_batch")
+  # -4294967295 would wrap to 1 in an int.
+  add_test(NAME example_drape_batch_wrap COMMAND example_drape_batch -4294967295 10)
+  set_tests_properties(example_drape_batch_wrap PROPERTIES LABELS cpu PASS_REGULAR_EXPRESSION "usage: example_drape_batch")
   add_test(NAME example_compare_solvers COMMAND example_compare_solvers 5)
   set_tests_properties(example_compare_solvers PROPERTIES LABELS cpu
                        PASS_REGULAR_EXPRESSION "5 iterations a frame.*gauss_seidel.*draped on a sphere +jacobi")

@@ -62,7 +62,7 @@ int main(int argc, char** argv) {
     if (argc <= i) return fallback;
     char* end = nullptr;
     const long v = std::strtol(argv[i], &end, 10);
-    return *end == '\0' && end != argv[i] && v <= 1000000 ? v : 0L;
+    return *end == '\0' && end != argv[i] && v >= 1 && v <= 1000000 ? v : 0L;  // in range before the int cast
   };
   const int pairs = static_cast<int>(count(1, 8)), frames = static_cast<int>(count(2, 40));
   if (argc > 3 || pairs < 1 || frames < 1) {
