@@ -180,9 +180,10 @@ if(TRYON_BUILD_TESTS)
            --attach-above 1.3 --frames 2 --no-frames --out ${CMAKE_CURRENT_BINARY_DIR}/attach-out)
   set_tests_properties(drape_scene_attach_flags PROPERTIES LABELS cpu
                        PASS_REGULAR_EXPRESSION "851 stitches, 17 attached.*checks: passed")
-  # --backend cuda: runs where a GPU is, and elsewhere says why it cannot (never a crash).
+  # --backend cuda: runs where a GPU is, and elsewhere says why it cannot (never a crash,
+  # nor another CUDA call's failure).
   if(TRYON_HAVE_CUDA)
-    set(no_gpu "checks: passed|tryon-drape: error: tryon: CUDA call failed: .*")
+    set(no_gpu "checks: passed|tryon-drape: error: tryon: no usable CUDA device: [^\n]+")
   else()
     set(no_gpu "tryon-drape: error: tryon-drape was built without the CUDA backend")
   endif()

@@ -9,16 +9,7 @@
 namespace tryon {
 namespace cuda {
 
-bool available(std::string* reason) {
-  int count = 0;
-  const cudaError_t status = cudaGetDeviceCount(&count);
-  if (status != cudaSuccess || count == 0) {
-    cudaGetLastError();
-    if (reason) *reason = status == cudaSuccess ? "no CUDA device found" : cudaGetErrorString(status);
-    return false;
-  }
-  return true;
-}
+bool available(std::string* reason) { return cuda_detail::probe_device(reason); }
 
 std::size_t memory_in_use() { return cuda_detail::memory_account().in_use.load(); }
 void set_memory_limit(std::size_t bytes) { cuda_detail::memory_account().limit = bytes; }
@@ -31,6 +22,7 @@ void set_threads_per_block(int threads) {
 int threads_per_block() { return cuda_detail::threads_per_block_setting().load(); }
 
 std::string device_name() {
+  cuda_detail::require_device();
   int device = 0;
   TRYON_CUDA_CHECK(cudaGetDevice(&device));
   cudaDeviceProp prop{};

@@ -22,7 +22,8 @@ namespace cuda {
 
 // Whether a CUDA device is usable; if not, `reason` says why.
 bool available(std::string* reason = nullptr);
-// The name of the current device ("NVIDIA H100 80GB HBM3", ...).
+// The name of the current device ("NVIDIA H100 80GB HBM3", ...); throws
+// BackendError ("no usable CUDA device: ...") where none is.
 std::string device_name();
 // Device memory held by tryon's buffers (bytes), and a cap on it for the
 // whole program (0: none, the default). Past the cap, or when cudaMalloc

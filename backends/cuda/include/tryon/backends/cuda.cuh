@@ -51,6 +51,21 @@ inline std::atomic<int>& threads_per_block_setting() {
   static std::atomic<int> threads{0};
   return threads;
 }
+// Whether a CUDA device can be used; if not, `reason` says why. A failed
+// probe's error is cleared, so that later calls do not report it.
+inline bool probe_device(std::string* reason) {
+  int count = 0;
+  const cudaError_t status = cudaGetDeviceCount(&count);
+  if (status == cudaSuccess && count > 0) return true;
+  cudaGetLastError();
+  if (reason) *reason = status == cudaSuccess ? "no CUDA device found" : cudaGetErrorString(status);
+  return false;
+}
+// Throws BackendError("tryon: no usable CUDA device: <why>") unless one is.
+inline void require_device() {
+  std::string why;
+  if (!probe_device(&why)) throw BackendError("tryon: no usable CUDA device: " + why);
+}
 inline void* allocate(std::size_t bytes) {
   MemoryAccount& m = memory_account();
   const std::size_t limit = m.limit.load(), used = m.in_use.load();
@@ -276,13 +291,7 @@ class CudaBackend {
   };
 
   CudaBackend() {
-    int count = 0;
-    const cudaError_t status = cudaGetDeviceCount(&count);
-    if (status != cudaSuccess || count == 0) {
-      cudaGetLastError();  // clear the sticky error of a failed probe
-      throw BackendError(std::string("tryon: no usable CUDA device: ") +
-                         (status == cudaSuccess ? "no device found" : cudaGetErrorString(status)));
-    }
+    cuda_detail::require_device();
     // A blocking stream: synchronous copies on the legacy stream order after its work.
     TRYON_CUDA_CHECK(cudaStreamCreate(&lane_.stream));
     int device = 0, shared = 0;
