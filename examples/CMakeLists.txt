@@ -111,7 +111,9 @@ if(TRYON_BUILD_TESTS)
   add_test(NAME drape_cesiumman_skirt
     COMMAND ${drape} --scene ${scenes}/cesiumman_skirt.json --backend cpu --frames 13 --no-frames
             --out ${CMAKE_CURRENT_BINARY_DIR}/cesium-out --check-inside 25 --check-mean-strain 0.05)
-  set_tests_properties(drape_cesiumman_skirt PROPERTIES LABELS cpu PASS_REGULAR_EXPRESSION "skinned glTF.*checks: passed")
+  # CesiumMan's surfaces cross at frame 0 (the README says where that leaves cloth inside).
+  set_tests_properties(drape_cesiumman_skirt PROPERTIES LABELS cpu PASS_REGULAR_EXPRESSION
+                       "skinned glTF.*body at frame 0: 52 pairs of triangles pass through each other.*checks: passed")
   # The pattern rest shape: strain measured against dress_knife_stage.obj.
   add_test(NAME drape_rumba_pattern_rest
     COMMAND ${drape} --scene ${scenes}/rumba_dress_pattern.json --backend cpu --frames 3 --no-frames

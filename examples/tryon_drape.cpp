@@ -328,6 +328,9 @@ int main(int argc, char** argv) {
                 cloth.garment.attachments.size(), pose0.size(), body.triangles().size(),
                 body.skinned() ? "skinned glTF" : "mesh sequence", body.count(), body.fps(), backend.c_str(),
                 scene.integrator.c_str(), scene.solver.c_str(), scene.iterations, scene.thickness);
+    // Where the body's own surfaces cross, cloth between them is measured inside.
+    const std::string crossings = find_crossings(pose0, body.triangles()).warnings("  body at frame 0");
+    std::printf("%s", crossings.c_str());
     Totals t;
     std::string path_used;
     std::function<double()> device_mb = [] { return 0.0; };
@@ -339,7 +342,7 @@ int main(int argc, char** argv) {
       using Sim = std::remove_pointer_t<decltype(policies)>;
       Sim sim(cloth.garment, b, p);
       path_used = frame_path_name(sim.frame_path());
-      const std::string warnings = sim.garment_report().warnings("garment");
+      const std::string warnings = sim.garment_report().warnings("garment") + sim.body_report().warnings("body");
       if (!warnings.empty()) std::printf("warning: %s", warnings.c_str());
       t = run(sim, o, body, cloth.start, pose0, device_mb);
     };

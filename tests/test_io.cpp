@@ -142,6 +142,48 @@ TEST_CASE("validate_mesh: refuses bad indices and reports degenerate and non-man
   REQUIRE(clean.warnings("m").empty());
 }
 
+TEST_CASE("find_crossings: pairs of triangles that pass through each other", "[io]") {
+  // Two triangles in an X: an edge of each crosses the other.
+  const std::vector<Vec3> x = {{-1, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0.5f, -1}, {0, 0.5f, 1}, {0, -0.5f, 0}};
+  const MeshReport cross = find_crossings(x, {{0, 1, 2}, {3, 4, 5}});
+  REQUIRE(cross.crossing_pairs == 1);
+  REQUIRE(cross.first_crossing[0] == 0);
+  REQUIRE(cross.first_crossing[1] == 1);
+  REQUIRE_THAT(cross.warnings("body"), Catch::Contains("body: 1 pairs of triangles pass through each other (first: 0 and 1)"));
+  // Moved apart along x, they do not touch.
+  std::vector<Vec3> apart = x;
+  for (int i = 3; i < 6; ++i) apart[i].x += 2.f;
+  REQUIRE(find_crossings(apart, {{0, 1, 2}, {3, 4, 5}}).crossing_pairs == 0);
+  REQUIRE(find_crossings(apart, {{0, 1, 2}, {3, 4, 5}}).warnings("body").empty());
+
+  // A closed sphere has none, also with every triangle's corners copied
+  // apart (as at texture seams): neighbours are known by position.
+  TriMesh sphere = make_sphere({0, 0, 0}, 1.f, 24, 12);
+  REQUIRE(find_crossings(sphere.vertices, sphere.triangles).crossing_pairs == 0);
+  TriMesh split;
+  for (const Tri& t : sphere.triangles) {
+    const int n = static_cast<int>(split.vertices.size());
+    for (int v : {t.a, t.b, t.c}) split.vertices.push_back(sphere.vertices[v]);
+    split.triangles.push_back({n, n + 1, n + 2});
+  }
+  REQUIRE(find_crossings(split.vertices, split.triangles).crossing_pairs == 0);
+
+  // Two spheres that overlap: each crossing pair has one triangle of each.
+  TriMesh two = sphere;
+  const int first_second = static_cast<int>(two.triangles.size());
+  TriMesh other = make_sphere({1.2f, 0.1f, 0}, 1.f, 24, 12);
+  const int offset = static_cast<int>(two.vertices.size());
+  two.vertices.insert(two.vertices.end(), other.vertices.begin(), other.vertices.end());
+  for (const Tri& t : other.triangles) two.triangles.push_back({t.a + offset, t.b + offset, t.c + offset});
+  const MeshReport overlap = find_crossings(two.vertices, two.triangles);
+  REQUIRE(overlap.crossing_pairs > 24);  // the circle where they meet crosses at least a ring of each
+  REQUIRE(overlap.first_crossing[0] < first_second);
+  REQUIRE(overlap.first_crossing[1] >= first_second);
+  // Apart, none.
+  for (int i = offset; i < static_cast<int>(two.vertices.size()); ++i) two.vertices[i].x += 1.f;
+  REQUIRE(find_crossings(two.vertices, two.triangles).crossing_pairs == 0);
+}
+
 TEST_CASE("gltf: CesiumMan's skin and walk", "[io]") {
   const io::GltfBody body = io::GltfBody::read(kCesium);
   REQUIRE(body.skin.bind_vertices.size() == 3273);

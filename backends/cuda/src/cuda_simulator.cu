@@ -33,6 +33,10 @@ const MeshReport& Simulator<I, B>::garment_report() const {
   return impl_->sim.garment_report();
 }
 template <class I, template <class> class B>
+const MeshReport& Simulator<I, B>::body_report() const {
+  return impl_->sim.body_report();
+}
+template <class I, template <class> class B>
 const FrameStats& Simulator<I, B>::stats() {
   return impl_->sim.stats();
 }

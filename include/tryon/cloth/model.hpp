@@ -136,8 +136,17 @@ struct MeshReport {
   int zero_area_triangles = 0;  // allowed: they get no normal and no mass share
   int non_manifold_edges = 0;   // edges of more than two triangles; allowed
   int first_zero_area = -1, first_non_manifold_triangle = -1;
+  // Pairs of triangles that pass through each other (find_crossings): cloth
+  // caught between two such surfaces of a body cannot be outside both, so
+  // some of it is measured inside.
+  int crossing_pairs = 0;
+  int first_crossing[2] = {-1, -1};
   std::string warnings(const std::string& what) const {
     std::string w;
+    if (crossing_pairs)
+      w += what + ": " + std::to_string(crossing_pairs) + " pairs of triangles pass through each other (first: " +
+           std::to_string(first_crossing[0]) + " and " + std::to_string(first_crossing[1]) +
+           "); cloth caught between them can end inside\n";
     if (zero_area_triangles)
       w += what + ": " + std::to_string(zero_area_triangles) + " zero-area triangles (first: triangle " +
            std::to_string(first_zero_area) + ")\n";
@@ -185,6 +194,63 @@ inline MeshReport validate_mesh(const std::vector<Vec3>& v, const std::vector<Tr
     while (j < edges.size() && edges[j].first == edges[i].first) ++j;
     if (j - i > 2 && report.non_manifold_edges++ == 0) report.first_non_manifold_triangle = edges[i].second;
     i = j;
+  }
+  return report;
+}
+
+namespace mesh_detail {
+// Whether segment pq crosses triangle abc: its ends strictly on either side
+// of the plane, the crossing point within the triangle.
+inline bool segment_crosses(Vec3 p, Vec3 q, Vec3 a, Vec3 b, Vec3 c) {
+  const Vec3 n = cross(b - a, c - a);
+  const float dp = dot(p - a, n), dq = dot(q - a, n);
+  if (!((dp > 0.f && dq < 0.f) || (dp < 0.f && dq > 0.f))) return false;
+  const Vec3 x = p + (q - p) * (dp / (dp - dq));
+  return dot(cross(b - a, x - a), n) >= 0.f && dot(cross(c - b, x - b), n) >= 0.f &&
+         dot(cross(a - c, x - c), n) >= 0.f;
+}
+}  // namespace mesh_detail
+
+// The pairs of triangles of a checked mesh (validate_mesh) that pass through
+// each other, an edge of one crossing the other: a report of those alone.
+// Triangles with a corner at the same position are skipped: neighbours, also
+// across a texture seam where a vertex is split into copies. A sweep along x
+// over the triangles' boxes; not run by the simulator (a batch would pay it
+// for every pair), but by tryon-drape on the body's first pose.
+inline MeshReport find_crossings(const std::vector<Vec3>& v, const std::vector<Tri>& f) {
+  MeshReport report;
+  std::vector<Aabb> box(f.size());
+  std::vector<int> order(f.size());
+  for (std::size_t t = 0; t < f.size(); ++t) {
+    box[t] = merge(merge(merge(empty_aabb(), v[f[t].a]), v[f[t].b]), v[f[t].c]);
+    order[t] = static_cast<int>(t);
+  }
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return box[a].lo.x < box[b].lo.x; });
+  auto same = [](Vec3 a, Vec3 b) { return a.x == b.x && a.y == b.y && a.z == b.z; };
+  auto edges_cross = [&](const Tri& s, const Tri& t) {
+    const int e[3][2] = {{s.a, s.b}, {s.b, s.c}, {s.c, s.a}};
+    for (const auto& ends : e)
+      if (mesh_detail::segment_crosses(v[ends[0]], v[ends[1]], v[t.a], v[t.b], v[t.c])) return true;
+    return false;
+  };
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    const int a = order[i];
+    for (std::size_t j = i + 1; j < order.size() && box[order[j]].lo.x <= box[a].hi.x; ++j) {
+      const int b = order[j];
+      if (!overlaps(box[a], box[b])) continue;
+      const Tri &ta = f[a], &tb = f[b];
+      bool neighbours = false;
+      for (int p : {ta.a, ta.b, ta.c})
+        for (int q : {tb.a, tb.b, tb.c}) neighbours = neighbours || same(v[p], v[q]);
+      if (neighbours || !(edges_cross(ta, tb) || edges_cross(tb, ta))) continue;
+      // The first pair by index, whatever the sweep's order.
+      const int lo = std::min(a, b), hi = std::max(a, b);
+      int* first = report.first_crossing;
+      if (report.crossing_pairs++ == 0 || lo < first[0] || (lo == first[0] && hi < first[1])) {
+        first[0] = lo;
+        first[1] = hi;
+      }
+    }
   }
   return report;
 }

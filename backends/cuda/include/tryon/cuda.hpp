@@ -99,6 +99,7 @@ class Simulator {
   void step_skinned(const std::vector<JointTransform>& joints);
   MatrixX3f body_positions() const;
   const MeshReport& garment_report() const;
+  const MeshReport& body_report() const;
   const FrameStats& stats();
   MatrixX3f positions() const;
   // Device pointer to N packed xyz floats, valid until the next step().
