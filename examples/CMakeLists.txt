@@ -110,10 +110,17 @@ if(TRYON_BUILD_TESTS)
   # quality bar.
   add_test(NAME drape_cesiumman_skirt
     COMMAND ${drape} --scene ${scenes}/cesiumman_skirt.json --backend cpu --frames 13 --no-frames
-            --out ${CMAKE_CURRENT_BINARY_DIR}/cesium-out --check-inside 25 --check-mean-strain 0.05)
+            --out ${CMAKE_CURRENT_BINARY_DIR}/cesium-out --check-inside 25 --check-mean-strain 0.05
+            --metrics-csv ${CMAKE_CURRENT_BINARY_DIR}/cesium-out/metrics.csv
+            --inside-csv ${CMAKE_CURRENT_BINARY_DIR}/cesium-out/inside.csv)
   # CesiumMan's surfaces cross at frame 0 (the README says where that leaves cloth inside).
-  set_tests_properties(drape_cesiumman_skirt PROPERTIES LABELS cpu PASS_REGULAR_EXPRESSION
+  set_tests_properties(drape_cesiumman_skirt PROPERTIES LABELS cpu FIXTURES_SETUP cesium_csv PASS_REGULAR_EXPRESSION
                        "skinned glTF.*body at frame 0: 52 pairs of triangles pass through each other.*checks: passed")
+  # --inside-csv has a row for each vertex that the metrics count inside, frame by frame.
+  add_test(NAME drape_inside_csv
+    COMMAND ${CMAKE_COMMAND} -DMETRICS=${CMAKE_CURRENT_BINARY_DIR}/cesium-out/metrics.csv
+            -DINSIDE=${CMAKE_CURRENT_BINARY_DIR}/cesium-out/inside.csv -P ${PROJECT_SOURCE_DIR}/tests/check_inside_csv.cmake)
+  set_tests_properties(drape_inside_csv PROPERTIES LABELS cpu FIXTURES_REQUIRED cesium_csv)
   # The pattern rest shape: strain measured against dress_knife_stage.obj.
   add_test(NAME drape_rumba_pattern_rest
     COMMAND ${drape} --scene ${scenes}/rumba_dress_pattern.json --backend cpu --frames 3 --no-frames

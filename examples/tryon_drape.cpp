@@ -43,7 +43,7 @@ namespace {
 
 struct Options {
   std::string scene, data_dir = TRYON_DATA_DIR, out = "out", backend = "auto", cloth_format = "obj";
-  std::string metrics_csv, gltf;
+  std::string metrics_csv, inside_csv, gltf;
   std::vector<int> png_frames;
   int png_width = 640, loop = 0;
   // Quality checks (negative: not checked); --require-quality sets the bar.
@@ -70,9 +70,17 @@ double resident_mb() {
   return static_cast<double>(pages_resident) * static_cast<double>(sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
 }
 
+// Per cloth vertex: "free", "pinned" or "attached" (for --inside-csv).
+std::vector<const char*> vertex_kinds(const Garment& g) {
+  std::vector<const char*> kind(static_cast<std::size_t>(g.positions.rows()), "free");
+  for (int v : g.pinned) kind.at(static_cast<std::size_t>(v)) = "pinned";
+  for (const Attachment& a : g.attachments) kind.at(static_cast<std::size_t>(a.vertex)) = "attached";
+  return kind;
+}
+
 template <class Sim>
 Totals run(Sim& sim, const Options& o, const BodyFrames& body, const TriMesh& cloth, const std::vector<Vec3>& pose0,
-           const std::function<double()>& device_mb) {
+           const std::vector<const char*>& kinds, const std::function<double()>& device_mb) {
   Totals t;
   std::vector<io::AnimatedMesh> animation;  // for --gltf; frame 0 is the start, as given
   if (!o.gltf.empty()) animation = {{"cloth", cloth.triangles, {cloth.vertices}}, {"body", body.triangles(), {pose0}}};
@@ -83,6 +91,12 @@ Totals run(Sim& sim, const Options& o, const BodyFrames& body, const TriMesh& cl
     csv << "frame,total_ms,dbvh_ms,feature_points_ms,sbvh_ms,iterations_ms,feature_points,contacts,inside,max_depth_m,"
            "mean_depth_m,max_strain,mean_strain,strain_p50,strain_p99,max_seam_gap_m,max_speed_m_s,finite,wall_ms,"
            "rss_mb,device_mb\n";
+  }
+  std::ofstream inside_csv;  // one row a vertex inside the body, a frame
+  if (!o.inside_csv.empty()) {
+    inside_csv.open(o.inside_csv);
+    if (!inside_csv) throw Error(o.inside_csv + ": cannot write");
+    inside_csv << "frame,vertex,kind,depth_m,x,y,z,contact_triangle,feature_point_triangle\n";
   }
   const int count = body.count();
   for (int k = 1; k < count; ++k) {
@@ -123,6 +137,17 @@ Totals run(Sim& sim, const Options& o, const BodyFrames& body, const TriMesh& cl
     for (Eigen::Index i = 0; i < x.rows(); ++i) {
       xv[i] = {x(i, 0), x(i, 1), x(i, 2)};
       if (!contains(grown, Aabb{xv[i], xv[i]})) t.in_bounds = false;
+    }
+    if (inside_csv && q.inside > 0) {
+      // The contact triangle is where the last collision pushed the vertex
+      // out; -1: none within the collision radius. The feature-point
+      // triangle drove it this frame (-1: none).
+      const std::vector<float> depth = sim.signed_distances();
+      const std::vector<int> contact = sim.contact_triangles(), driver = sim.feature_point_triangles();
+      for (std::size_t i = 0; i < depth.size(); ++i)
+        if (depth[i] < 0.f)
+          inside_csv << k << ',' << i << ',' << kinds[i] << ',' << -depth[i] << ',' << xv[i].x << ',' << xv[i].y
+                     << ',' << xv[i].z << ',' << contact[i] << ',' << driver[i] << '\n';
     }
     if (csv)
       csv << k << ',' << s.total_ms << ',' << s.dbvh_ms << ',' << s.feature_points_ms << ',' << s.sbvh_ms << ','
@@ -233,6 +258,8 @@ int main(int argc, char** argv) {
   app.add_option("--png-size", o.png_width, "Width of the PNG previews (the height is 1.25 times it)")
       ->check(CLI::Range(16, 8192));
   app.add_option("--metrics-csv", o.metrics_csv, "Write per-frame times and quality to this CSV file");
+  app.add_option("--inside-csv", o.inside_csv,
+                 "Write each cloth vertex inside the body, each frame, to this CSV file (depth, kind, triangles)");
   app.add_flag("--write-body", o.write_body, "Also write the body per frame");
   app.add_flag("--resolve-initial", resolve_initial, "Push garment vertices that start inside the body out");
   app.add_flag("--no-feature-points", no_feature_points, "Switch the feature points off (to measure their effect)");
@@ -344,7 +371,7 @@ int main(int argc, char** argv) {
       path_used = frame_path_name(sim.frame_path());
       const std::string warnings = sim.garment_report().warnings("garment") + sim.body_report().warnings("body");
       if (!warnings.empty()) std::printf("warning: %s", warnings.c_str());
-      t = run(sim, o, body, cloth.start, pose0, device_mb);
+      t = run(sim, o, body, cloth.start, pose0, vertex_kinds(cloth.garment), device_mb);
     };
     const bool xpbd = scene.integrator == "xpbd";
     if (backend == "cpu") {
