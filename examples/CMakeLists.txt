@@ -105,9 +105,9 @@ if(TRYON_BUILD_TESTS)
   set_tests_properties(drape_ply_sequence PROPERTIES LABELS cpu FIXTURES_REQUIRED ply_frames
                        PASS_REGULAR_EXPRESSION "body 12811 vertices, 25472 triangles \\(mesh sequence\\), 2 frames.*checks: passed")
   # CesiumMan: the skinned glTF walk with the generated skirt, 13 frames. A guard
-  # against regressions at the present level (18 vertices inside at worst,
-  # where a forearm passes through the waistband; mean strain 3.2 %), not the
-  # quality bar.
+  # against regressions at the present level (16 vertices inside at worst,
+  # between a hand and the hip, where the body's surfaces cross; mean strain
+  # 3.2 %), not the quality bar.
   add_test(NAME drape_cesiumman_skirt
     COMMAND ${drape} --scene ${scenes}/cesiumman_skirt.json --backend cpu --frames 13 --no-frames
             --out ${CMAKE_CURRENT_BINARY_DIR}/cesium-out --check-inside 25 --check-mean-strain 0.05

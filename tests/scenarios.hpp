@@ -204,15 +204,16 @@ void attachment() {
   }
 }
 
-// Attached vertices in a crease: bound 2 mm above the top of a lower box,
-// they end 0.5 mm inside an upper box that comes down onto them, by less
-// than the thickness, so each substep pushes them back out of it. The
-// contact candidates must be found where each substep places them, not
-// where the push left them (nearer the lower box), or the last substep's
-// collision tests the lower box alone and leaves them inside the upper one.
+// Attached vertices bound `bound_height` above the top of a lower box end
+// `depth` inside an upper box that comes down onto them; each substep pushes
+// them back out below it. In a crease (depth under the thickness), the
+// contact candidates must be found where each substep places them, not where
+// the push left them (nearer the lower box), or the last substep's collision
+// tests the lower box alone and leaves them inside the upper one. A limb
+// (deeper than the thickness, the binding's offset off the lower box): the
+// candidate search must reach as far as the binding does.
 template <class Sim>
-void attached_crease(const SimParams& base = SimParams{}) {
-  const float bound_height = 0.002f, depth = 0.0005f;
+void attached_under_box(float bound_height, float depth, const SimParams& base) {
   const TriMesh lower = make_box({-0.1f, -0.1f, -0.1f}, {0.1f, 0.f, 0.1f}, 2);
   auto bodies = [&](float upper_bottom) {
     TriMesh m = lower;
@@ -222,7 +223,7 @@ void attached_crease(const SimParams& base = SimParams{}) {
     for (Tri t : upper.triangles) m.triangles.push_back({t.a + base_index, t.b + base_index, t.c + base_index});
     return m;
   };
-  const TriMesh apart = bodies(0.01f), closed = bodies(bound_height - depth);
+  const TriMesh apart = bodies(bound_height + 0.01f), closed = bodies(bound_height - depth);
   const TriMesh cloth = make_grid(4, 4, 0.08f, 0.08f, bound_height);
   Garment g = garment_of(cloth);
   // Bind every cloth vertex to the lower box's top face (normal +y) under it.
@@ -241,7 +242,6 @@ void attached_crease(const SimParams& base = SimParams{}) {
   REQUIRE(g.attachments.size() == cloth.vertices.size());
   SimParams p = base;
   p.thickness = 0.004f;
-  REQUIRE(depth < p.thickness);
   Sim sim(g, body_of(apart), p);
   sim.step(to_matrix(apart.vertices));
   REQUIRE(sim.measure().inside == 0);
@@ -257,6 +257,14 @@ void attached_crease(const SimParams& base = SimParams{}) {
       REQUIRE(x(i, 1) < bound_height - depth);
     }
   }
+}
+template <class Sim>
+void attached_crease(const SimParams& base = SimParams{}) {
+  attached_under_box<Sim>(0.002f, 0.0005f, base);  // 0.5 mm: under the 4 mm thickness
+}
+template <class Sim>
+void attached_limb(const SimParams& base = SimParams{}) {
+  attached_under_box<Sim>(0.02f, 0.015f, base);  // 15 mm inside, 5 mm above the lower box
 }
 
 // The same input twice gives bitwise-identical output.

@@ -140,6 +140,12 @@ TEST_CASE("cuda: attached vertices in a crease end outside the body", "[cuda]") 
   scenarios::attached_crease<GpuVerlet>();
   scenarios::attached_crease<GpuVerlet>(scenarios::jacobi_params());
 }
+
+TEST_CASE("cuda: attached vertices that a limb passes through end outside it", "[cuda]") {
+  require_device();
+  scenarios::attached_limb<GpuVerlet>();
+  scenarios::attached_limb<GpuVerlet>(scenarios::jacobi_params());
+}
 TEST_CASE("cuda: determinism", "[cuda]") {
   require_device();
   scenarios::determinism<GpuVerlet>();

@@ -79,6 +79,11 @@ TEST_CASE("cpu: attached vertices in a crease end outside the body", "[sim]") {
   scenarios::attached_crease<CpuVerlet>();
   scenarios::attached_crease<CpuVerlet>(scenarios::jacobi_params());
 }
+
+TEST_CASE("cpu: attached vertices that a limb passes through end outside it", "[sim]") {
+  scenarios::attached_limb<CpuVerlet>();
+  scenarios::attached_limb<CpuVerlet>(scenarios::jacobi_params());
+}
 TEST_CASE("cpu: two runs are bitwise equal", "[sim]") { scenarios::determinism<CpuVerlet>(); }
 TEST_CASE("cpu: bad input gives clear errors", "[sim]") { scenarios::bad_input<CpuVerlet>(); }
 TEST_CASE("cpu: stage times lie within the frame", "[sim]") { scenarios::stage_times<CpuVerlet>(true); }

@@ -379,8 +379,11 @@ struct ContactCandidates {
     // not where the last collision pushed it (or, in a frame's first stage,
     // where it was last frame): in a crease, the push can bring it nearer to
     // the other side's triangles, which would hide the one it is inside.
+    // A limb inside which an attached vertex lies is nearer than the
+    // binding's triangle (else the vertex is outside): the search reaches as
+    // far as the binding's offset.
     const Vec3 p = fixed ? fixed_target[i] : x[i];
-    const float reach = radius + (fixed ? 0.f : 1.5f * substeps * length(p - x_prev[i]));
+    const float reach = radius + (fixed ? fabsf(attach[i].offset) : 1.5f * substeps * length(p - x_prev[i]));
     // Last frame's candidate bounds the search: the nearest triangle is no
     // farther than it, so the answer is the same and the traversal shorter.
     float r2 = reach * reach;
@@ -398,10 +401,9 @@ struct ContactCandidates {
 //   into velocity: x_prev moves with it, the inward normal motion is dropped.
 // - Static and kinetic friction on the tangential motion of the substep.
 // - Attached vertices (kinematic: placed on their body triangle each substep)
-//   are only pushed out where the binding puts them slightly inside another
-//   part of the body (by less than the thickness: a crease), to a quarter of
-//   the thickness, with no friction. Deeper, it is another limb passing
-//   through the binding, which moving a kinematic vertex cannot undo.
+//   are pushed out where the binding puts them inside another part of the
+//   body (a crease, or a limb passing through the binding), to a quarter of
+//   the thickness, with no friction; the next substep places them again.
 struct Collide {
   const float* inv_mass;
   const Attachment* attach;
@@ -471,7 +473,7 @@ struct Collide {
     candidate[i] = t;
     if (a.attached) {
       const float target = 0.25f * thickness;
-      if (!(c.distance < target) || c.distance < -thickness) return false;
+      if (!(c.distance < target)) return false;
       p += c.normal * (target - c.distance);
       contact[i] = t;
       return true;
