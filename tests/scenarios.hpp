@@ -213,7 +213,7 @@ void attachment() {
 // (deeper than the thickness, the binding's offset off the lower box): the
 // candidate search must reach as far as the binding does.
 template <class Sim>
-void attached_under_box(float bound_height, float depth, const SimParams& base) {
+void attached_under_box(float bound_height, float depth, bool deeper_than_thickness, const SimParams& base) {
   const TriMesh lower = make_box({-0.1f, -0.1f, -0.1f}, {0.1f, 0.f, 0.1f}, 2);
   auto bodies = [&](float upper_bottom) {
     TriMesh m = lower;
@@ -242,6 +242,7 @@ void attached_under_box(float bound_height, float depth, const SimParams& base) 
   REQUIRE(g.attachments.size() == cloth.vertices.size());
   SimParams p = base;
   p.thickness = 0.004f;
+  REQUIRE((depth > p.thickness) == deeper_than_thickness);  // a crease or a limb, as named
   Sim sim(g, body_of(apart), p);
   sim.step(to_matrix(apart.vertices));
   REQUIRE(sim.measure().inside == 0);
@@ -260,11 +261,11 @@ void attached_under_box(float bound_height, float depth, const SimParams& base) 
 }
 template <class Sim>
 void attached_crease(const SimParams& base = SimParams{}) {
-  attached_under_box<Sim>(0.002f, 0.0005f, base);  // 0.5 mm: under the 4 mm thickness
+  attached_under_box<Sim>(0.002f, 0.0005f, false, base);  // 0.5 mm: under the 4 mm thickness
 }
 template <class Sim>
 void attached_limb(const SimParams& base = SimParams{}) {
-  attached_under_box<Sim>(0.02f, 0.015f, base);  // 15 mm inside, 5 mm above the lower box
+  attached_under_box<Sim>(0.02f, 0.015f, true, base);  // 15 mm inside, 5 mm above the lower box
 }
 
 // The same input twice gives bitwise-identical output.

@@ -222,11 +222,10 @@ inline MeshReport find_crossings(const std::vector<Vec3>& v, const std::vector<T
   std::vector<Aabb> box(f.size());
   std::vector<int> order(f.size());
   for (std::size_t t = 0; t < f.size(); ++t) {
-    box[t] = merge(merge(merge(empty_aabb(), v[f[t].a]), v[f[t].b]), v[f[t].c]);
+    box[t] = triangle_aabb(v[f[t].a], v[f[t].b], v[f[t].c]);
     order[t] = static_cast<int>(t);
   }
   std::sort(order.begin(), order.end(), [&](int a, int b) { return box[a].lo.x < box[b].lo.x; });
-  auto same = [](Vec3 a, Vec3 b) { return a.x == b.x && a.y == b.y && a.z == b.z; };
   auto edges_cross = [&](const Tri& s, const Tri& t) {
     const int e[3][2] = {{s.a, s.b}, {s.b, s.c}, {s.c, s.a}};
     for (const auto& ends : e)
@@ -241,7 +240,7 @@ inline MeshReport find_crossings(const std::vector<Vec3>& v, const std::vector<T
       const Tri &ta = f[a], &tb = f[b];
       bool neighbours = false;
       for (int p : {ta.a, ta.b, ta.c})
-        for (int q : {tb.a, tb.b, tb.c}) neighbours = neighbours || same(v[p], v[q]);
+        for (int q : {tb.a, tb.b, tb.c}) neighbours = neighbours || v[p] == v[q];
       if (neighbours || !(edges_cross(ta, tb) || edges_cross(tb, ta))) continue;
       // The first pair by index, whatever the sweep's order.
       const int lo = std::min(a, b), hi = std::max(a, b);
