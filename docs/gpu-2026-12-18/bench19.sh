@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Run 19's benchmarks: the shipped code's against f77e5aa's (those FILTER
-# matches, default the batches), in turn, twice, in one call, on benchmarks built off the device
+# matches, default the batches), in turn, ROUNDS times (default 2), in one call, on benchmarks built off the device
 # and carried in .prebuilt (bench_cuda, base/bench_cuda and base's
 # libtryon_cuda.so). The binaries name their data by the absolute paths of
 # the machine that built them (/work/main/build/data, /work/main/examples);
@@ -18,7 +18,7 @@ mkdir -p $M/.base/build
 [ -e $M/.base/examples ] || ln -s $M/examples $M/.base/examples
 OUTD=${OUT:-/tmp}/bench19; mkdir -p "$OUTD"
 FILTER=${FILTER:-Batch}
-for round in 1 2; do
+for round in $(seq ${ROUNDS:-2}); do
   for v in head base; do
     if [ $v = head ]; then lib=$L bin=$L/bench_cuda; else lib=$L/base bin=$L/base/bench_cuda; fi
     LD_LIBRARY_PATH=$lib:$D timeout ${BENCH_TIMEOUT:-120} $bin --benchmark_filter="$FILTER" \
