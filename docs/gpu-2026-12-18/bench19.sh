@@ -2,7 +2,8 @@
 # Run 19's benchmarks: the shipped code's against f77e5aa's (those FILTER
 # matches, default the batches), in turn, ROUNDS times (default 2), in one call, on benchmarks built off the device
 # and carried in .prebuilt (bench_cuda, base/bench_cuda and base's
-# libtryon_cuda.so). The binaries name their data by the absolute paths of
+# libtryon_cuda.so). VARIANTS (default "head base") names the builds in
+# their order; "new" is .prebuilt/new (bench_cuda and libtryon_cuda.so). The binaries name their data by the absolute paths of
 # the machine that built them (/work/main/build/data, /work/main/examples);
 # this script makes those paths here. Run from the repository root.
 set -u
@@ -19,8 +20,11 @@ mkdir -p $M/.base/build
 OUTD=${OUT:-/tmp}/bench19; mkdir -p "$OUTD"
 FILTER=${FILTER:-Batch}
 for round in $(seq ${ROUNDS:-2}); do
-  for v in head base; do
-    if [ $v = head ]; then lib=$L bin=$L/bench_cuda; else lib=$L/base bin=$L/base/bench_cuda; fi
+  for v in ${VARIANTS:-head base}; do
+    case $v in
+      head) lib=$L bin=$L/bench_cuda ;;
+      *) lib=$L/$v bin=$L/$v/bench_cuda ;;
+    esac
     LD_LIBRARY_PATH=$lib:$D timeout ${BENCH_TIMEOUT:-120} $bin --benchmark_filter="$FILTER" \
       --benchmark_repetitions=3 --benchmark_report_aggregates_only=true > "$OUTD/$v-$round.txt" 2>&1
     echo "$v round $round: exit $?"

@@ -1,0 +1,62 @@
+#!/usr/bin/env bash
+# Run 19, one call (about 540 s): the contact walk loading its next
+# triangle's record again (the batch kernel spilled less, ptxas -v) in
+# .prebuilt/new, against the shipped code (.prebuilt) and f77e5aa
+# (.prebuilt/base):
+#  1. the benchmarks, alone on the GPU, the three builds in turn (bench19.sh);
+#  2. together: new's test_cuda and test_cuda_backend, racecheck and memcheck
+#     of new's batch kernel, and probes of run 18's racecheck failure on the
+#     cluster path (the shipped test_cuda): clusters of 1 and 2 blocks,
+#     racecheck with no kernel instrumented, synccheck;
+#  3. the benchmarks again.
+# Run from the repository root with .prebuilt and .deps carried.
+set -u
+L=$PWD/.prebuilt
+start=$(date +%s)
+nvidia-smi --query-gpu=name,driver_version --format=csv,noheader
+compute-sanitizer --version | tail -1
+BENCH_FILTER=${BENCH_FILTER:-BM_RumbaFrame/garment:[012]/fused:0/jacobi:1/threads:0/|BM_RumbaFrame/garment:[01]/fused:0/jacobi:0/threads:0/|BM_RumbaBatch/pairs:132/jacobi:0|BM_CesiumBatch/pairs:528/}
+bench() {
+  ROUNDS=1 VARIANTS="$1" FILTER="$BENCH_FILTER" BENCH_TIMEOUT=${BENCH_TIMEOUT:-80} bash $L/bench19.sh |
+    grep -E 'exit|median|device:|rror' | sed -E 's/min_time:0.300.manual_time_//; s/ +/ /g'
+  mkdir -p $OUT/bench-$2 && mv $OUT/bench19/* $OUT/bench-$2/
+  echo "(benchmarks $2 done at $(( $(date +%s) - start )) s)"
+}
+bench "new head base" 1
+
+mkdir -p /tmp/deps; for f in .deps/*.deb; do dpkg -x "$f" /tmp/deps; done
+D=/tmp/deps/usr/lib/x86_64-linux-gnu
+LOGS=$OUT/logs; mkdir -p $LOGS
+# job LOG BUILD(new|head) ENV TOOL-ARGS... -- CASE: one process, its verdict.
+job() {
+  local log=$1 build=$2 env=$3; shift 3
+  local tool=() lib=$L/$build; [ $build = head ] && lib=$L
+  while [ "$1" != -- ]; do tool+=("$1"); shift; done; shift
+  local s=$(date +%s)
+  env LD_LIBRARY_PATH=$lib:$D TRYON_CUDA_GRAPHS=0 $env timeout ${LIMIT:-200} "${tool[@]}" "$lib/test_cuda" "$@" > $LOGS/$log.log 2>&1
+  local rc=$?
+  echo "$log|$build|$env|exit $rc|$(( $(date +%s) - s )) s|$(grep -E 'SUMMARY|Internal Sanitizer|^All tests passed|^test cases:' $LOGS/$log.log | sed 's/^=* *//' | tr '\n' ' ')"
+}
+RC=(compute-sanitizer --tool racecheck --error-exitcode 9 --kernel-name kns=fused_kernel --kernel-name kns=cub)
+SMALL='cuda: a small fused single garment for racecheck'
+(
+  LD_LIBRARY_PATH=$L/new:$D timeout 200 $L/new/test_cuda --durations yes > $LOGS/plain-new.log 2>&1
+  echo "plain-new|new||exit $?|$(grep -E '^All tests passed|^test cases:' $LOGS/plain-new.log)"
+  LD_LIBRARY_PATH=$L/new:$D timeout 60 $L/new/test_cuda_backend > $LOGS/backend-new.log 2>&1
+  echo "backend-new|new||exit $?|$(tail -2 $LOGS/backend-new.log | tr '\n' ' ')"
+) &
+job race-jacobi2 new "" "${RC[@]}" -- 'cuda: a batch equals single runs\, Jacobi\, 2 blocks a multiprocessor' &
+job race-skinned new "" "${RC[@]}" -- 'cuda: a batch of skinned bodies equals single runs' &
+job race-small-skinned new "" "${RC[@]}" -- 'cuda: a small skinned batch for racecheck' &
+job mem-gs2 new "" compute-sanitizer --tool memcheck --error-exitcode 9 -- 'cuda: a batch equals single runs\, Gauss-Seidel\, 2 blocks a multiprocessor' &
+job race-cap1 head TRYON_CUDA_CLUSTER_BLOCKS=1 "${RC[@]}" -- "$SMALL" &
+job race-cap2 head TRYON_CUDA_CLUSTER_BLOCKS=2 "${RC[@]}" -- "$SMALL" &
+job race-none head "" compute-sanitizer --tool racecheck --error-exitcode 9 --kernel-name kns=no_kernel_is_named_this -- "$SMALL" &
+job sync-small head "" compute-sanitizer --tool synccheck --error-exitcode 9 -- "$SMALL" &
+wait
+echo "(tests and sanitizers done at $(( $(date +%s) - start )) s)"
+grep -E "^[0-9.]+ s:" $LOGS/plain-new.log | sort -rn | head -5
+# The second round only where the call's limit leaves time for it.
+if [ $(( $(date +%s) - start )) -lt ${ROUND2_BY:-360} ]; then bench "new head base" 2; else echo "(no second round)"; fi
+tar -czf $OUT/logs.tgz -C $LOGS . && rm -rf $LOGS
+echo "(all done at $(( $(date +%s) - start )) s)"
