@@ -8,8 +8,12 @@
 #     of new's batch kernel, and probes of run 18's racecheck failure on the
 #     cluster path (the shipped test_cuda): clusters of 1 and 2 blocks,
 #     racecheck with no kernel instrumented, synccheck;
-#  3. the benchmarks again.
-# Run from the repository root with .prebuilt and .deps carried.
+#  3. the benchmarks again, if started before ROUND2_BY s (default 360).
+# BUILDS, BENCH_FILTER and BENCH_TIMEOUT choose the benchmarks; LIMIT (s a
+# process) leaves out the sanitizer jobs that need more. Short form (about
+# 220 s): LIMIT=90 BUILDS="new head" BENCH_TIMEOUT=50 ROUND2_BY=0 and a
+# shorter BENCH_FILTER. Run from the repository root with .prebuilt and
+# .deps carried.
 set -u
 L=$PWD/.prebuilt
 start=$(date +%s)
@@ -22,33 +26,38 @@ bench() {
   mkdir -p $OUT/bench-$2 && mv $OUT/bench19/* $OUT/bench-$2/
   echo "(benchmarks $2 done at $(( $(date +%s) - start )) s)"
 }
-bench "new head base" 1
+BUILDS=${BUILDS:-new head base}
+bench "$BUILDS" 1
 
 mkdir -p /tmp/deps; for f in .deps/*.deb; do dpkg -x "$f" /tmp/deps; done
 D=/tmp/deps/usr/lib/x86_64-linux-gnu
 LOGS=$OUT/logs; mkdir -p $LOGS
+# LIMIT (default 200): seconds a process; a job that needs more is left out.
+LIMIT=${LIMIT:-200}
+fits() { [ "$LIMIT" -ge "$1" ] || { echo "left out (needs about $1 s): $2"; return 1; }; }
 # job LOG BUILD(new|head) ENV TOOL-ARGS... -- CASE: one process, its verdict.
 job() {
   local log=$1 build=$2 env=$3; shift 3
   local tool=() lib=$L/$build; [ $build = head ] && lib=$L
   while [ "$1" != -- ]; do tool+=("$1"); shift; done; shift
   local s=$(date +%s)
-  env LD_LIBRARY_PATH=$lib:$D TRYON_CUDA_GRAPHS=0 $env timeout ${LIMIT:-200} "${tool[@]}" "$lib/test_cuda" "$@" > $LOGS/$log.log 2>&1
+  env LD_LIBRARY_PATH=$lib:$D TRYON_CUDA_GRAPHS=0 $env timeout $LIMIT "${tool[@]}" "$lib/test_cuda" "$@" > $LOGS/$log.log 2>&1
   local rc=$?
   echo "$log|$build|$env|exit $rc|$(( $(date +%s) - s )) s|$(grep -E 'SUMMARY|Internal Sanitizer|^All tests passed|^test cases:' $LOGS/$log.log | sed 's/^=* *//' | tr '\n' ' ')"
 }
 RC=(compute-sanitizer --tool racecheck --error-exitcode 9 --kernel-name kns=fused_kernel --kernel-name kns=cub)
 SMALL='cuda: a small fused single garment for racecheck'
 (
-  LD_LIBRARY_PATH=$L/new:$D timeout 200 $L/new/test_cuda --durations yes > $LOGS/plain-new.log 2>&1
+  LD_LIBRARY_PATH=$L/new:$D timeout $LIMIT $L/new/test_cuda --durations yes > $LOGS/plain-new.log 2>&1
   echo "plain-new|new||exit $?|$(grep -E '^All tests passed|^test cases:' $LOGS/plain-new.log)"
   LD_LIBRARY_PATH=$L/new:$D timeout 60 $L/new/test_cuda_backend > $LOGS/backend-new.log 2>&1
   echo "backend-new|new||exit $?|$(tail -2 $LOGS/backend-new.log | tr '\n' ' ')"
 ) &
-job race-jacobi2 new "" "${RC[@]}" -- 'cuda: a batch equals single runs\, Jacobi\, 2 blocks a multiprocessor' &
-job race-skinned new "" "${RC[@]}" -- 'cuda: a batch of skinned bodies equals single runs' &
-job race-small-skinned new "" "${RC[@]}" -- 'cuda: a small skinned batch for racecheck' &
-job mem-gs2 new "" compute-sanitizer --tool memcheck --error-exitcode 9 -- 'cuda: a batch equals single runs\, Gauss-Seidel\, 2 blocks a multiprocessor' &
+# Each with about the seconds it took under racecheck or memcheck in run 18.
+fits 190 race-jacobi2 && job race-jacobi2 new "" "${RC[@]}" -- 'cuda: a batch equals single runs\, Jacobi\, 2 blocks a multiprocessor' &
+fits 120 race-skinned && job race-skinned new "" "${RC[@]}" -- 'cuda: a batch of skinned bodies equals single runs' &
+fits 80 race-small-skinned && job race-small-skinned new "" "${RC[@]}" -- 'cuda: a small skinned batch for racecheck' &
+fits 120 mem-gs2 && job mem-gs2 new "" compute-sanitizer --tool memcheck --error-exitcode 9 -- 'cuda: a batch equals single runs\, Gauss-Seidel\, 2 blocks a multiprocessor' &
 job race-cap1 head TRYON_CUDA_CLUSTER_BLOCKS=1 "${RC[@]}" -- "$SMALL" &
 job race-cap2 head TRYON_CUDA_CLUSTER_BLOCKS=2 "${RC[@]}" -- "$SMALL" &
 job race-none head "" compute-sanitizer --tool racecheck --error-exitcode 9 --kernel-name kns=no_kernel_is_named_this -- "$SMALL" &
@@ -57,6 +66,6 @@ wait
 echo "(tests and sanitizers done at $(( $(date +%s) - start )) s)"
 grep -E "^[0-9.]+ s:" $LOGS/plain-new.log | sort -rn | head -5
 # The second round only where the call's limit leaves time for it.
-if [ $(( $(date +%s) - start )) -lt ${ROUND2_BY:-360} ]; then bench "new head base" 2; else echo "(no second round)"; fi
+if [ $(( $(date +%s) - start )) -lt ${ROUND2_BY:-360} ]; then bench "$BUILDS" 2; else echo "(no second round)"; fi
 tar -czf $OUT/logs.tgz -C $LOGS . && rm -rf $LOGS
 echo "(all done at $(( $(date +%s) - start )) s)"
