@@ -129,8 +129,7 @@ TRYON_INLINE float point_triangle_distance2(const BodyView& body, int t, Vec3 p)
 }
 
 // A body triangle's corners, with the triangles across its edges: loaded
-// once, and then read from registers by its contact and by the walk's step
-// out of it.
+// once, and then read from registers by its contact and by the walk.
 struct TriangleCorners {
   Vec3Int corner[3];
   TRYON_HD int neighbor(int k) const { return corner[k].i; }
@@ -451,6 +450,7 @@ struct Collide {
       const float d2 = length_squared(p - c.point);
       int next = t;
       BodyContact next_c = c;
+      TriangleCorners next_corners = corners;
       float next_d2 = d2;
       for (int k = 0; k < 3; ++k) {
         const int nb = corners.neighbor(k);
@@ -461,17 +461,14 @@ struct Collide {
         if (dn < next_d2 || (dn == next_d2 && nb < next)) {
           next = nb;
           next_c = cn;
+          next_corners = nb_corners;
           next_d2 = dn;
         }
       }
       if (next == t) break;
       t = next;
       c = next_c;
-      // Loaded again (one record, from cache) rather than kept from the
-      // loop: keeping it took registers (ptxas -v, sm_90): the Jacobi
-      // substep's kernel 88 a thread where it takes 78, and the batch
-      // kernel, at 64, spilled 540 bytes where it spills 300.
-      corners = load_corners(body, t);
+      corners = next_corners;
     }
     candidate[i] = t;
     if (a.attached) {
