@@ -13,7 +13,8 @@ cmake -S . -B "$B" -DCMAKE_BUILD_TYPE=Release -DCMAKE_CUDA_FLAGS="-Xptxas -v" > 
   { cat "$B/configure.log"; exit 1; }
 # ptxas speaks only when it compiles: drop the object so that it does.
 rm -f "$B"/backends/cuda/CMakeFiles/tryon_cuda.dir/src/cuda_simulator.cu.o
-cmake --build "$B" --target tryon_cuda -j2 > "$B/ptxas.log" 2>&1 || { tail -30 "$B/ptxas.log"; exit 1; }
+# One compile at a time: two would interleave their reports in the log.
+cmake --build "$B" --target tryon_cuda -j1 > "$B/ptxas.log" 2>&1 || { tail -30 "$B/ptxas.log"; exit 1; }
 python3 - "$B/ptxas.log" <<'EOF'
 import re, subprocess, sys
 kernel = None
