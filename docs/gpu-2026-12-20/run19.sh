@@ -7,7 +7,9 @@
 #  2. together: new's test_cuda and test_cuda_backend, racecheck and memcheck
 #     of new's batch kernel, and probes of run 18's racecheck failure on the
 #     cluster path (the shipped test_cuda): clusters of 1 and 2 blocks,
-#     racecheck with no kernel instrumented, synccheck;
+#     racecheck with no kernel instrumented, synccheck; and cluster_probe
+#     (cluster_probe.cu, carried as .prebuilt/cluster_probe), the same
+#     launch without the library, plainly and under racecheck;
 #  3. the benchmarks again, if started before ROUND2_BY s (default 360).
 # BUILDS, BENCH_FILTER and BENCH_TIMEOUT choose the benchmarks; LIMIT (s a
 # process) leaves out the sanitizer jobs that need more. Short form (about
@@ -62,6 +64,17 @@ job race-cap1 head TRYON_CUDA_CLUSTER_BLOCKS=1 "${RC[@]}" -- "$SMALL" &
 job race-cap2 head TRYON_CUDA_CLUSTER_BLOCKS=2 "${RC[@]}" -- "$SMALL" &
 job race-none head "" compute-sanitizer --tool racecheck --error-exitcode 9 --kernel-name kns=no_kernel_is_named_this -- "$SMALL" &
 job sync-small head "" compute-sanitizer --tool synccheck --error-exitcode 9 -- "$SMALL" &
+# cluster_probe.cu (built here: nvcc -O2 -arch=sm_90): the same launch
+# without the library, plainly and under racecheck.
+probe() {
+  local log=$1; shift
+  timeout 60 "$@" > $LOGS/$log.log 2>&1
+  echo "$log|exit $?|$(grep -E 'SUMMARY|Internal Sanitizer|values wrong|Error' $LOGS/$log.log | sed 's/^=* *//' | tr '\n' ' ')"
+}
+probe probe-16 $L/cluster_probe 16 &
+probe probe-race-16 compute-sanitizer --tool racecheck --error-exitcode 9 $L/cluster_probe 16 &
+probe probe-race-8 compute-sanitizer --tool racecheck --error-exitcode 9 $L/cluster_probe 8 &
+probe probe-race-1 compute-sanitizer --tool racecheck --error-exitcode 9 $L/cluster_probe 1 &
 wait
 echo "(tests and sanitizers done at $(( $(date +%s) - start )) s)"
 grep -E "^[0-9.]+ s:" $LOGS/plain-new.log | sort -rn | head -5
