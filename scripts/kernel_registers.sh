@@ -32,11 +32,15 @@ for line in open(sys.argv[1]):
     m = re.search(r"Used (\d+) registers", line)
     if m:
         rows.setdefault(kernel, {})["registers"] = m.group(1)
+if not rows:
+    sys.exit("kernel_registers: ptxas reported no kernel in %s (was -Xptxas -v passed on?)" % sys.argv[1])
 names = subprocess.run(["c++filt"], input="\n".join(rows), capture_output=True, text=True).stdout.split("\n")
 print("registers | spill stores / loads (bytes) | kernel ((SolverStages)1: Gauss-Seidel, 2: Jacobi)")
+shown = 0
 for mangled, name in zip(rows, names):
     if not re.search(r"fused_kernel|cluster_kernel|JacobiSubstep|TetherCollide", name):
         continue
+    shown += 1
     r = rows[mangled]
     # The kernel's name and the template arguments that tell them apart.
     short = re.sub(r"tryon::|cuda_detail::|\(anonymous namespace\)::", "", name)
@@ -44,4 +48,6 @@ for mangled, name in zip(rows, names):
     short = re.sub(r"^void ", "", short)
     short = re.sub(r">\(.*\)$", ">", short)  # the parameters repeat the template's
     print("%9s | %28s | %s" % (r.get("registers", "?"), r.get("spills", "?"), short))
+if shown == 0:
+    sys.exit("kernel_registers: none of the solver's kernels is among the %d that ptxas reported" % len(rows))
 EOF

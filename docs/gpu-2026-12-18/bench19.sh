@@ -3,8 +3,9 @@
 # matches, default the batches), in turn, ROUNDS times (default 2), in one call, on benchmarks built off the device
 # and carried in .prebuilt (bench_cuda, base/bench_cuda and base's
 # libtryon_cuda.so). VARIANTS (default "head base") names the builds in
-# their order; "new" is .prebuilt/new (bench_cuda and libtryon_cuda.so). The binaries name their data by the absolute paths of
-# the machine that built them (/work/main/build/data, /work/main/examples);
+# their order; "new" is .prebuilt/new (bench_cuda and libtryon_cuda.so).
+# The binaries name their data by the absolute paths of the machine that
+# built them (/work/main/build/data, /work/main/examples);
 # this script makes those paths here. Run from the repository root.
 set -u
 R=$(pwd -P) L=$(pwd -P)/.prebuilt M=/work/main
