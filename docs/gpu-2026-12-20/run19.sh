@@ -12,9 +12,10 @@
 #     launch without the library, plainly and under racecheck;
 #  3. the benchmarks again, if started before ROUND2_BY s (default 360).
 # BUILDS, BENCH_FILTER and BENCH_TIMEOUT choose the benchmarks; LIMIT (s a
-# process) leaves out the sanitizer jobs that need more. Short form (about
-# 220 s): LIMIT=90 BUILDS="new head" BENCH_TIMEOUT=50 ROUND2_BY=0 and a
-# shorter BENCH_FILTER. Run from the repository root with .prebuilt and
+# process) leaves out the sanitizer jobs that need more (the plain test_cuda
+# has PLAIN_LIMIT, default 170 s). Short form (about 280 s): LIMIT=85
+# BUILDS="new head" BENCH_TIMEOUT=55 ROUND2_BY=0 and a shorter BENCH_FILTER.
+# Run from the repository root with .prebuilt and
 # .deps carried.
 set -u
 L=$PWD/.prebuilt
@@ -36,6 +37,9 @@ D=/tmp/deps/usr/lib/x86_64-linux-gnu
 LOGS=$OUT/logs; mkdir -p $LOGS
 # LIMIT (default 200): seconds a process; a job that needs more is left out.
 LIMIT=${LIMIT:-200}
+# The plain test_cuda took 122 s on an H200 in run 18, alone: it keeps its
+# own limit, so that a short LIMIT does not cut it.
+PLAIN_LIMIT=${PLAIN_LIMIT:-$(( LIMIT > 170 ? LIMIT : 170 ))}
 fits() { [ "$LIMIT" -ge "$1" ] || { echo "left out (needs about $1 s): $2"; return 1; }; }
 # job LOG BUILD(new|head) ENV TOOL-ARGS... -- CASE: one process, its verdict.
 job() {
@@ -50,7 +54,7 @@ job() {
 RC=(compute-sanitizer --tool racecheck --error-exitcode 9 --kernel-name kns=fused_kernel --kernel-name kns=cub)
 SMALL='cuda: a small fused single garment for racecheck'
 (
-  LD_LIBRARY_PATH=$L/new:$D timeout $LIMIT $L/new/test_cuda --durations yes > $LOGS/plain-new.log 2>&1
+  LD_LIBRARY_PATH=$L/new:$D timeout $PLAIN_LIMIT $L/new/test_cuda --durations yes > $LOGS/plain-new.log 2>&1
   echo "plain-new|new||exit $?|$(grep -E '^All tests passed|^test cases:' $LOGS/plain-new.log)"
   LD_LIBRARY_PATH=$L/new:$D timeout 60 $L/new/test_cuda_backend > $LOGS/backend-new.log 2>&1
   echo "backend-new|new||exit $?|$(tail -2 $LOGS/backend-new.log | tr '\n' ' ')"
