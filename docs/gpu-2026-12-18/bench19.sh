@@ -14,10 +14,13 @@ R=$(pwd -P) L=$(pwd -P)/.prebuilt M=/work/main
 mkdir -p /tmp/deps; for f in .deps/*.deb; do dpkg -x "$f" /tmp/deps; done
 D=/tmp/deps/usr/lib/x86_64-linux-gnu
 [ -f $M/build/data/rumba/shell0.obj ] || cmake -DSRC=$M/data/cipc -DDEST=$M/build/data -P $M/cmake/unpack_scene.cmake || exit 1
-# f77e5aa's binaries read .base/build/data and .base/examples (the same scene).
-mkdir -p $M/.base/build
-[ -e $M/.base/build/data ] || ln -s $M/build/data $M/.base/build/data
-[ -e $M/.base/examples ] || ln -s $M/examples $M/.base/examples
+# Builds made in the worktrees .base (f77e5aa) and .base_walk (the branch
+# walk-reload) read their own build/data and examples (the same scene).
+for w in .base .base_walk; do
+  mkdir -p $M/$w/build
+  [ -e $M/$w/build/data ] || ln -s $M/build/data $M/$w/build/data
+  [ -e $M/$w/examples ] || ln -s $M/examples $M/$w/examples
+done
 OUTD=${OUT:-/tmp}/bench19; mkdir -p "$OUTD"
 FILTER=${FILTER:-Batch}
 for round in $(seq ${ROUNDS:-2}); do
