@@ -29,10 +29,12 @@ if [ ! -d .base_walk ]; then
   git -C .base_walk apply "$PWD/docs/gpu-2026-12-20/walk-reload.patch"
 fi
 # A worktree left from before must be this HEAD's code with the patch and
-# nothing else, or new/ would not measure the patch alone.
-git -C .base_walk apply --reverse --check "$PWD/docs/gpu-2026-12-20/walk-reload.patch" 2>/dev/null ||
-  { echo "make_prebuilt: .base_walk lacks walk-reload.patch; remove it (git worktree remove --force .base_walk)"; exit 1; }
-git diff --quiet HEAD "$(git -C .base_walk rev-parse HEAD)" -- include backends tests bench ||
+# nothing else, or new/ would not measure the patch alone: its uncommitted
+# change must be the patch exactly (same patch id).
+patch_id() { git patch-id --stable | cut -d' ' -f1; }
+[ "$(git -C .base_walk diff HEAD | patch_id)" = "$(patch_id < docs/gpu-2026-12-20/walk-reload.patch)" ] ||
+  { echo "make_prebuilt: .base_walk holds other changes than walk-reload.patch; remove it (git worktree remove --force .base_walk)"; exit 1; }
+git diff --quiet HEAD "$(git -C .base_walk rev-parse HEAD)" -- include backends tests bench examples cmake CMakeLists.txt ||
   { echo "make_prebuilt: .base_walk is not at this HEAD's code; remove it (git worktree remove --force .base_walk)"; exit 1; }
 cuda_targets=(test_cuda test_cuda_backend bench_cuda)
 build . "${cuda_targets[@]}"
