@@ -98,19 +98,19 @@ static T& cached(std::map<long, std::unique_ptr<T>>& cache, long key, Make make)
 // twice, so that every graph is captured before the timing.
 static int warm_up_frames(const SimParams& p) { return 2 * std::max(p.dbvh_rebuild_interval, p.sbvh_rebuild_interval) + 2; }
 
-// A frame of garment range(0) on the Rumba mannequin; range(1): fused,
-// range(2): Jacobi, range(3): threads a block of the per-element launches
-// (0: automatic; tryon::cuda::set_threads_per_block).
-static void BM_RumbaFrame(benchmark::State& state) {
-  const bench::RumbaCase& c = rumba(static_cast<int>(state.range(0)));
+// A frame of garment `garment` on the Rumba mannequin; `threads` a block of
+// the per-element launches (0: automatic; tryon::cuda::set_threads_per_block).
+static void rumba_frame(benchmark::State& state, int garment, bool fused, bool jacobi, int threads,
+                        bool face_collisions) {
+  const bench::RumbaCase& c = rumba(garment);
   SimParams p = c.params;
-  p.frame_path = state.range(1) ? FramePath::fused : FramePath::multi_kernel;
-  p.solver = state.range(2) ? Solver::jacobi : Solver::gauss_seidel;
-  const int threads = static_cast<int>(state.range(3));
+  p.frame_path = fused ? FramePath::fused : FramePath::multi_kernel;
+  p.solver = jacobi ? Solver::jacobi : Solver::gauss_seidel;
+  p.face_collisions = face_collisions;
   static std::map<long, std::unique_ptr<cuda::Simulator<Verlet, Lbvh>>> sims;
   // The launches keep the block size of the first frames (their graphs).
   cuda::set_threads_per_block(threads);
-  auto& sim = cached(sims, 2048 * state.range(0) + 1024 * state.range(1) + 512 * state.range(2) + threads,
+  auto& sim = cached(sims, 4096 * garment + 2048 * face_collisions + 1024 * fused + 512 * jacobi + threads,
                      [&] { return new cuda::Simulator<Verlet, Lbvh>(c.garment, c.body, p); });
   std::size_t f = static_cast<std::size_t>(sim.frame());
   for (int k = 0; k < warm_up_frames(p); ++k) sim.step(c.poses[++f % c.poses.size()]);
@@ -130,6 +130,11 @@ static void BM_RumbaFrame(benchmark::State& state) {
   state.counters["fused"] = sim.frame_path() == FramePath::fused ? 1 : 0;
   cuda::set_threads_per_block(0);
 }
+// range(0): the garment; range(1): fused, range(2): Jacobi, range(3): threads.
+static void BM_RumbaFrame(benchmark::State& state) {
+  rumba_frame(state, static_cast<int>(state.range(0)), state.range(1) != 0, state.range(2) != 0,
+              static_cast<int>(state.range(3)), false);
+}
 BENCHMARK(BM_RumbaFrame)
     ->ArgNames({"garment", "fused", "jacobi", "threads"})
     ->Args({kSkirt7k, 0, 0, 0})->Args({kSkirt7k, 1, 0, 0})->Args({kSkirt7k, 0, 1, 0})->Args({kSkirt7k, 1, 1, 0})
@@ -138,6 +143,15 @@ BENCHMARK(BM_RumbaFrame)
     ->Args({kSkirt1m, 0, 0, 0})->Args({kSkirt1m, 0, 1, 0})->Args({kSkirt2m, 0, 1, 0})
     // The fixed size of the first versions, against the automatic one.
     ->Args({kSkirt7k, 0, 0, 256})->Args({kSkirt7k, 0, 1, 256})->Args({kDress, 0, 0, 256})->Args({kDress, 0, 1, 256})
+    ->UseManualTime()->Unit(benchmark::kMillisecond)->MinTime(0.3);
+// The same frames with SimParams::face_collisions (multi-kernel path): its
+// cost against BM_RumbaFrame's rows of the same run.
+static void BM_RumbaFrameFaceCollisions(benchmark::State& state) {
+  rumba_frame(state, static_cast<int>(state.range(0)), false, state.range(1) != 0, 0, true);
+}
+BENCHMARK(BM_RumbaFrameFaceCollisions)
+    ->ArgNames({"garment", "jacobi"})
+    ->Args({kSkirt7k, 0})->Args({kSkirt7k, 1})->Args({kDress, 0})->Args({kDress, 1})
     ->UseManualTime()->Unit(benchmark::kMillisecond)->MinTime(0.3);
 
 // Times frames of a batch: prepare(f) readies frame f's input outside the

@@ -213,7 +213,7 @@ int main(int argc, char** argv) {
   float fps = 0.f, thickness = 0.f, relaxation = 0.f;
   std::string material, integrator, frame_path, solver;
   std::vector<float> garment_offset;
-  bool resolve_initial = false, no_feature_points = false;
+  bool resolve_initial = false, no_feature_points = false, face_collisions = false;
   CLI::App app{"Drape garments on an animated body with tryon"};
   app.add_option("--scene", o.scene, "Scene file (JSON; see docs/scenes.md); the flags below override it");
   app.add_option("--data-dir", o.data_dir, "Folder that ${data} in scene paths stands for");
@@ -263,6 +263,8 @@ int main(int argc, char** argv) {
   app.add_flag("--write-body", o.write_body, "Also write the body per frame");
   app.add_flag("--resolve-initial", resolve_initial, "Push garment vertices that start inside the body out");
   app.add_flag("--no-feature-points", no_feature_points, "Switch the feature points off (to measure their effect)");
+  app.add_flag("--face-collisions", face_collisions,
+               "Keep cloth triangles' centroids out of the body too (SimParams::face_collisions)");
   app.add_flag("--require-quality", o.require_quality,
                "Exit with 1 unless: 0 vertices inside at every frame, max depth <= thickness/2, mean strain <= 2 %, "
                "max strain <= 10 %, stitch gap <= 2 x thickness; always checked: no NaN, no vertex faster than "
@@ -317,6 +319,7 @@ int main(int argc, char** argv) {
     if (!integrator.empty()) scene.integrator = integrator;
     if (resolve_initial) scene.resolve_initial = true;
     if (no_feature_points) scene.feature_points = false;
+    if (face_collisions) scene.face_collisions = true;
     if (o.require_quality) {
       o.check_inside = 0;
       o.check_depth = 0.5f * scene.thickness;
@@ -349,12 +352,13 @@ int main(int argc, char** argv) {
     std::string device = "CPU (OpenMP)";
     std::printf("tryon-drape: %s\n  garment %zu vertices, %zu triangles (%d welded, %d polygons triangulated%s); "
                 "%zu stitches, %zu attached\n  body %zu vertices, %zu triangles (%s), %d frames at %g fps\n"
-                "  backend %s, %s, %s solver, %d iterations, thickness %g m\n",
+                "  backend %s, %s, %s solver, %d iterations, thickness %g m%s\n",
                 scene.path.c_str(), cloth.start.vertices.size(), cloth.start.triangles.size(), cloth.welded,
                 cloth.triangulated, cloth.rest.empty() ? "" : ", rest shape given", cloth.garment.stitches.size(),
                 cloth.garment.attachments.size(), pose0.size(), body.triangles().size(),
                 body.skinned() ? "skinned glTF" : "mesh sequence", body.count(), body.fps(), backend.c_str(),
-                scene.integrator.c_str(), scene.solver.c_str(), scene.iterations, scene.thickness);
+                scene.integrator.c_str(), scene.solver.c_str(), scene.iterations, scene.thickness,
+                scene.face_collisions ? ", face collisions" : "");
     // Where the body's own surfaces cross, cloth between them is measured inside.
     const std::string crossings = find_crossings(pose0, body.triangles()).warnings("  body at frame 0");
     std::printf("%s", crossings.c_str());

@@ -268,6 +268,61 @@ void attached_limb(const SimParams& base = SimParams{}) {
   attached_under_box<Sim>(0.02f, 0.015f, true, base);  // 15 mm inside, 5 mm above the lower box
 }
 
+// A sharp ridge (a prism 6 cm wide and 6 cm high, its top edge along x)
+// rises 3.5 cm from under a cloth of 4 cm squares (no gravity), its top edge
+// halfway between two rows of cloth vertices: the vertices stay more than
+// the thickness from it, while the ridge comes up through the triangles
+// between them. Returns the cloth edges that pass through the ridge's
+// triangles at the end (0 when the cloth went over it), and the most cloth
+// vertices inside it at any frame. `positions`, when given, gets the cloth.
+struct ThreadingResult {
+  int cloth_edges_through_body = 0;
+  int max_inside = 0;
+};
+inline TriMesh make_ridge(float top) {
+  const float half_length = 0.3f, half_width = 0.03f, height = 0.06f, z0 = 0.02f;
+  TriMesh m;
+  for (float x : {-half_length, half_length}) {
+    m.vertices.push_back({x, top, z0});
+    m.vertices.push_back({x, top - height, z0 - half_width});
+    m.vertices.push_back({x, top - height, z0 + half_width});
+  }
+  m.triangles = {{0, 1, 2}, {3, 5, 4}, {0, 3, 4}, {0, 4, 1}, {1, 4, 5}, {1, 5, 2}, {2, 5, 3}, {2, 3, 0}};
+  // Outward: away from the prism's centre.
+  Vec3 centre{0.f, 0.f, 0.f};
+  for (const Vec3& v : m.vertices) centre += v * (1.f / 6.f);
+  for (Tri& t : m.triangles) {
+    const Vec3 a = m.vertices[t.a], b = m.vertices[t.b], c = m.vertices[t.c];
+    if (dot(cross(b - a, c - a), (a + b + c) * (1.f / 3.f) - centre) < 0.f) std::swap(t.b, t.c);
+  }
+  return m;
+}
+template <class Sim>
+ThreadingResult ridge_through_cloth(const SimParams& base, MatrixX3f* positions = nullptr) {
+  const TriMesh cloth = make_grid(10, 10, 0.4f, 0.4f, 0.f);
+  SimParams p = base;
+  p.gravity = Vec3{0.f, 0.f, 0.f};
+  const float start = -0.01f, rise = 0.005f;
+  const int frames = 7;
+  Sim sim(garment_of(cloth), body_of(make_ridge(start)), p);
+  ThreadingResult r;
+  for (int f = 1; f <= frames; ++f) {
+    sim.step(to_matrix(make_ridge(start + rise * f).vertices));
+    r.max_inside = std::max(r.max_inside, sim.measure().inside);
+  }
+  const MatrixX3f x = sim.positions();
+  const TriMesh ridge = make_ridge(start + rise * frames);
+  auto at = [&](int v) { return Vec3{x(v, 0), x(v, 1), x(v, 2)}; };
+  for (const Tri& t : cloth.triangles)
+    for (const auto& e : {std::pair<int, int>{t.a, t.b}, {t.b, t.c}, {t.c, t.a}})
+      for (const Tri& b : ridge.triangles)
+        if (mesh_detail::segment_crosses(at(e.first), at(e.second), ridge.vertices[b.a], ridge.vertices[b.b],
+                                         ridge.vertices[b.c]))
+          ++r.cloth_edges_through_body;
+  if (positions) *positions = x;
+  return r;
+}
+
 // The same input twice gives bitwise-identical output.
 template <class Sim>
 void determinism(const SimParams& p = SimParams{}) {

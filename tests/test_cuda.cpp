@@ -340,7 +340,7 @@ namespace {
 // A batch of N pairs, one launch a stage, gives the frames of N single runs.
 // A test case for each solver and blocks a multiprocessor, so that each can
 // run under compute-sanitizer in a process of its own.
-void require_batch_equals_singles(Solver solver, int blocks_per_sm) {
+void require_batch_equals_singles(Solver solver, int blocks_per_sm, bool face_collisions = false) {
   require_device();
   using namespace scenarios;
   const int pairs = 6, frames = 20;
@@ -348,11 +348,14 @@ void require_batch_equals_singles(Solver solver, int blocks_per_sm) {
   const std::vector<BatchPair>& scenes = b.pairs;
   const std::vector<Garment>& garments = b.garments;
   const std::vector<Body>& bodies = b.bodies;
-  INFO("solver " << solver_name(solver) << ", blocks per multiprocessor " << blocks_per_sm);
-  const SimParams p = with_solver(batch_params(), solver);
+  INFO("solver " << solver_name(solver) << ", blocks per multiprocessor " << blocks_per_sm << ", face collisions "
+                  << face_collisions);
+  SimParams p = with_solver(batch_params(), solver);
+  p.face_collisions = face_collisions;
   cuda::BatchSimulator<Verlet> batch(garments, bodies, p);
-  REQUIRE(batch.fused());
-  REQUIRE(batch.set_blocks_per_sm(blocks_per_sm) == blocks_per_sm);
+  // The fused kernel has no face collisions: such a batch runs pair by pair.
+  REQUIRE(batch.fused() == !face_collisions);
+  if (batch.fused()) REQUIRE(batch.set_blocks_per_sm(blocks_per_sm) == blocks_per_sm);
   std::vector<std::unique_ptr<GpuVerlet>> singles;
   for (int k = 0; k < pairs; ++k)
     singles.emplace_back(new GpuVerlet(garments[k], bodies[k], with_path(p, FramePath::multi_kernel)));
@@ -361,7 +364,7 @@ void require_batch_equals_singles(Solver solver, int blocks_per_sm) {
     std::vector<MatrixX3f> poses;
     for (int k = 0; k < pairs; ++k) poses.push_back(scenes[k].pose(f));
     batch.step(poses);
-    REQUIRE(batch.last_frame_ms() > 0.0);
+    if (batch.fused()) REQUIRE(batch.last_frame_ms() > 0.0);  // timed from the fused launch
     for (int k = 0; k < pairs; ++k) {
       INFO("frame " << f << " pair " << k);
       singles[k]->step(poses[k]);
@@ -389,6 +392,37 @@ TEST_CASE("cuda: a batch equals single runs, Jacobi, 1 block a multiprocessor", 
 }
 TEST_CASE("cuda: a batch equals single runs, Jacobi, 2 blocks a multiprocessor", "[cuda][batch]") {
   require_batch_equals_singles(Solver::jacobi, 2);
+}
+// The cloth lies on spheres: its triangles' centroids and edges' midpoints
+// dip inside by a fraction of a millimetre, so the face collisions push.
+TEST_CASE("cuda: a batch with face collisions equals single runs (Gauss-Seidel)", "[cuda][batch]") {
+  require_batch_equals_singles(Solver::gauss_seidel, 1, true);
+}
+TEST_CASE("cuda: a batch with face collisions equals single runs (Jacobi)", "[cuda][batch]") {
+  require_batch_equals_singles(Solver::jacobi, 1, true);
+}
+
+// Face collisions on the GPU give the CPU's cloth, and the ridge goes under
+// it instead of through it; the fused path refuses them.
+TEST_CASE("cuda: face collisions agree with the CPU", "[cuda]") {
+  require_device();
+  using namespace scenarios;
+  const Solver solver = GENERATE(Solver::gauss_seidel, Solver::jacobi);
+  INFO("solver " << solver_name(solver));
+  SimParams p = with_solver(SimParams{}, solver);
+  p.face_collisions = true;
+  MatrixX3f cpu_x, gpu_x;
+  const ThreadingResult cpu = ridge_through_cloth<Simulator<CpuBackend, Verlet, Lbvh>>(p, &cpu_x);
+  const ThreadingResult gpu = ridge_through_cloth<GpuVerlet>(p, &gpu_x);
+  REQUIRE(cpu.cloth_edges_through_body == 0);
+  REQUIRE(gpu.cloth_edges_through_body == 0);
+  REQUIRE(gpu.max_inside == 0);
+  const double cpu_gpu = (cpu_x - gpu_x).cwiseAbs().maxCoeff();
+  WARN("solver " << solver_name(solver) << ": face collisions, largest CPU-GPU position difference " << cpu_gpu
+                 << " m");
+  REQUIRE(cpu_gpu <= 1e-5 * 0.4);  // the cloth is 0.4 m across
+  REQUIRE_THROWS_WITH(ridge_through_cloth<GpuVerlet>(with_path(p, FramePath::fused)),
+                      Catch::Contains("face_collisions runs on the multi-kernel path only"));
 }
 
 // A garment whose positions do not fit in a block's shared memory: a single

@@ -84,6 +84,22 @@ TEST_CASE("cpu: attached vertices that a limb passes through end outside it", "[
   scenarios::attached_limb<CpuVerlet>();
   scenarios::attached_limb<CpuVerlet>(scenarios::jacobi_params());
 }
+TEST_CASE("cpu: face collisions stop a ridge threading the cloth", "[sim]") {
+  const Solver solver = GENERATE(Solver::gauss_seidel, Solver::jacobi);
+  INFO("solver " << (solver == Solver::jacobi ? "jacobi" : "gauss_seidel"));
+  SimParams p = scenarios::with_solver(SimParams{}, solver);
+  // Without them the ridge comes up between the vertices: the scene shows
+  // the case (each cloth edge over the ridge crosses two of its faces).
+  const scenarios::ThreadingResult off = scenarios::ridge_through_cloth<CpuVerlet>(p);
+  CHECK(off.max_inside == 0);
+  CHECK(off.cloth_edges_through_body > 0);
+  p.face_collisions = true;
+  const scenarios::ThreadingResult on = scenarios::ridge_through_cloth<CpuVerlet>(p);
+  CHECK(on.max_inside == 0);
+  CHECK(on.cloth_edges_through_body == 0);
+  p.frame_path = FramePath::fused;
+  REQUIRE_THROWS_WITH(p.validate(), Catch::Contains("face_collisions runs on the multi-kernel path only"));
+}
 TEST_CASE("cpu: two runs are bitwise equal", "[sim]") { scenarios::determinism<CpuVerlet>(); }
 TEST_CASE("cpu: bad input gives clear errors", "[sim]") { scenarios::bad_input<CpuVerlet>(); }
 TEST_CASE("cpu: stage times lie within the frame", "[sim]") { scenarios::stage_times<CpuVerlet>(true); }

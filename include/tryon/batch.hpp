@@ -134,7 +134,8 @@ class BatchSimulator {
   // one, each pair's Simulator has refused it already).
   void choose_path(FramePath path) {
     if constexpr (Backend::has_fused_path) {
-      if (path == FramePath::multi_kernel) return;
+      // The fused kernel has no face collisions (ClothFrame::run).
+      if (path == FramePath::multi_kernel || instances_.front()->params_.face_collisions) return;
       const std::size_t limit = backend_.fused_shared_limit();
       const std::size_t per_vertex = sizeof(Vec3);  // a vertex's position, with either solver
       for (std::size_t i = 0; i < instances_.size(); ++i) {

@@ -225,6 +225,13 @@ class Simulator {
 
     x_.upload(start);
     x_prev_.upload(start);
+    if (params_.face_collisions) {
+      const FaceSamples fs = build_face_samples(tris, num_vertices_);
+      face_samples_.upload(fs.samples);
+      face_offsets_.upload(fs.offsets);
+      vertex_face_samples_.upload(fs.vertex_samples);
+      face_push_.resize(fs.samples.size());
+    }
     if (params_.solver == Solver::jacobi) {
       // The first pass runs the constraints in jacobi_pass_order; the
       // gather sums them in the order of the topology's.
@@ -554,6 +561,7 @@ class Simulator {
     const Collide collide{inv_mass_.data(), attach_.data(), body_view(), candidate_.data(),
                           params_.thickness, params_.friction_static, params_.friction_kinetic, contact_.data()};
     const TetherCollide<Integrator> finish{integrate, has_tethers_ ? tethers_.data() : nullptr, collide};
+    const bool jacobi = params_.solver == Solver::jacobi;
     const float relaxation = params_.relaxation_in_effect();
     return ClothFrame<Integrator, View>{
         FeaturePoints<View>{x_.data(), x_prev_.data(), inv_mass_.data(), body_prev_.data(), body_cur_.data(),
@@ -580,7 +588,12 @@ class Simulator {
         refreshes,
         refreshes > 0 ? (n - 1 + refreshes - 1) / refreshes : 1,
         params_.feature_points,
-        params_.solver == Solver::jacobi};
+        params_.solver == Solver::jacobi,
+        FaceCollide{x_.data(), jacobi ? jacobi_predicted_.data() : nullptr, inv_mass_.data(), face_samples_.data(),
+                    candidate_.data(), body_view(), params_.thickness, face_push_.data()},
+        FaceGather{x_.data(), jacobi ? nullptr : x_prev_.data(), jacobi ? jacobi_predicted_.data() : nullptr,
+                   inv_mass_.data(), face_offsets_.data(), vertex_face_samples_.data(), face_push_.data()},
+        params_.face_collisions ? static_cast<int>(face_samples_.size()) : 0};
   }
 
   // The whole frame as one program for the fused path; `input` and
@@ -638,6 +651,10 @@ class Simulator {
   MeshReport garment_report_, body_report_;
   std::vector<Vec3> body_vertices_host_;
   Buffer<Vec3> x_, x_prev_, fixed_target_;
+  // With face collisions only: build_face_samples, and FaceCollide's pushes.
+  Buffer<Tri> face_samples_;
+  Buffer<int> face_offsets_, vertex_face_samples_;
+  Buffer<Vec3> face_push_;
   // Jacobi only: the constraints in the first pass's order, each vertex's
   // prediction, each constraint's step, and the constraints of each vertex
   // (VertexConstraints).

@@ -108,9 +108,10 @@ TRYON_HD Chain<First, Then> chain(const First& first, const Then& then) {
 //      (with Jacobi, and its prediction for the first substep);
 //   3. `iterations` substeps: with Gauss-Seidel, Integrate, the constraint
 //      colours (ProjectColour), TetherCollide; with Jacobi,
-//      JacobiConstraintSteps and JacobiSubstep. The candidates are found
-//      again `refreshes` times, before the last iteration and every
-//      `spacing` back;
+//      JacobiConstraintSteps and JacobiSubstep; with face collisions,
+//      FaceCollide and FaceGather before TetherCollide or JacobiSubstep.
+//      The candidates are found again `refreshes` times, before the last
+//      iteration and every `spacing` back;
 //   4. the count of contacts into counters[1] (`drive` counts the feature
 //      points into counters[0]).
 // The per-vertex parts between two constraint stages (TetherCollide or
@@ -130,13 +131,16 @@ struct ClothFrame {
   int* counters;
   int num_colours, num_vertices, num_constraints, iterations, refreshes, spacing;
   bool feature_points, use_jacobi;
+  FaceCollide faces;  // both run when num_face_samples > 0 (SimParams::face_collisions)
+  FaceGather face_gather;
+  int num_face_samples;
 
   // The same frame with the positions read and written at `x` (the batch's
   // fused path points them at shared memory).
   TRYON_HD ClothFrame with_positions(Vec3* x) const {
     ClothFrame f = *this;
     f.features.x = f.integrate.x = f.project.x = f.finish.integrate.x = x;
-    f.candidates.x = x;
+    f.candidates.x = f.faces.x = f.face_gather.x = x;
     f.jacobi.integrate.x = f.jacobi.finish.integrate.x = x;
     return f;
   }
@@ -151,12 +155,15 @@ struct ClothFrame {
   }
 
   // The whole cloth part. S fixes the solver at compile time (it must be
-  // use_jacobi's); either: use_jacobi chooses.
+  // use_jacobi's); either: use_jacobi chooses. Faces false leaves the face
+  // collisions' stages out of the code (the fused kernels: their registers
+  // stay as they were without them; SimParams::validate keeps the option
+  // off those paths).
   TRYON_EXEC_TEMPLATE
-  template <SolverStages S = SolverStages::either, class Exec>
+  template <SolverStages S = SolverStages::either, bool Faces = true, class Exec>
   TRYON_HD void run(Exec& ex) const {
     drive(ex);
-    solve<S>(ex);
+    solve<S, Faces>(ex);
   }
 
   // Step 1, and its count: it reads and writes only the free vertices'
@@ -173,20 +180,31 @@ struct ClothFrame {
 
   // Steps 2 to 4.
   TRYON_EXEC_TEMPLATE
-  template <SolverStages S = SolverStages::either, class Exec>
+  template <SolverStages S = SolverStages::either, bool Faces = true, class Exec>
   TRYON_HD void solve(Exec& ex) const {
     if constexpr (S == SolverStages::jacobi)
-      jacobi_substeps(ex);
+      jacobi_substeps<Faces>(ex);
     else if constexpr (S == SolverStages::gauss_seidel)
-      gauss_seidel_substeps(ex);
+      gauss_seidel_substeps<Faces>(ex);
     else if (use_jacobi)
-      jacobi_substeps(ex);
+      jacobi_substeps<Faces>(ex);
     else
-      gauss_seidel_substeps(ex);
+      gauss_seidel_substeps<Faces>(ex);
     ex.count(num_vertices, finish.collide.contact, &counters[1]);
   }
 
  private:
+  TRYON_EXEC_TEMPLATE
+  template <bool Faces, class Exec>
+  TRYON_HD void face_collisions(Exec& ex) const {
+    if constexpr (Faces) {
+      if (num_face_samples > 0) {
+        ex.for_each(num_face_samples, faces);
+        ex.for_each(num_vertices, face_gather);
+      }
+    }
+  }
+
   // Each vertex's nearest body triangle within reach of the motion of the
   // `substeps_left` substeps to come.
   TRYON_HD ContactCandidates<View> candidates_for(int substeps_left) const {
@@ -199,11 +217,12 @@ struct ClothFrame {
   // stage: that stage's other parts read it for their own vertex only, and
   // a tether reads its anchor's in a later stage.
   TRYON_EXEC_TEMPLATE
-  template <class Exec>
+  template <bool Faces, class Exec>
   TRYON_HD void gauss_seidel_substeps(Exec& ex) const {
     ex.for_each(num_vertices, chain(attachments, chain(candidates_for(iterations), integrate)));
     for (int it = 0; it < iterations; ++it) {
       ex.for_each_colour(colour_offsets, num_colours, project);
+      face_collisions<Faces>(ex);
       if (it + 1 == iterations)
         ex.for_each(num_vertices, finish);
       else if (refresh_before(it + 1))
@@ -214,11 +233,12 @@ struct ClothFrame {
   }
 
   TRYON_EXEC_TEMPLATE
-  template <class Exec>
+  template <bool Faces, class Exec>
   TRYON_HD void jacobi_substeps(Exec& ex) const {
     ex.for_each(num_vertices, chain(attachments, chain(candidates_for(iterations), jacobi.first_predictions())));
     for (int it = 0; it < iterations; ++it) {
       ex.for_each(num_constraints, jacobi.constraint_steps());
+      face_collisions<Faces>(ex);  // from the predictions, as the steps
       if (it + 1 < iterations && refresh_before(it + 1))
         ex.for_each(num_vertices, chain(jacobi, candidates_for(iterations - it - 1)));
       else
@@ -283,7 +303,7 @@ struct FusedFrame {
       body.pose(ex);
       if (phases & kFusedRefitSbvh) sbvh_refit.run(ex);
     }
-    if (phases & kFusedCloth) cloth.with_positions(x_fast).template run<S>(ex);
+    if (phases & kFusedCloth) cloth.with_positions(x_fast).template run<S, false>(ex);
   }
   TRYON_HD Vec3* positions() const { return cloth.integrate.x; }
   TRYON_HD int num_vertices() const { return cloth.num_vertices; }

@@ -499,6 +499,20 @@ struct Collide {
   }
 };
 
+// ---------------------------------------------------------------- face collisions
+// Optional (SimParams::face_collisions). Collide keeps each cloth vertex out
+// of the body, but a thin or sharp part of it (a hand, an elbow) can come up
+// between the vertices and thread the cloth, which it then drags. Where it
+// does, points between the vertices are inside: FaceCollide keeps each
+// cloth triangle's centroid and each edge's midpoint (build_face_samples)
+// out too. Per sample, it tests the point against its vertices' contact
+// candidates (the triangles their collisions walked to: no BVH query) and
+// stores the push that would take it out to the thickness; FaceGather then
+// moves each vertex by the mean of its samples' pushes, before the stage
+// of the vertices' own collisions. Per sample, then per vertex: no atomics,
+// deterministic. Two stages of their own, so that the solvers' stages (and
+// the fused kernels' registers) stay as they are with the option off.
+// (Below the Jacobi solver, whose predictions they read.)
 // The end of a substep for vertex i, for both solvers: its tether, then its
 // collision. The anchor is a fixed vertex, so its position this substep is
 // its prediction (Integrate::predicted, which for a fixed vertex reads only
@@ -698,6 +712,85 @@ struct JacobiSubstep {
         wi == 0.f ? integrate.fixed_target[i]
                   : Integrator::predict(p, p_prev, integrate.gravity, integrate.h, integrate.velocity_keep),
         wi};
+  }
+};
+
+// The per-sample half of the face collisions (see FacePushes).
+struct FaceCollide {
+  const Vec3* x;                      // positions (Gauss-Seidel)
+  const JacobiPrediction* predicted;  // or, when set, the Jacobi predictions
+  const float* inv_mass;
+  const Tri* samples;    // build_face_samples: 3 vertices, or 2 and -1
+  const int* candidate;  // per cloth vertex (ContactCandidates, Collide)
+  BodyView body;
+  float thickness;
+  Vec3* push;  // per sample: the push of each of its vertices, or zero
+  TRYON_HD Vec3 position(int v) const { return predicted ? predicted[v].x : x[v]; }
+  TRYON_HOT TRYON_HD void operator()(int s) const {
+    const Tri f = samples[s];
+    const int n = f.c < 0 ? 2 : 3;
+    const int vertex[3] = {f.a, f.b, f.c};
+    Vec3 d{0.f, 0.f, 0.f};
+    bool free = false;
+    Vec3 c{0.f, 0.f, 0.f};
+    for (int k = 0; k < n; ++k) {
+      free = free || inv_mass[vertex[k]] > 0.f;
+      c += position(vertex[k]);
+    }
+    if (free) {
+      c = c * (1.f / static_cast<float>(n));
+      // The nearest of the vertices' candidates (the lower index on a tie).
+      BodyContact nearest{-1, FLT_MAX, c, d, TriangleFeature::face};
+      float nearest_d2 = FLT_MAX;
+      for (int k = 0; k < n; ++k) {
+        const int t = candidate[vertex[k]];
+        if (t < 0 || t == nearest.tri) continue;
+        const BodyContact bc = triangle_contact(body, t, c);
+        const float d2 = length_squared(c - bc.point);
+        if (d2 < nearest_d2 || (d2 == nearest_d2 && t < nearest.tri)) {
+          nearest = bc;
+          nearest_d2 = d2;
+        }
+      }
+      // With equal weights, a push of the sample moves each of its vertices
+      // by the whole push (the position-based step for a point of weights
+      // b_k moves vertex k by b_k / sum(b^2) of it).
+      if (nearest.tri >= 0 && nearest.distance < thickness) d = nearest.normal * (thickness - nearest.distance);
+    }
+    push[s] = d;
+  }
+};
+
+// The per-vertex half: a free vertex moves by the mean of the pushes of its
+// samples that push it, and so does its previous position (Gauss-Seidel:
+// x_prev; Jacobi: x, which its substep takes as the previous position), so
+// that the push adds no velocity. Jacobi's prediction moves with it.
+struct FaceGather {
+  Vec3* x;
+  Vec3* x_prev;                 // null with Jacobi
+  JacobiPrediction* predicted;  // set with Jacobi
+  const float* inv_mass;
+  const int* offsets;  // per vertex, num_vertices + 1, into samples
+  const int* samples;  // each vertex's samples (build_face_samples)
+  const Vec3* push;    // per sample (FaceCollide)
+  TRYON_HOT TRYON_HD void operator()(int i) const {
+    if (inv_mass[i] == 0.f) return;
+    Vec3 sum{0.f, 0.f, 0.f};
+    int pushing = 0;
+    for (int k = offsets[i]; k < offsets[i + 1]; ++k) {
+      const Vec3 d = push[samples[k]];
+      if (d.x != 0.f || d.y != 0.f || d.z != 0.f) {
+        sum += d;
+        ++pushing;
+      }
+    }
+    if (pushing == 0) return;
+    const Vec3 d = sum * (1.f / static_cast<float>(pushing));
+    x[i] += d;
+    if (predicted)
+      predicted[i].x += d;
+    else
+      x_prev[i] += d;
   }
 };
 

@@ -400,6 +400,45 @@ inline JacobiTables build_jacobi_tables(const std::vector<DistanceConstraint>& c
   return JacobiTables{pack_constraints(in_order), build_vertex_constraints(constraints, num_vertices, slot_of)};
 }
 
+// The points of the cloth that the face collisions keep out of the body
+// (FaceCollide), besides its vertices: each triangle's centroid and each
+// edge's midpoint, as the vertices they are the mean of (an edge's third is
+// -1), triangles first, then the edges in order of their first triangle.
+// With each vertex's samples (FacePushes), in sample order.
+struct FaceSamples {
+  std::vector<Tri> samples;
+  std::vector<int> offsets;  // num_vertices + 1, into vertex_samples
+  std::vector<int> vertex_samples;
+};
+inline FaceSamples build_face_samples(const std::vector<Tri>& tris, int num_vertices) {
+  FaceSamples fs;
+  fs.samples = tris;
+  std::vector<std::pair<int, int>> seen;  // edges (low, high) so far
+  for (const Tri& t : tris)
+    for (const std::pair<int, int>& e : {std::pair<int, int>{t.a, t.b}, {t.b, t.c}, {t.c, t.a}})
+      seen.push_back({std::min(e.first, e.second), std::max(e.first, e.second)});
+  // First occurrence of each edge, in the order met.
+  std::vector<std::size_t> order(seen.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) { return seen[x] < seen[y]; });
+  std::vector<char> first(seen.size(), 0);
+  for (std::size_t k = 0; k < order.size(); ++k)
+    if (k == 0 || seen[order[k]] != seen[order[k - 1]]) first[order[k]] = 1;
+  for (std::size_t k = 0; k < seen.size(); ++k)
+    if (first[k]) fs.samples.push_back(Tri{seen[k].first, seen[k].second, -1});
+  fs.offsets.assign(num_vertices + 1, 0);
+  for (const Tri& s : fs.samples)
+    for (int v : {s.a, s.b, s.c})
+      if (v >= 0) ++fs.offsets[v + 1];
+  for (int i = 0; i < num_vertices; ++i) fs.offsets[i + 1] += fs.offsets[i];
+  fs.vertex_samples.resize(fs.offsets[num_vertices]);
+  std::vector<int> fill(fs.offsets.begin(), fs.offsets.end() - 1);
+  for (std::size_t k = 0; k < fs.samples.size(); ++k)
+    for (int v : {fs.samples[k].a, fs.samples[k].b, fs.samples[k].c})
+      if (v >= 0) fs.vertex_samples[fill[v]++] = static_cast<int>(k);
+  return fs;
+}
+
 // A long-range attachment (Kim, Chentanez and Mueller 2012): a free vertex
 // may be no farther from its anchor (the nearest pinned or attached vertex
 // along the fabric) than the rest path length between them.

@@ -92,6 +92,13 @@ struct SimParams {
   // iterations - 1): a nearest-triangle query a vertex each.
   int contact_refreshes = 2;
   bool feature_points = true;  // the method's local driving; off only to measure its effect
+  // Keep each cloth triangle's centroid and each edge's midpoint out of the
+  // body too, not only the vertices: a thin or sharp body part (a hand, an
+  // elbow) that comes up between the vertices would thread the cloth and
+  // drag it (FaceCollide). Two more stages a substep, on the multi-kernel
+  // path only (frame_path fused is an error; a batch runs pair by pair);
+  // off by default (docs/scenes.md has what it gains and costs).
+  bool face_collisions = false;
   // Long-range attachments: each free vertex stays within its rest path
   // length of the nearest pinned or attached vertex (no effect without any).
   bool long_range_attachments = true;

@@ -49,6 +49,8 @@ inline void SimParams::validate() const {
   if (!(relaxation == 0.f || (relaxation > 0.f && relaxation < 2.f)))
     fail("relaxation must be in (0, 2), or 0 for the solver's default");
   if (solver != Solver::gauss_seidel && solver != Solver::jacobi) fail("unknown solver");
+  if (face_collisions && frame_path == FramePath::fused)
+    fail("face_collisions runs on the multi-kernel path only: frame_path must be automatic or multi_kernel, not fused");
   if (!is_finite(gravity)) fail("gravity must be finite");
   if (contact_refreshes < 0 || contact_refreshes > 10000)
     fail("contact_refreshes must be in [0, 10000], got " + std::to_string(contact_refreshes));

@@ -52,6 +52,7 @@ struct Scene {
   std::string solver = "gauss_seidel";   // SimParams::solver, by name
   std::string material = "cotton", integrator = "verlet";
   bool feature_points = true, resolve_initial = false;
+  bool face_collisions = SimParams{}.face_collisions;
 };
 
 namespace scene_detail {
@@ -145,7 +146,7 @@ inline Scene parse_scene(const std::string& text, const std::string& path, const
   s.path = path;
   expect_keys(j, {"body", "garments", "frames", "iterations", "thickness", "material", "integrator",
                   "feature_points", "resolve_initial_penetration", "relaxation", "contact_refreshes", "frame_path", "solver",
-                  "comment"},
+                  "face_collisions", "comment"},
               "the scene", path);
   if (!j.contains("body")) throw InputError(path + ": the scene has no body");
   if (!j.contains("garments")) throw InputError(path + ": the scene has no garments");
@@ -233,6 +234,7 @@ inline Scene parse_scene(const std::string& text, const std::string& path, const
   if (s.integrator != "verlet" && s.integrator != "xpbd")
     throw InputError(path + ": integrator must be 'verlet' or 'xpbd', not '" + s.integrator + "'");
   get(j, "feature_points", s.feature_points, "the scene", path);
+  get(j, "face_collisions", s.face_collisions, "the scene", path);
   get(j, "resolve_initial_penetration", s.resolve_initial, "the scene", path);
   if (!(s.fps >= 0.f)) throw InputError(path + ": body.fps must be positive");
   return s;

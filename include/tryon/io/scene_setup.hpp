@@ -195,6 +195,7 @@ inline SimParams sim_params(const Scene& scene, float fps) {
   p.material = Material::by_name(scene.material);
   p.resolve_initial_penetration = scene.resolve_initial;
   p.feature_points = scene.feature_points;
+  p.face_collisions = scene.face_collisions;
   p.frame_path = frame_path_by_name(scene.frame_path);
   p.solver = solver_by_name(scene.solver);
   return p;
