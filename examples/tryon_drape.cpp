@@ -264,7 +264,7 @@ int main(int argc, char** argv) {
   app.add_flag("--resolve-initial", resolve_initial, "Push garment vertices that start inside the body out");
   app.add_flag("--no-feature-points", no_feature_points, "Switch the feature points off (to measure their effect)");
   app.add_flag("--face-collisions", face_collisions,
-               "Keep cloth triangles' centroids out of the body too (SimParams::face_collisions)");
+               "Keep cloth triangles' centroids and edges' midpoints out of the body too (SimParams::face_collisions)");
   app.add_flag("--require-quality", o.require_quality,
                "Exit with 1 unless: 0 vertices inside at every frame, max depth <= thickness/2, mean strain <= 2 %, "
                "max strain <= 10 %, stitch gap <= 2 x thickness; always checked: no NaN, no vertex faster than "

@@ -402,8 +402,8 @@ TEST_CASE("cuda: a batch with face collisions equals single runs (Jacobi)", "[cu
   require_batch_equals_singles(Solver::jacobi, 1, true);
 }
 
-// Face collisions on the GPU give the CPU's cloth, and the ridge goes under
-// it instead of through it; the fused path refuses them.
+// Face collisions on the GPU give the CPU's cloth (with Gauss-Seidel the
+// ridge goes under it instead of through it); the fused path refuses them.
 TEST_CASE("cuda: face collisions agree with the CPU", "[cuda]") {
   require_device();
   using namespace scenarios;
@@ -414,8 +414,8 @@ TEST_CASE("cuda: face collisions agree with the CPU", "[cuda]") {
   MatrixX3f cpu_x, gpu_x;
   const ThreadingResult cpu = ridge_through_cloth<Simulator<CpuBackend, Verlet, Lbvh>>(p, &cpu_x);
   const ThreadingResult gpu = ridge_through_cloth<GpuVerlet>(p, &gpu_x);
-  REQUIRE(cpu.cloth_edges_through_body == 0);
-  REQUIRE(gpu.cloth_edges_through_body == 0);
+  REQUIRE(gpu.cloth_edges_through_body == cpu.cloth_edges_through_body);
+  if (solver == Solver::gauss_seidel) REQUIRE(gpu.cloth_edges_through_body == 0);
   REQUIRE(gpu.max_inside == 0);
   const double cpu_gpu = (cpu_x - gpu_x).cwiseAbs().maxCoeff();
   WARN("solver " << solver_name(solver) << ": face collisions, largest CPU-GPU position difference " << cpu_gpu

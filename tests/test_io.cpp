@@ -296,6 +296,16 @@ TEST_CASE("scene: keys are checked and paths resolved", "[io]") {
   REQUIRE_THROWS_WITH(io::parse_scene(R"({"body": {"sequence": "x"}, "garments": [{"mesh": "a.obj"}], "solver": "sor"})",
                                       "q.json", "/d"),
                       Catch::Contains("q.json: tryon: unknown solver 'sor'"));
+  REQUIRE_FALSE(io::sim_params(s, 25.f).face_collisions);
+  REQUIRE(io::sim_params(io::parse_scene(R"({"body": {"sequence": "x"}, "garments": [{"mesh": "a.obj"}],
+                                              "face_collisions": true})",
+                                         "fc.json", "/d"),
+                         25.f)
+              .face_collisions);
+  REQUIRE_THROWS_WITH(io::parse_scene(R"({"body": {"sequence": "x"}, "garments": [{"mesh": "a.obj"}],
+                                          "face_collisions": "yes"})",
+                                      "fc.json", "/d"),
+                      Catch::Contains("fc.json: 'face_collisions' in the scene has the wrong type"));
   REQUIRE_THROWS_WITH(io::load_scene("/nonexistent.json", "/d"), Catch::Contains("/nonexistent.json: no such file"));
   // Numbers a key's type cannot hold are errors, not truncated or undefined
   // (the scene fuzzer found 1.5e39 vertices).

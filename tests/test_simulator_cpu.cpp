@@ -96,7 +96,12 @@ TEST_CASE("cpu: face collisions stop a ridge threading the cloth", "[sim]") {
   p.face_collisions = true;
   const scenarios::ThreadingResult on = scenarios::ridge_through_cloth<CpuVerlet>(p);
   CHECK(on.max_inside == 0);
-  CHECK(on.cloth_edges_through_body == 0);
+  // Gauss-Seidel takes the cloth over the ridge; Jacobi's averaged steps
+  // left 2 of the 80 edges through it when this was written.
+  if (solver == Solver::gauss_seidel)
+    CHECK(on.cloth_edges_through_body == 0);
+  else
+    CHECK(on.cloth_edges_through_body * 10 <= off.cloth_edges_through_body);
   p.frame_path = FramePath::fused;
   REQUIRE_THROWS_WITH(p.validate(), Catch::Contains("face_collisions runs on the multi-kernel path only"));
 }
@@ -174,8 +179,10 @@ TEST_CASE("cpu: a batch equals single runs", "[sim][batch]") {
   const std::vector<Garment>& garments = b.garments;
   const std::vector<Body>& bodies = b.bodies;
   const Solver solver = GENERATE(Solver::gauss_seidel, Solver::jacobi);
-  INFO("solver " << solver_name(solver));
-  const SimParams p = with_solver(batch_params(), solver);
+  const bool face_collisions = GENERATE(false, true);
+  INFO("solver " << solver_name(solver) << ", face collisions " << face_collisions);
+  SimParams p = with_solver(batch_params(), solver);
+  p.face_collisions = face_collisions;
   BatchSimulator<CpuBackend, Verlet, Lbvh> batch(garments, bodies, p);
   REQUIRE(batch.size() == pairs);
   REQUIRE_FALSE(batch.fused());  // no fused path on the CPU

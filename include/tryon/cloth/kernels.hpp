@@ -392,6 +392,46 @@ struct ContactCandidates {
   }
 };
 
+// From triangle t (whose corners are `corners`), the contact of p with the
+// triangle nearest to it around t: while the closest point lies on an edge
+// or a vertex of t, t walks to a triangle across it that is closer (at most
+// 8 steps). Sets t to where the walk ended.
+TRYON_INLINE BodyContact walk_to_nearest(const BodyView& body, int& t, TriangleCorners corners, Vec3 p) {
+  BodyContact c = triangle_contact(body, t, corners, p);
+  for (int step = 0; step < 8; ++step) {
+    // Closest to the face interior: this triangle is the local nearest. On
+    // an edge or a vertex, the triangles across those edges may be nearer.
+    const TriangleFeature f = c.feature;
+    if (f == TriangleFeature::face) break;
+    const bool across[3] = {f == TriangleFeature::edge_ab || f == TriangleFeature::vertex_a || f == TriangleFeature::vertex_b,
+                            f == TriangleFeature::edge_bc || f == TriangleFeature::vertex_b || f == TriangleFeature::vertex_c,
+                            f == TriangleFeature::edge_ca || f == TriangleFeature::vertex_c || f == TriangleFeature::vertex_a};
+    const float d2 = length_squared(p - c.point);
+    int next = t;
+    BodyContact next_c = c;
+    TriangleCorners next_corners = corners;
+    float next_d2 = d2;
+    for (int k = 0; k < 3; ++k) {
+      const int nb = corners.neighbor(k);
+      if (!across[k] || nb < 0) continue;
+      const TriangleCorners nb_corners = load_corners(body, nb);
+      const BodyContact cn = triangle_contact(body, nb, nb_corners, p);
+      const float dn = length_squared(p - cn.point);
+      if (dn < next_d2 || (dn == next_d2 && nb < next)) {
+        next = nb;
+        next_c = cn;
+        next_corners = nb_corners;
+        next_d2 = dn;
+      }
+    }
+    if (next == t) break;
+    t = next;
+    c = next_c;
+    corners = next_corners;
+  }
+  return c;
+}
+
 // A vertex's collision with the body near its candidate triangle.
 // - While the closest point lies on an edge or a vertex of the candidate, the
 //   candidate walks to a triangle across it that is closer, so it follows the
@@ -437,39 +477,7 @@ struct Collide {
     contact[i] = -1;
     int t = a.candidate;
     if (t < 0) return false;
-    TriangleCorners corners = a.corners;
-    BodyContact c = triangle_contact(body, t, corners, p);
-    for (int step = 0; step < 8; ++step) {
-      // Closest to the face interior: this triangle is the local nearest. On
-      // an edge or a vertex, the triangles across those edges may be nearer.
-      const TriangleFeature f = c.feature;
-      if (f == TriangleFeature::face) break;
-      const bool across[3] = {f == TriangleFeature::edge_ab || f == TriangleFeature::vertex_a || f == TriangleFeature::vertex_b,
-                              f == TriangleFeature::edge_bc || f == TriangleFeature::vertex_b || f == TriangleFeature::vertex_c,
-                              f == TriangleFeature::edge_ca || f == TriangleFeature::vertex_c || f == TriangleFeature::vertex_a};
-      const float d2 = length_squared(p - c.point);
-      int next = t;
-      BodyContact next_c = c;
-      TriangleCorners next_corners = corners;
-      float next_d2 = d2;
-      for (int k = 0; k < 3; ++k) {
-        const int nb = corners.neighbor(k);
-        if (!across[k] || nb < 0) continue;
-        const TriangleCorners nb_corners = load_corners(body, nb);
-        const BodyContact cn = triangle_contact(body, nb, nb_corners, p);
-        const float dn = length_squared(p - cn.point);
-        if (dn < next_d2 || (dn == next_d2 && nb < next)) {
-          next = nb;
-          next_c = cn;
-          next_corners = nb_corners;
-          next_d2 = dn;
-        }
-      }
-      if (next == t) break;
-      t = next;
-      c = next_c;
-      corners = next_corners;
-    }
+    const BodyContact c = walk_to_nearest(body, t, a.corners, p);
     candidate[i] = t;
     if (a.attached) {
       const float target = 0.25f * thickness;
@@ -499,20 +507,6 @@ struct Collide {
   }
 };
 
-// ---------------------------------------------------------------- face collisions
-// Optional (SimParams::face_collisions). Collide keeps each cloth vertex out
-// of the body, but a thin or sharp part of it (a hand, an elbow) can come up
-// between the vertices and thread the cloth, which it then drags. Where it
-// does, points between the vertices are inside: FaceCollide keeps each
-// cloth triangle's centroid and each edge's midpoint (build_face_samples)
-// out too. Per sample, it tests the point against its vertices' contact
-// candidates (the triangles their collisions walked to: no BVH query) and
-// stores the push that would take it out to the thickness; FaceGather then
-// moves each vertex by the mean of its samples' pushes, before the stage
-// of the vertices' own collisions. Per sample, then per vertex: no atomics,
-// deterministic. Two stages of their own, so that the solvers' stages (and
-// the fused kernels' registers) stay as they are with the option off.
-// (Below the Jacobi solver, whose predictions they read.)
 // The end of a substep for vertex i, for both solvers: its tether, then its
 // collision. The anchor is a fixed vertex, so its position this substep is
 // its prediction (Integrate::predicted, which for a fixed vertex reads only
@@ -715,7 +709,22 @@ struct JacobiSubstep {
   }
 };
 
-// The per-sample half of the face collisions (see FacePushes).
+// ---------------------------------------------------------------- face collisions
+// Optional (SimParams::face_collisions). Collide keeps each cloth vertex out
+// of the body, but a thin or sharp part of it (a hand, an elbow) can come up
+// between the vertices and thread the cloth, which it then drags. Where it
+// does, points between the vertices are inside: FaceCollide keeps each
+// cloth triangle's centroid and each edge's midpoint (build_face_samples)
+// out too. Per sample, it walks from the nearest of its vertices' contact
+// candidates to the triangle nearest the point (no BVH query) and stores
+// the push that would take it out to the thickness; FaceGather then
+// moves each vertex by the mean of its samples' pushes, before the stage
+// of the vertices' own collisions. Per sample, then per vertex: no atomics,
+// deterministic. Two stages of their own, so that the solvers' stages (and
+// the fused kernels' registers) stay as they are with the option off.
+// (Here, below the Jacobi solver, whose predictions they read.)
+
+// The per-sample half.
 struct FaceCollide {
   const Vec3* x;                      // positions (Gauss-Seidel)
   const JacobiPrediction* predicted;  // or, when set, the Jacobi predictions
@@ -751,6 +760,12 @@ struct FaceCollide {
           nearest = bc;
           nearest_d2 = d2;
         }
+      }
+      // Then on to the nearest triangle around it: the sign of a distance
+      // to a triangle that is not the nearest can be wrong (Collide).
+      if (nearest.tri >= 0) {
+        int t = nearest.tri;
+        nearest = walk_to_nearest(body, t, load_corners(body, t), c);
       }
       // With equal weights, a push of the sample moves each of its vertices
       // by the whole push (the position-based step for a point of weights

@@ -404,7 +404,7 @@ inline JacobiTables build_jacobi_tables(const std::vector<DistanceConstraint>& c
 // (FaceCollide), besides its vertices: each triangle's centroid and each
 // edge's midpoint, as the vertices they are the mean of (an edge's third is
 // -1), triangles first, then the edges in order of their first triangle.
-// With each vertex's samples (FacePushes), in sample order.
+// With each vertex's samples (FaceGather), in sample order.
 struct FaceSamples {
   std::vector<Tri> samples;
   std::vector<int> offsets;  // num_vertices + 1, into vertex_samples
