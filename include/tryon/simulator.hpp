@@ -588,7 +588,7 @@ class Simulator {
         refreshes,
         refreshes > 0 ? (n - 1 + refreshes - 1) / refreshes : 1,
         params_.feature_points,
-        params_.solver == Solver::jacobi,
+        jacobi,
         FaceCollide{x_.data(), jacobi ? jacobi_predicted_.data() : nullptr, inv_mass_.data(), face_samples_.data(),
                     candidate_.data(), body_view(), params_.thickness, face_push_.data()},
         FaceGather{x_.data(), jacobi ? nullptr : x_prev_.data(), jacobi ? jacobi_predicted_.data() : nullptr,

@@ -748,29 +748,27 @@ struct FaceCollide {
     }
     if (free) {
       c = c * (1.f / static_cast<float>(n));
-      // The nearest of the vertices' candidates (the lower index on a tie).
-      BodyContact nearest{-1, FLT_MAX, c, d, TriangleFeature::face};
-      float nearest_d2 = FLT_MAX;
+      // The nearest of the vertices' candidates (the lower index on a tie),
+      // then on to the nearest triangle around it: the sign of a distance
+      // to a triangle that is not the nearest can be wrong (Collide).
+      int t = -1;
+      float t_d2 = FLT_MAX;
       for (int k = 0; k < n; ++k) {
-        const int t = candidate[vertex[k]];
-        if (t < 0 || t == nearest.tri) continue;
-        const BodyContact bc = triangle_contact(body, t, c);
-        const float d2 = length_squared(c - bc.point);
-        if (d2 < nearest_d2 || (d2 == nearest_d2 && t < nearest.tri)) {
-          nearest = bc;
-          nearest_d2 = d2;
+        const int tk = candidate[vertex[k]];
+        if (tk < 0 || tk == t) continue;
+        const float d2 = point_triangle_distance2(body, tk, c);
+        if (d2 < t_d2 || (d2 == t_d2 && tk < t)) {
+          t = tk;
+          t_d2 = d2;
         }
       }
-      // Then on to the nearest triangle around it: the sign of a distance
-      // to a triangle that is not the nearest can be wrong (Collide).
-      if (nearest.tri >= 0) {
-        int t = nearest.tri;
-        nearest = walk_to_nearest(body, t, load_corners(body, t), c);
+      if (t >= 0) {
+        const BodyContact nearest = walk_to_nearest(body, t, load_corners(body, t), c);
+        // With equal weights, a push of the sample moves each of its
+        // vertices by the whole push (the position-based step for a point
+        // of weights b_k moves vertex k by b_k / sum(b^2) of it).
+        if (nearest.distance < thickness) d = nearest.normal * (thickness - nearest.distance);
       }
-      // With equal weights, a push of the sample moves each of its vertices
-      // by the whole push (the position-based step for a point of weights
-      // b_k moves vertex k by b_k / sum(b^2) of it).
-      if (nearest.tri >= 0 && nearest.distance < thickness) d = nearest.normal * (thickness - nearest.distance);
     }
     push[s] = d;
   }
