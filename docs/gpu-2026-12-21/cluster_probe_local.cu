@@ -8,9 +8,11 @@
 // call but 160 values live across the barriers, so that the kernel takes
 // all 128 registers a thread and spills the rest, as the library's does;
 // with "count", each step also sums a value over the cluster with a warp
-// shuffle and one atomic a warp, as the library's ClusterExec::count does.
+// shuffle and one atomic a warp, as the library's ClusterExec::count does;
+// with "generic", each step passes a local array to a function that reads
+// it through a generic pointer.
 //   nvcc -O2 -arch=sm_90 -o cluster_probe_local cluster_probe_local.cu
-//   ./cluster_probe_local N [heavy|count]   (N: 1 to 16; exit 0 when every value is right)
+//   ./cluster_probe_local N [heavy|count|generic]   (N: 1 to 16; exit 0 when every value is right)
 #include <cooperative_groups.h>
 #include <cuda_runtime.h>
 
@@ -44,11 +46,21 @@ __host__ __device__ __noinline__ int scrambled(int seed, int depth) {
   return r;
 }
 
+// Called with a pointer to the caller's local array: the callee reads it
+// through a generic address (the ABI passes pointers as generic), as the
+// library's stages read their functor, a struct in local memory, by
+// reference.
+__host__ __device__ __noinline__ int sum_through(const int* p, int n) {
+  int s = 0;
+  for (int i = 0; i < n; ++i) s += p[i] * (i + 1);
+  return s;
+}
+
 // Every register a thread may have at 512 threads a block (128), and
 // spills beyond them: kLive values stay live across the cluster's barriers.
 constexpr int kLive = 160;
 
-template <bool kHeavy, bool kCount>
+template <bool kHeavy, bool kCount, bool kGeneric = false>
 __global__ void __launch_bounds__(kThreads) probe_kernel(int* a, int* b, int* sums) {
   const cg::cluster_group cluster = cg::this_cluster();
   const int threads = static_cast<int>(cluster.num_blocks() * blockDim.x);
@@ -61,6 +73,13 @@ __global__ void __launch_bounds__(kThreads) probe_kernel(int* a, int* b, int* su
   for (int step = 0; step < kSteps; ++step) {
     // Heavy: no call, whose frame would take the live values off registers.
     int value = kHeavy ? (rank + step) * 2654435761u >> 7 : scrambled(rank + step, kDepth);
+    if (kGeneric) {
+      int local[32];
+      for (int i = 0; i < 32; ++i) local[i] = value ^ (i * 7919);
+      const int* p = local;
+      asm volatile("mov.b64 %0, %0;" : "+l"(p));  // hides that p is local: generic loads
+      value = sum_through(p, 32);
+    }
     if (kHeavy) {
 #pragma unroll
       for (int i = 0; i < kLive; ++i) {
@@ -80,9 +99,14 @@ __global__ void __launch_bounds__(kThreads) probe_kernel(int* a, int* b, int* su
   }
 }
 
-// What probe_kernel<kHeavy> writes to a for thread `rank` at `step`.
-int expected_value(int rank, int step, bool heavy, std::vector<int>& live) {
+// What probe_kernel writes to a for thread `rank` at `step`.
+int expected_value(int rank, int step, bool heavy, std::vector<int>& live, bool generic = false) {
   int value = heavy ? (rank + step) * 2654435761u >> 7 : scrambled(rank + step, kDepth);
+  if (generic) {
+    int local[32];
+    for (int i = 0; i < 32; ++i) local[i] = value ^ (i * 7919);
+    value = sum_through(local, 32);
+  }
   if (heavy)
     for (int i = 0; i < kLive; ++i) {
       value ^= live[i] * (step + 1);
@@ -94,14 +118,17 @@ int expected_value(int rank, int step, bool heavy, std::vector<int>& live) {
 int main(int argc, char** argv) {
   const int blocks = argc > 1 ? std::atoi(argv[1]) : 16;
   const std::string mode = argc > 2 ? argv[2] : "";
-  const bool heavy = mode == "heavy", count = mode == "count";
-  if (blocks < 1 || blocks > 16 || (argc > 2 && !heavy && !count)) {
-    std::fprintf(stderr, "usage: cluster_probe_local N [heavy|count]   (N: 1 to 16)\n");
+  const bool heavy = mode == "heavy", count = mode == "count", generic = mode == "generic";
+  if (blocks < 1 || blocks > 16 || (argc > 2 && !heavy && !count && !generic)) {
+    std::fprintf(stderr, "usage: cluster_probe_local N [heavy|count|generic]   (N: 1 to 16)\n");
     return 2;
   }
   // The recursion's depth is not known to the compiler: give it room.
   CHECK(cudaDeviceSetLimit(cudaLimitStackSize, 8192));
-  const auto kernel = heavy ? probe_kernel<true, false> : count ? probe_kernel<false, true> : probe_kernel<false, false>;
+  const auto kernel = heavy     ? probe_kernel<true, false>
+                      : count   ? probe_kernel<false, true>
+                      : generic ? probe_kernel<false, false, true>
+                                : probe_kernel<false, false>;
   const int n = blocks * kThreads;
   int *a = nullptr, *b = nullptr, *sums = nullptr;
   CHECK(cudaMalloc(&a, n * sizeof(int)));
@@ -137,7 +164,7 @@ int main(int argc, char** argv) {
     std::vector<int> live(kLive);
     for (int k = 0; k < kLive; ++k) live[k] = k;
     int expected = 0;
-    for (int step = 0; step < kSteps; ++step) expected += expected_value(other, step, heavy, live);
+    for (int step = 0; step < kSteps; ++step) expected += expected_value(other, step, heavy, live, generic);
     if (host[i] != expected) ++wrong;
   }
   if (count) {  // each step's sum of (value & 0xff) over the cluster
