@@ -30,14 +30,19 @@ static void BM_CudaLbvhRefit(benchmark::State& state) {
 }
 BENCHMARK(BM_CudaLbvhRefit)->Arg(1000)->Arg(10000)->Arg(100000)->Arg(1000000)->UseManualTime()->Unit(benchmark::kMicrosecond);
 
+// range(0) points' nearest of range(1) triangles, range(2) threads a query.
 static void BM_CudaNearest(benchmark::State& state) {
   const Soup s = make_soup(static_cast<int>(state.range(1)), Layout::random, 2);
   const std::vector<Vec3> pts = random_points(static_cast<int>(state.range(0)), 3);
   cuda::Lbvh tree;
   tree.build(s.boxes());
+  const int default_lanes = cuda::query_lanes();
+  cuda::set_query_lanes(static_cast<int>(state.range(2)));
   for (auto _ : state) state.SetIterationTime(tree.time_nearest_ms(s.verts, s.tris, pts, 0.05f, 1) / 1e3);
+  cuda::set_query_lanes(default_lanes);
 }
-BENCHMARK(BM_CudaNearest)->Args({7000, 10000})->Args({7000, 100000})->Args({100000, 10000})->Args({100000, 100000})
+BENCHMARK(BM_CudaNearest)->ArgNames({"points", "triangles", "lanes"})
+    ->ArgsProduct({{7000, 100000}, {10000, 100000}, {1, 8, 32}})
     ->UseManualTime()->Unit(benchmark::kMicrosecond);
 
 static void BM_CudaFrame(benchmark::State& state) {
@@ -100,8 +105,10 @@ static int warm_up_frames(const SimParams& p) { return 2 * std::max(p.dbvh_rebui
 
 // A frame of garment `garment` on the Rumba mannequin; `threads` a block of
 // the per-element launches (0: automatic; tryon::cuda::set_threads_per_block).
+// `lanes`: threads a contact candidate's query (0: the default;
+// tryon::cuda::set_query_lanes).
 static void rumba_frame(benchmark::State& state, int garment, bool fused, bool jacobi, int threads,
-                        bool face_collisions) {
+                        bool face_collisions, int lanes = 0) {
   const bench::RumbaCase& c = rumba(garment);
   SimParams p = c.params;
   p.frame_path = fused ? FramePath::fused : FramePath::multi_kernel;
@@ -110,7 +117,9 @@ static void rumba_frame(benchmark::State& state, int garment, bool fused, bool j
   static std::map<long, std::unique_ptr<cuda::Simulator<Verlet, Lbvh>>> sims;
   // The launches keep the block size of the first frames (their graphs).
   cuda::set_threads_per_block(threads);
-  auto& sim = cached(sims, 4096 * garment + 2048 * face_collisions + 1024 * fused + 512 * jacobi + threads,
+  const int default_lanes = cuda::query_lanes();
+  if (lanes > 0) cuda::set_query_lanes(lanes);
+  auto& sim = cached(sims, 65536L * lanes + 4096 * garment + 2048 * face_collisions + 1024 * fused + 512 * jacobi + threads,
                      [&] { return new cuda::Simulator<Verlet, Lbvh>(c.garment, c.body, p); });
   std::size_t f = static_cast<std::size_t>(sim.frame());
   for (int k = 0; k < warm_up_frames(p); ++k) sim.step(c.poses[++f % c.poses.size()]);
@@ -129,6 +138,7 @@ static void rumba_frame(benchmark::State& state, int garment, bool fused, bool j
   state.counters["device_ms"] = device.empty() ? 0.0 : device[device.size() / 2];
   state.counters["fused"] = sim.frame_path() == FramePath::fused ? 1 : 0;
   cuda::set_threads_per_block(0);
+  cuda::set_query_lanes(default_lanes);
 }
 // range(0): the garment; range(1): fused, range(2): Jacobi, range(3): threads.
 static void BM_RumbaFrame(benchmark::State& state) {
@@ -152,6 +162,17 @@ static void BM_RumbaFrameFaceCollisions(benchmark::State& state) {
 BENCHMARK(BM_RumbaFrameFaceCollisions)
     ->ArgNames({"garment", "jacobi"})
     ->Args({kSkirt7k, 0})->Args({kSkirt7k, 1})->Args({kDress, 0})->Args({kDress, 1})
+    ->UseManualTime()->Unit(benchmark::kMillisecond)->MinTime(0.3);
+
+// The multi-kernel frames with `lanes` threads a contact candidate's query
+// (1: one thread a query), against each other in one run.
+static void BM_RumbaFrameQueryLanes(benchmark::State& state) {
+  rumba_frame(state, static_cast<int>(state.range(0)), false, state.range(1) != 0, 0, false,
+              static_cast<int>(state.range(2)));
+}
+BENCHMARK(BM_RumbaFrameQueryLanes)
+    ->ArgNames({"garment", "jacobi", "lanes"})
+    ->ArgsProduct({{kSkirt7k, kDress}, {1, 0}, {1, 4, 8, 16, 32}})
     ->UseManualTime()->Unit(benchmark::kMillisecond)->MinTime(0.3);
 
 // Times frames of a batch: prepare(f) readies frame f's input outside the

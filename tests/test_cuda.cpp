@@ -61,12 +61,17 @@ TEST_CASE("cuda: queries equal brute force exactly, after build and refit", "[cu
     const auto pts = random_points(5000, 8);
     for (int pass = 0; pass < 2; ++pass) {
       for (float radius : {0.05f, 0.3f, 1e9f}) {
-        const auto got = gpu.nearest_triangles(s.verts, s.tris, pts, radius);
         const auto want = brute_nearest(s, pts, radius);
-        for (std::size_t i = 0; i < pts.size(); ++i) {
-          REQUIRE(got[i].prim == want[i].prim);
-          REQUIRE(got[i].distance2 == want[i].distance2);
+        for (int lanes : {1, 4, 8, 16, 32}) {
+          INFO("radius " << radius << ", " << lanes << " threads a query");
+          cuda::set_query_lanes(lanes);
+          const auto got = gpu.nearest_triangles(s.verts, s.tris, pts, radius);
+          for (std::size_t i = 0; i < pts.size(); ++i) {
+            REQUIRE(got[i].prim == want[i].prim);
+            REQUIRE(got[i].distance2 == want[i].distance2);
+          }
         }
+        cuda::set_query_lanes(8);
       }
       const auto queries = random_queries(1000, 9, 0.05f);
       std::vector<int> counts, hits;
@@ -334,6 +339,42 @@ TEST_CASE("cuda: results do not depend on the threads a block", "[cuda]") {
   }
   const MatrixX3f a = small_blocks.positions(), b = automatic.positions();
   REQUIRE((a - b).cwiseAbs().maxCoeff() == 0.f);
+}
+
+// The contact candidates' queries, by 1 to 32 threads each, find the same
+// nearest triangles: the frames are the same to the bit.
+TEST_CASE("cuda: results do not depend on the threads a query", "[cuda]") {
+  require_device();
+  using namespace scenarios;
+  REQUIRE(cuda::query_lanes() == 8);
+  REQUIRE_THROWS_WITH(cuda::set_query_lanes(3), Catch::Contains("is not 1, 4, 8, 16 or 32"));
+  REQUIRE_THROWS_WITH(cuda::set_query_lanes(64), Catch::Contains("is not 1, 4, 8, 16 or 32"));
+  REQUIRE(cuda::query_lanes() == 8);
+  const Solver solver = GENERATE(Solver::gauss_seidel, Solver::jacobi);
+  INFO("solver " << solver_name(solver));
+  const SimParams p = with_path(with_solver(batch_params(), solver), FramePath::multi_kernel);
+  const BatchPair s = batch_pair(0);
+  const std::vector<int> lanes = {1, 4, 8, 16, 32};
+  std::vector<std::unique_ptr<GpuVerlet>> sims;
+  for (std::size_t k = 0; k < lanes.size(); ++k) sims.emplace_back(new GpuVerlet(s.garment, s.body, p));
+  for (int f = 1; f <= 12; ++f) {
+    for (std::size_t k = 0; k < lanes.size(); ++k) {
+      // Read at launch, and kept by the graphs captured then.
+      cuda::set_query_lanes(lanes[k]);
+      sims[k]->step(s.pose(f));
+      sims[k]->synchronize();
+    }
+    for (std::size_t k = 1; k < lanes.size(); ++k) {
+      INFO("frame " << f << ", " << lanes[k] << " threads a query against 1");
+      REQUIRE(sims[k]->feature_point_triangles() == sims[0]->feature_point_triangles());
+      REQUIRE(sims[k]->contact_triangles() == sims[0]->contact_triangles());
+    }
+  }
+  cuda::set_query_lanes(8);
+  for (std::size_t k = 1; k < lanes.size(); ++k) {
+    INFO(lanes[k] << " threads a query against 1");
+    REQUIRE((sims[k]->positions() - sims[0]->positions()).cwiseAbs().maxCoeff() == 0.f);
+  }
 }
 
 namespace {

@@ -1,7 +1,11 @@
 #include <catch2/catch.hpp>
+#include <array>
 #include <cmath>
+#include <condition_variable>
 #include <cstring>
+#include <mutex>
 #include <random>
+#include <thread>
 
 #include "tree_checks.hpp"
 #include "tryon/backends/cpu.hpp"
@@ -44,6 +48,105 @@ struct CpuTree {
     return sorted_hits(counts, hits, capacity);
   }
 };
+
+// G host threads as one group of lanes (tryon::OneLane lists what a group
+// provides), in lockstep through a barrier: the lanes' query of a GPU
+// backend, checked where there is no GPU.
+template <int G>
+class ThreadLanes {
+ public:
+  struct Shared {
+    std::mutex mutex;
+    std::condition_variable changed;
+    int arrived = 0;
+    long generation = 0;
+    std::array<unsigned long long, G> slot{};
+    long rounds = 0;  // of all the queries
+  };
+  static constexpr int size = G;
+  static constexpr unsigned all = G == 32 ? 0xffffffffu : (1u << G) - 1u;
+  ThreadLanes(Shared& shared, int rank) : shared_(&shared), rank_(rank) {}
+
+  int rank() const { return rank_; }
+  void sync() const { barrier(); }
+  unsigned ballot(bool b) const {
+    const auto all_values = exchange(b ? 1u : 0u);
+    unsigned mask = 0;
+    for (int k = 0; k < G; ++k) mask |= static_cast<unsigned>(all_values[k]) << k;
+    return mask;
+  }
+  int count(unsigned mask) const { return __builtin_popcount(mask); }
+  int count_below(unsigned mask) const { return __builtin_popcount(mask & ((1u << rank_) - 1u)); }
+  int nth_lane(unsigned mask, int n) const {
+    for (int k = 0; k < n; ++k) mask &= mask - 1u;
+    return __builtin_ctz(mask);
+  }
+  template <class T>
+  T shuffle(T value, int lane) const {
+    static_assert(sizeof(T) == 4, "ThreadLanes::shuffle: int or float");
+    std::uint32_t bits;
+    std::memcpy(&bits, &value, 4);
+    bits = static_cast<std::uint32_t>(exchange(bits)[lane]);
+    std::memcpy(&value, &bits, 4);
+    return value;
+  }
+  void round() const {
+    if (rank_ == 0) ++shared_->rounds;
+  }
+  unsigned long long min(unsigned long long value) const {
+    const auto all_values = exchange(value);
+    return *std::min_element(all_values.begin(), all_values.end());
+  }
+
+ private:
+  void barrier() const {
+    std::unique_lock<std::mutex> lock(shared_->mutex);
+    const long generation = shared_->generation;
+    if (++shared_->arrived == G) {
+      shared_->arrived = 0;
+      ++shared_->generation;
+      shared_->changed.notify_all();
+    } else {
+      shared_->changed.wait(lock, [&] { return shared_->generation != generation; });
+    }
+  }
+  // Every lane's value: each writes its own, all wait, all read, all wait.
+  std::array<unsigned long long, G> exchange(unsigned long long value) const {
+    shared_->slot[rank_] = value;
+    barrier();
+    const auto values = shared_->slot;
+    barrier();
+    return values;
+  }
+  Shared* shared_;
+  int rank_;
+};
+
+// One lane that counts its rounds (a step each: one node or leaf).
+struct CountingLane : OneLane {
+  long* rounds;
+  void round() const { ++*rounds; }
+};
+
+// Each point's nearest triangle, by G threads a query; *rounds: the rounds
+// the queries took in all.
+template <int G>
+std::vector<Nearest> nearest_by_lanes(const LbvhView& tree, const Soup& s, const std::vector<Vec3>& pts, float radius,
+                                      long* rounds) {
+  std::vector<Nearest> out(pts.size(), Nearest{-2, 0.f});
+  const NearestTriangleQueries<LbvhView> op{tree, s.verts.data(), s.tris.data(), pts.data(), radius * radius,
+                                            out.data()};
+  typename ThreadLanes<G>::Shared shared;
+  std::vector<std::thread> lanes;
+  for (int r = 0; r < G; ++r)
+    lanes.emplace_back([&, r] {
+      const ThreadLanes<G> me(shared, r);
+      for (std::size_t i = 0; i < pts.size(); ++i) op(static_cast<int>(i), me);
+    });
+  for (std::thread& t : lanes) t.join();
+  *rounds = shared.rounds;
+  return out;
+}
 
 void require_same(const std::vector<Nearest>& a, const std::vector<Nearest>& b) {
   REQUIRE(a.size() == b.size());
@@ -147,6 +250,35 @@ TEST_CASE("LBVH queries equal brute force exactly, after build and refit", "[bvh
       const auto hits2 = t.overlaps(queries, capacity, counts);
       const auto want2 = brute_overlaps(m.boxes(), queries);
       for (std::size_t q = 0; q < queries.size(); ++q) REQUIRE(hits2[q] == want2[q]);
+    }
+  }
+}
+
+// The lanes' query (a GPU backend's, tryon::cuda::set_query_lanes): the same
+// answers as one thread's, in fewer rounds than one thread's steps.
+TEST_CASE("nearest queries by a group of lanes equal one lane's exactly", "[bvh]") {
+  for (Layout layout : {Layout::random, Layout::clustered, Layout::duplicates}) {
+    INFO("layout " << static_cast<int>(layout));
+    const Soup s = make_soup(5000, layout, 21);
+    CpuTree t;
+    t.build(s.boxes());
+    const auto pts = random_points(60, 22);
+    for (float radius : {0.05f, 0.3f, 1e9f}) {
+      INFO("radius " << radius);
+      const auto want = t.nearest(s, pts, radius);
+      long steps = 0;  // one lane's rounds
+      std::vector<Nearest> one(pts.size());
+      for (std::size_t i = 0; i < pts.size(); ++i)
+        one[i] = query_nearest(t.tree.view(), pts[i], radius * radius,
+                               [&](int k) { return triangle_distance2(s.verts.data(), s.tris.data(), k, pts[i]); },
+                               CountingLane{{}, &steps});
+      require_same(one, want);
+      long rounds4 = 0, rounds8 = 0;
+      require_same(nearest_by_lanes<4>(t.tree.view(), s, pts, radius, &rounds4), want);
+      require_same(nearest_by_lanes<8>(t.tree.view(), s, pts, radius, &rounds8), want);
+      INFO("rounds of 1 lane " << steps << ", of 4 lanes " << rounds4 << ", of 8 " << rounds8);
+      CHECK(rounds8 <= rounds4);
+      CHECK(rounds4 < steps);
     }
   }
 }

@@ -20,6 +20,12 @@ void set_threads_per_block(int threads) {
   cuda_detail::threads_per_block_setting() = threads;
 }
 int threads_per_block() { return cuda_detail::threads_per_block_setting().load(); }
+void set_query_lanes(int lanes) {
+  if (lanes != 1 && lanes != 4 && lanes != 8 && lanes != 16 && lanes != 32)
+    throw InputError("tryon::cuda::set_query_lanes: " + std::to_string(lanes) + " is not 1, 4, 8, 16 or 32");
+  cuda_detail::query_lanes_setting() = lanes;
+}
+int query_lanes() { return cuda_detail::query_lanes_setting().load(); }
 
 std::string device_name() {
   cuda_detail::require_device();
@@ -89,7 +95,7 @@ std::vector<Nearest> Lbvh::nearest_triangles(const std::vector<Vec3>& vertices, 
   t.upload(triangles);
   p.upload(points);
   const float r2 = radius < FLT_MAX ? radius * radius : FLT_MAX;
-  impl_->backend.for_each(points.size(), NearestTriangleQueries<LbvhView>{impl_->tree.view(), v.data(), t.data(),
+  impl_->backend.for_each_lanes(points.size(), NearestTriangleQueries<LbvhView>{impl_->tree.view(), v.data(), t.data(),
                                                                           p.data(), r2, out.data()});
   return out.to_host();
 }
@@ -123,7 +129,7 @@ double Lbvh::time_nearest_ms(const std::vector<Vec3>& vertices, const std::vecto
   p.upload(points);
   const float r2 = radius < FLT_MAX ? radius * radius : FLT_MAX;
   const NearestTriangleQueries<LbvhView> op{impl_->tree.view(), v.data(), t.data(), p.data(), r2, out.data()};
-  return impl_->median_ms(repeats, [&] { impl_->backend.for_each(points.size(), op); });
+  return impl_->median_ms(repeats, [&] { impl_->backend.for_each_lanes(points.size(), op); });
 }
 
 }  // namespace cuda

@@ -19,10 +19,15 @@ struct NearestTriangleQueries {
   const Vec3* points;
   float max_distance2;
   Nearest* out;
-  TRYON_HD void operator()(int i) const {
+  static constexpr bool uses_lanes = true;  // a backend may answer a query with several threads
+  template <class Lanes>
+  TRYON_HD void operator()(int i, const Lanes& lanes) const {
     const Vec3 p = points[i];
-    out[i] = query_nearest(bvh, p, max_distance2, [&](int t) { return triangle_distance2(verts, tris, t, p); });
+    const Nearest n =
+        query_nearest(bvh, p, max_distance2, [&](int t) { return triangle_distance2(verts, tris, t, p); }, lanes);
+    if (lanes.rank() == 0) out[i] = n;
   }
+  TRYON_HD void operator()(int i) const { (*this)(i, OneLane{}); }
 };
 
 // Writes up to `capacity` hits per query into hits[i*capacity ...] and the

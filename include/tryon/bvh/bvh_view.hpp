@@ -4,6 +4,8 @@
 #pragma once
 
 #include <cfloat>
+#include <cstring>
+#include <type_traits>
 
 #include "tryon/geometry.hpp"
 
@@ -75,6 +77,38 @@ TRYON_HD void query_point(const View& view, Vec3 p, Visit&& visit) {
   query_overlap(view, Aabb{p, p}, visit);
 }
 
+// The threads that answer one query together (query_nearest). OneLane: one
+// thread a query, as on the CPU and in the fused kernels. A backend may pass
+// a group of `size` lanes instead (the CUDA backend: threads of one warp),
+// all of which make the same call for the same query, in lockstep, and get
+// the same answer. Such a group provides, beside rank() and sync():
+//   unsigned ballot(bool)          bit r set where lane r's argument is true;
+//   int count(unsigned mask)       the set bits of mask;
+//   int count_below(unsigned mask) those below this lane's bit;
+//   int nth_lane(unsigned mask, int n)  the lane of mask's n-th set bit (from 0);
+//   T shuffle(T value, int lane)   lane's value (int, float);
+//   unsigned long long min(unsigned long long)  the smallest of the lanes';
+// and `all`, the mask of every lane. A group (OneLane too) is told of each
+// round of a traversal, which takes one entry on each lane: round(), for
+// counting them.
+struct OneLane {
+  static constexpr int size = 1;
+  TRYON_HD int rank() const { return 0; }
+  TRYON_HD void sync() const {}
+  TRYON_HD void round() const {}
+};
+
+// Whether a per-element function also takes a group of lanes, as
+// f(i, lanes): it says so with `static constexpr bool uses_lanes = true`,
+// and f(i) is f(i, OneLane{}). A backend's for_each_lanes runs such a
+// function; the others run f(i).
+template <class F, class = void>
+struct UsesLanes : std::false_type {};
+template <class F>
+struct UsesLanes<F, std::void_t<decltype(F::uses_lanes)>> : std::bool_constant<F::uses_lanes> {};
+template <class F>
+constexpr bool uses_lanes_v = UsesLanes<F>::value;
+
 // Nearest primitive to p among those closer than sqrt(max_distance2), with a
 // radius that shrinks as better primitives are found. distance2(prim) gives a
 // primitive's squared distance. Ties go to the lower primitive index, so the
@@ -84,49 +118,125 @@ struct Nearest {
   float distance2;
 };
 
-template <class Distance2>
-TRYON_HD Nearest query_nearest(const LbvhView& bvh, Vec3 p, float max_distance2, Distance2&& distance2) {
+namespace bvh_detail {
+// A nearest-query answer as one integer whose order is the answer's order:
+// the distance's bits (non-negative floats order as their bits), then the
+// index, with -1 (none) after every index.
+TRYON_INLINE unsigned long long nearest_key(Nearest n) {
+  unsigned bits;
+  std::memcpy(&bits, &n.distance2, sizeof bits);
+  return (static_cast<unsigned long long>(bits) << 32) | static_cast<unsigned>(n.prim);
+}
+TRYON_INLINE Nearest from_nearest_key(unsigned long long key) {
+  const unsigned bits = static_cast<unsigned>(key >> 32);
+  Nearest n{static_cast<int>(static_cast<unsigned>(key)), 0.f};
+  std::memcpy(&n.distance2, &bits, sizeof bits);
+  return n;
+}
+
+// One round of work sharing among a query's lanes: each lane that has no
+// entry left takes the bottom entry (the largest subtree it holds) of a lane
+// that holds two or more, the k-th such lane's for the k-th idle lane.
+// Returns false once no lane holds an entry. A lane's entries are
+// [bottom, top) of its stack; a taken entry lands at 0, where an entry of
+// the tree's top level may stand, so the stack never needs more room than a
+// lane's own traversal.
+template <class Lanes>
+TRYON_HD bool share_entries(const Lanes& lanes, int* stack, float* stack_d2, int& bottom, int& top) {
+  const bool idle = top == bottom;
+  const unsigned idle_lanes = lanes.ballot(idle);
+  if (idle_lanes == Lanes::all) return false;
+  const unsigned spare_lanes = lanes.ballot(top - bottom >= 2);
+  const int moves = lanes.count(idle_lanes) < lanes.count(spare_lanes) ? lanes.count(idle_lanes)
+                                                                        : lanes.count(spare_lanes);
+  if (moves == 0) return true;
+  const int idle_rank = lanes.count_below(idle_lanes);
+  const bool takes = idle && idle_rank < moves;
+  const int from = takes ? lanes.nth_lane(spare_lanes, idle_rank) : lanes.rank();
+  const int code = lanes.shuffle(top > bottom ? stack[bottom] : 0, from);
+  const float d2 = lanes.shuffle(top > bottom ? stack_d2[bottom] : 0.f, from);
+  if (takes) {
+    stack[0] = code;
+    stack_d2[0] = d2;
+    bottom = 0;
+    top = 1;
+  } else if (top - bottom >= 2 && lanes.count_below(spare_lanes) < moves) {
+    ++bottom;
+  }
+  return true;
+}
+}  // namespace bvh_detail
+
+// With a group of lanes (OneLane above), the lanes walk the tree together:
+// each lane keeps its own stack, takes one entry a round, and an idle lane
+// takes an entry of a lane with entries to spare; the radius is the
+// nearest that any lane has found so far. The answer is the same as one
+// lane's: the nearest in (distance, index) order, which no order of visits
+// changes.
+template <class Distance2, class Lanes = OneLane>
+TRYON_HD Nearest query_nearest(const LbvhView& bvh, Vec3 p, float max_distance2, Distance2&& distance2,
+                               const Lanes& lanes = Lanes{}) {
   Nearest best{-1, max_distance2};
   if (bvh.num_prims == 0) return best;
   // Each entry keeps its box distance, so a pop can skip nodes that the
   // shrinking radius has since excluded.
   int stack[kBvhStackSize];
   float stack_d2[kBvhStackSize];
-  int top = 0;
-  stack[top] = bvh.root();
-  stack_d2[top++] = distance_squared(bvh.boxes[0], p);
-  while (top > 0) {
-    --top;
-    const int code = stack[top];
-    if (stack_d2[top] > best.distance2) continue;
-    if (is_leaf_code(code)) {
-      const int prim = ~code;
-      const float d2 = distance2(prim);
-      if (d2 < best.distance2 || (d2 == best.distance2 && (best.prim < 0 || prim < best.prim)))
-        best = {prim, d2};
-      continue;
-    }
-    const LbvhNode node = bvh.nodes[code];
-    const float dl = distance_squared(node.box[0], p), dr = distance_squared(node.box[1], p);
-    // Push the farther child first so that the nearer one is visited first.
-    const bool left_first = dl <= dr;
-    const int near_child = left_first ? node.child[0] : node.child[1];
-    const int far_child = left_first ? node.child[1] : node.child[0];
-    const float near_d = left_first ? dl : dr, far_d = left_first ? dr : dl;
-    if (far_d <= best.distance2) {
-      stack[top] = far_child;
-      stack_d2[top++] = far_d;
-    }
-    if (near_d <= best.distance2) {
-      stack[top] = near_child;
-      stack_d2[top++] = near_d;
-    }
+  int bottom = 0, top = 0;  // this lane's entries: [bottom, top)
+  if (lanes.rank() == 0) {
+    stack[0] = bvh.root();
+    stack_d2[0] = distance_squared(bvh.boxes[0], p);
+    top = 1;
   }
+  for (;;) {
+    float radius2 = best.distance2;  // the lanes' nearest so far
+    if constexpr (Lanes::size > 1) {
+      radius2 = bvh_detail::from_nearest_key(lanes.min(bvh_detail::nearest_key(best))).distance2;
+      // Entries beyond the radius would be skipped when popped: drop them
+      // now, so that no lane is given one.
+      while (top > bottom && stack_d2[bottom] > radius2) ++bottom;
+      while (top > bottom && stack_d2[top - 1] > radius2) --top;
+      if (!bvh_detail::share_entries(lanes, stack, stack_d2, bottom, top)) break;
+    } else {
+      if (top == 0) break;
+    }
+    lanes.round();
+    while (top > bottom && stack_d2[top - 1] > radius2) --top;
+    if (top > bottom) {
+      const int code = stack[--top];
+      if (is_leaf_code(code)) {
+        const int prim = ~code;
+        const float d2 = distance2(prim);
+        if (d2 < best.distance2 || (d2 == best.distance2 && (best.prim < 0 || prim < best.prim)))
+          best = {prim, d2};
+      } else {
+        const LbvhNode node = bvh.nodes[code];
+        const float dl = distance_squared(node.box[0], p), dr = distance_squared(node.box[1], p);
+        // Push the farther child first so that the nearer one is visited first.
+        const bool left_first = dl <= dr;
+        const int near_child = left_first ? node.child[0] : node.child[1];
+        const int far_child = left_first ? node.child[1] : node.child[0];
+        const float near_d = left_first ? dl : dr, far_d = left_first ? dr : dl;
+        if (far_d <= radius2) {
+          stack[top] = far_child;
+          stack_d2[top++] = far_d;
+        }
+        if (near_d <= radius2) {
+          stack[top] = near_child;
+          stack_d2[top++] = near_d;
+        }
+      }
+    }
+    if (top == bottom) top = bottom = 0;
+  }
+  if constexpr (Lanes::size > 1) best = bvh_detail::from_nearest_key(lanes.min(bvh_detail::nearest_key(best)));
   return best;
 }
 
-template <class Distance2>
-TRYON_HD Nearest query_nearest(const BruteForceView& bf, Vec3 p, float max_distance2, Distance2&& distance2) {
+// Every lane of a group computes the whole answer.
+template <class Distance2, class Lanes = OneLane>
+TRYON_HD Nearest query_nearest(const BruteForceView& bf, Vec3 p, float max_distance2, Distance2&& distance2,
+                               const Lanes& = Lanes{}) {
   Nearest best{-1, max_distance2};
   for (int i = 0; i < bf.num_prims; ++i) {
     if (distance_squared(bf.prim_boxes[i], p) > best.distance2) continue;

@@ -1,7 +1,8 @@
 // The stages of one frame as sequences of per-element functions, written once
 // and run by an executor. Three executors exist:
 //  - LaunchExec (here): each stage is one Backend::for_each over its elements
-//    (the CPU backend's loops; on the GPU, one kernel launch per stage).
+//    (the CPU backend's loops; on the GPU, one kernel launch per stage), or
+//    one Backend::for_each_lanes for a stage whose function uses lanes.
 //  - the CUDA backend's BlockExec (backends/cuda): one GPU thread block runs
 //    every stage of a garment, with a barrier between stages, and the cloth
 //    positions in shared memory (the fused path of a batch).
@@ -38,7 +39,10 @@ struct LaunchExec {
 
   template <class F>
   void for_each(int n, const F& f) {
-    backend.for_each(static_cast<std::size_t>(n), f);
+    if constexpr (uses_lanes_v<F>)
+      backend.for_each_lanes(static_cast<std::size_t>(n), f);
+    else
+      backend.for_each(static_cast<std::size_t>(n), f);
   }
   template <class F>
   void for_each_colour(const int*, int, const F& f) {
@@ -85,13 +89,31 @@ enum class SolverStages { either, gauss_seidel, jacobi };
 // nothing of another element that the other part writes, so the results are
 // those of two stages; it saves a launch (or a barrier) and a pass over the
 // element's state.
+// With a group of lanes (a part that uses them, as ContactCandidates does),
+// a part that does not runs on the group's first lane alone.
 template <class First, class Then>
 struct Chain {
   First first;
   Then then;
+  static constexpr bool uses_lanes = uses_lanes_v<First> || uses_lanes_v<Then>;
   TRYON_HOT TRYON_HD void operator()(int i) const {
     first(i);
     then(i);
+  }
+  template <class Lanes>
+  TRYON_HOT TRYON_HD void operator()(int i, const Lanes& lanes) const {
+    run_part(first, i, lanes);
+    if constexpr (uses_lanes_v<Then>) lanes.sync();  // its lanes read what the first lane wrote
+    run_part(then, i, lanes);
+  }
+
+ private:
+  template <class Part, class Lanes>
+  TRYON_HOT TRYON_HD static void run_part(const Part& part, int i, const Lanes& lanes) {
+    if constexpr (uses_lanes_v<Part>)
+      part(i, lanes);
+    else if (lanes.rank() == 0)
+      part(i);
   }
 };
 template <class First, class Then>

@@ -370,11 +370,21 @@ struct ContactCandidates {
   float radius;
   float substeps;  // iterations per frame: substep motion times this is the frame's motion
   int* candidate;  // in: last frame's candidate or -1; out: this frame's
-  TRYON_HOT TRYON_HD void operator()(int i) const {
+  // A backend may run each vertex's query on several threads (OneLane).
+  static constexpr bool uses_lanes = true;
+  template <class Lanes>
+  TRYON_HOT TRYON_HD void operator()(int i, const Lanes& lanes) const {
+    const int found = nearest(i, lanes);
+    if (lanes.rank() == 0) candidate[i] = found;
+  }
+  TRYON_HOT TRYON_HD void operator()(int i) const { (*this)(i, OneLane{}); }
+
+ private:
+  template <class Lanes>
+  TRYON_HOT TRYON_HD int nearest(int i, const Lanes& lanes) const {
     const int previous = candidate[i];
-    candidate[i] = -1;
     const bool fixed = inv_mass[i] == 0.f;
-    if (fixed && attach[i].triangle < 0) return;  // pinned: placed by the user alone
+    if (fixed && attach[i].triangle < 0) return -1;  // pinned: placed by the user alone
     // An attached vertex's collision is tested where each substep places it,
     // not where the last collision pushed it (or, in a frame's first stage,
     // where it was last frame): in a crease, the push can bring it nearer to
@@ -388,7 +398,7 @@ struct ContactCandidates {
     // farther than it, so the answer is the same and the traversal shorter.
     float r2 = reach * reach;
     if (previous >= 0) r2 = min_f(r2, point_triangle_distance2(body, previous, p));
-    candidate[i] = query_nearest(sbvh, p, r2, [&](int t) { return point_triangle_distance2(body, t, p); }).prim;
+    return query_nearest(sbvh, p, r2, [&](int t) { return point_triangle_distance2(body, t, p); }, lanes).prim;
   }
 };
 

@@ -38,6 +38,16 @@ void set_memory_limit(std::size_t bytes);
 // and measuring knob: results do not depend on it.
 void set_threads_per_block(int threads);
 int threads_per_block();
+// Threads that answer one nearest-triangle query together (the contact
+// candidates of a simulator's frames, Lbvh::nearest_triangles): 1, 4, 8
+// (the default), 16 or 32 threads of a warp, for the whole program, else
+// tryon::InputError. A query lasts as long as its traversal of the tree; a
+// group walks the tree's branches at once, which shortens the longest
+// queries, at the price of more threads. Frames keep the value that was in
+// effect when their CUDA graphs were captured. A tuning and measuring knob:
+// results do not depend on it.
+void set_query_lanes(int lanes);
+int query_lanes();
 
 // A copy of a tree built on the GPU, for checks against the CPU backend.
 struct LbvhSnapshot {

@@ -52,6 +52,13 @@ class CpuBackend {
     for (std::int64_t i = 0; i < count; ++i) f(static_cast<int>(i));
   }
 
+  // A function that can use a group of lanes a element (tryon::OneLane):
+  // here, one thread each, f(i).
+  template <class F>
+  void for_each_lanes(std::size_t n, const F& f) {
+    for_each(n, f);
+  }
+
   // Runs f(i) for the groups [offsets[g], offsets[g+1]) one after the other,
   // each group in parallel (the constraint colours). One parallel region for
   // all groups: a fork and join per group would cost more than small groups.

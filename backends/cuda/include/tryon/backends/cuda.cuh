@@ -11,6 +11,7 @@
 #include <cub/device/device_scan.cuh>
 #include <algorithm>
 #include <atomic>
+#include <climits>
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
@@ -93,6 +94,53 @@ template <class F>
 __global__ void for_each_offset_kernel(int begin, int n, F f) {
   const int i = blockIdx.x * blockDim.x + threadIdx.x;
   if (i < n) f(begin + i);
+}
+
+// Threads that answer one nearest query together (CudaBackend::for_each_lanes),
+// for the whole program: tryon::cuda::set_query_lanes.
+constexpr int kDefaultQueryLanes = 8;
+inline std::atomic<int>& query_lanes_setting() {
+  static std::atomic<int> lanes{kDefaultQueryLanes};
+  return lanes;
+}
+
+// G threads of one warp as a group of lanes (tryon::OneLane says what a
+// group provides): they run one element's function together.
+template <int G>
+struct TileLanes {
+  static_assert(G >= 2 && G <= 32 && (G & (G - 1)) == 0, "TileLanes: 2, 4, 8, 16 or 32 lanes");
+  static constexpr int size = G;
+  static constexpr unsigned all = G == 32 ? 0xffffffffu : (1u << G) - 1u;
+  cooperative_groups::thread_block_tile<G> tile;
+  __device__ int rank() const { return static_cast<int>(tile.thread_rank()); }
+  __device__ void sync() const { tile.sync(); }
+  __device__ void round() const {}
+  __device__ unsigned ballot(bool b) const { return tile.ballot(b); }
+  __device__ int count(unsigned mask) const { return __popc(mask); }
+  __device__ int count_below(unsigned mask) const { return __popc(mask & ((1u << rank()) - 1u)); }
+  __device__ int nth_lane(unsigned mask, int n) const {
+    for (int k = 0; k < n; ++k) mask &= mask - 1u;  // clear the n lowest set bits
+    return __ffs(static_cast<int>(mask)) - 1;
+  }
+  template <class T>
+  __device__ T shuffle(T value, int lane) const {
+    return tile.shfl(value, lane);
+  }
+  __device__ unsigned long long min(unsigned long long value) const {
+    for (int offset = G / 2; offset > 0; offset /= 2) {
+      const unsigned long long other = tile.shfl_xor(value, offset);
+      value = other < value ? other : value;
+    }
+    return value;
+  }
+};
+
+// Element i on the G threads of tile i: n * G threads, a block a multiple of G.
+template <int G, class F>
+__global__ void for_each_lanes_kernel(int n, F f) {
+  const auto tile = cooperative_groups::tiled_partition<G>(cooperative_groups::this_thread_block());
+  const int i = static_cast<int>((blockIdx.x * blockDim.x + threadIdx.x) / G);
+  if (i < n) f(i, TileLanes<G>{tile});  // the same for a tile's threads
 }
 
 // Consecutive small groups of CudaBackend::for_each_group, run by one block
@@ -334,6 +382,20 @@ class CudaBackend {
     const int grid = static_cast<int>((n + block - 1) / block);
     cuda_detail::for_each_kernel<<<grid, block, 0, lane_.stream>>>(static_cast<int>(n), f);
     TRYON_CUDA_CHECK(cudaGetLastError());
+  }
+
+  // Runs f(i, lanes) for i in [0, n), each on a group of
+  // tryon::cuda::query_lanes() threads of a warp (TileLanes), or f(i) where
+  // that is 1: for functions whose work a group shares (uses_lanes_v).
+  template <class F>
+  void for_each_lanes(std::size_t n, const F& f) {
+    switch (cuda_detail::query_lanes_setting().load()) {
+      case 4: return for_each_lanes_of<4>(n, f);
+      case 8: return for_each_lanes_of<8>(n, f);
+      case 16: return for_each_lanes_of<16>(n, f);
+      case 32: return for_each_lanes_of<32>(n, f);
+      default: return for_each(n, f);
+    }
   }
 
   // Runs f(i) for the groups [offsets[g], offsets[g+1]) one after the other,
@@ -651,6 +713,19 @@ class CudaBackend {
   }
 
  private:
+  template <int G, class F>
+  void for_each_lanes_of(std::size_t n, const F& f) {
+    if (n == 0) return;
+    if (n > static_cast<std::size_t>(INT_MAX / G))
+      throw BackendError("tryon: " + std::to_string(n) + " elements of " + std::to_string(G) +
+                         " threads each are more than one launch holds");
+    const std::size_t threads = n * G;
+    const int block = threads_for(threads);  // a multiple of 32, so of G
+    const int grid = static_cast<int>((threads + block - 1) / block);
+    cuda_detail::for_each_lanes_kernel<G><<<grid, block, 0, lane_.stream>>>(static_cast<int>(n), f);
+    TRYON_CUDA_CHECK(cudaGetLastError());
+  }
+
   // A stream with its scratch (sort_pairs, exclusive_scan, reduce).
   struct Lane {
     cudaStream_t stream = nullptr;
