@@ -173,6 +173,7 @@ static void BM_RumbaFrameQueryLanes(benchmark::State& state) {
 BENCHMARK(BM_RumbaFrameQueryLanes)
     ->ArgNames({"garment", "jacobi", "lanes"})
     ->ArgsProduct({{kSkirt7k, kDress}, {1, 0}, {1, 4, 8, 16, 32}})
+    ->Args({kSkirt100k, 1, 1})->Args({kSkirt100k, 1, 8})->Args({kSkirt1m, 1, 1})->Args({kSkirt1m, 1, 8})
     ->UseManualTime()->Unit(benchmark::kMillisecond)->MinTime(0.3);
 
 // Times frames of a batch: prepare(f) readies frame f's input outside the
