@@ -43,7 +43,7 @@ static void BM_CudaNearest(benchmark::State& state) {
 }
 BENCHMARK(BM_CudaNearest)->ArgNames({"points", "triangles", "lanes"})
     ->ArgsProduct({{7000, 100000}, {10000, 100000}, {1, 8, 32}})
-    ->UseManualTime()->Unit(benchmark::kMicrosecond);
+    ->UseManualTime()->Unit(benchmark::kMicrosecond)->Iterations(100);  // each uploads its inputs first
 
 static void BM_CudaFrame(benchmark::State& state) {
   const bench::Scene scene = bench::make_scene(10000, static_cast<int>(state.range(0)));
