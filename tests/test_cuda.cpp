@@ -62,7 +62,7 @@ TEST_CASE("cuda: queries equal brute force exactly, after build and refit", "[cu
     for (int pass = 0; pass < 2; ++pass) {
       for (float radius : {0.05f, 0.3f, 1e9f}) {
         const auto want = brute_nearest(s, pts, radius);
-        for (int lanes : {1, 4, 8, 16, 32}) {
+        for (int lanes : {0, 1, 4, 8, 16, 32}) {
           INFO("radius " << radius << ", " << lanes << " threads a query");
           cuda::set_query_lanes(lanes);
           const auto got = gpu.nearest_triangles(s.verts, s.tris, pts, radius);
@@ -71,7 +71,7 @@ TEST_CASE("cuda: queries equal brute force exactly, after build and refit", "[cu
             REQUIRE(got[i].distance2 == want[i].distance2);
           }
         }
-        cuda::set_query_lanes(8);
+        cuda::set_query_lanes(0);
       }
       const auto queries = random_queries(1000, 9, 0.05f);
       std::vector<int> counts, hits;
@@ -346,15 +346,16 @@ TEST_CASE("cuda: results do not depend on the threads a block", "[cuda]") {
 TEST_CASE("cuda: results do not depend on the threads a query", "[cuda]") {
   require_device();
   using namespace scenarios;
-  REQUIRE(cuda::query_lanes() == 8);
-  REQUIRE_THROWS_WITH(cuda::set_query_lanes(3), Catch::Contains("is not 1, 4, 8, 16 or 32"));
-  REQUIRE_THROWS_WITH(cuda::set_query_lanes(64), Catch::Contains("is not 1, 4, 8, 16 or 32"));
-  REQUIRE(cuda::query_lanes() == 8);
+  REQUIRE(cuda::query_lanes() == 0);
+  REQUIRE_THROWS_WITH(cuda::set_query_lanes(3), Catch::Contains("is not 0 (automatic), 1, 4, 8, 16 or 32"));
+  REQUIRE_THROWS_WITH(cuda::set_query_lanes(-8), Catch::Contains("is not 0 (automatic), 1, 4, 8, 16 or 32"));
+  REQUIRE_THROWS_WITH(cuda::set_query_lanes(64), Catch::Contains("is not 0 (automatic), 1, 4, 8, 16 or 32"));
+  REQUIRE(cuda::query_lanes() == 0);
   const Solver solver = GENERATE(Solver::gauss_seidel, Solver::jacobi);
   INFO("solver " << solver_name(solver));
   const SimParams p = with_path(with_solver(batch_params(), solver), FramePath::multi_kernel);
   const BatchPair s = batch_pair(0);
-  const std::vector<int> lanes = {1, 4, 8, 16, 32};
+  const std::vector<int> lanes = {1, 0, 4, 8, 16, 32};  // 0: automatic
   std::vector<std::unique_ptr<GpuVerlet>> sims;
   for (std::size_t k = 0; k < lanes.size(); ++k) sims.emplace_back(new GpuVerlet(s.garment, s.body, p));
   for (int f = 1; f <= 12; ++f) {
@@ -365,12 +366,12 @@ TEST_CASE("cuda: results do not depend on the threads a query", "[cuda]") {
       sims[k]->synchronize();
     }
     for (std::size_t k = 1; k < lanes.size(); ++k) {
-      INFO("frame " << f << ", " << lanes[k] << " threads a query against 1");
+      INFO("frame " << f << ", " << lanes[k] << " threads a query (0: automatic) against 1");
       REQUIRE(sims[k]->feature_point_triangles() == sims[0]->feature_point_triangles());
       REQUIRE(sims[k]->contact_triangles() == sims[0]->contact_triangles());
     }
   }
-  cuda::set_query_lanes(8);
+  cuda::set_query_lanes(0);
   for (std::size_t k = 1; k < lanes.size(); ++k) {
     INFO(lanes[k] << " threads a query against 1");
     REQUIRE((sims[k]->positions() - sims[0]->positions()).cwiseAbs().maxCoeff() == 0.f);

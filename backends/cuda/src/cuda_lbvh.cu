@@ -21,8 +21,9 @@ void set_threads_per_block(int threads) {
 }
 int threads_per_block() { return cuda_detail::threads_per_block_setting().load(); }
 void set_query_lanes(int lanes) {
-  if (lanes != 1 && lanes != 4 && lanes != 8 && lanes != 16 && lanes != 32)
-    throw InputError("tryon::cuda::set_query_lanes: " + std::to_string(lanes) + " is not 1, 4, 8, 16 or 32");
+  if (lanes != 0 && lanes != 1 && lanes != 4 && lanes != 8 && lanes != 16 && lanes != 32)
+    throw InputError("tryon::cuda::set_query_lanes: " + std::to_string(lanes) +
+                     " is not 0 (automatic), 1, 4, 8, 16 or 32");
   cuda_detail::query_lanes_setting() = lanes;
 }
 int query_lanes() { return cuda_detail::query_lanes_setting().load(); }

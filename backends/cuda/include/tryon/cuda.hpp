@@ -39,13 +39,14 @@ void set_memory_limit(std::size_t bytes);
 void set_threads_per_block(int threads);
 int threads_per_block();
 // Threads that answer one nearest-triangle query together (the contact
-// candidates of a simulator's frames, Lbvh::nearest_triangles): 1, 4, 8
-// (the default), 16 or 32 threads of a warp, for the whole program, else
-// tryon::InputError. A query lasts as long as its traversal of the tree; a
-// group walks the tree's branches at once, which shortens the longest
-// queries, at the price of more threads. Frames keep the value that was in
-// effect when their CUDA graphs were captured. A tuning and measuring knob:
-// results do not depend on it.
+// candidates of a simulator's frames, Lbvh::nearest_triangles), for the
+// whole program: 0 (the default) chooses per launch (8 or 4 threads for a
+// small garment's queries, 1 for a large one's); otherwise 1, 4, 8, 16 or
+// 32 threads of a warp; else tryon::InputError. A small garment's query
+// stage lasts as long as its longest traversal of the tree; a group walks
+// the tree's branches at once, which shortens it, at the price of more
+// threads. Frames keep the value that was in effect when their CUDA graphs
+// were captured. A tuning and measuring knob: results do not depend on it.
 void set_query_lanes(int lanes);
 int query_lanes();
 

@@ -97,10 +97,9 @@ __global__ void for_each_offset_kernel(int begin, int n, F f) {
 }
 
 // Threads that answer one nearest query together (CudaBackend::for_each_lanes),
-// for the whole program: tryon::cuda::set_query_lanes.
-constexpr int kDefaultQueryLanes = 8;
+// for the whole program (0: chosen per launch): tryon::cuda::set_query_lanes.
 inline std::atomic<int>& query_lanes_setting() {
-  static std::atomic<int> lanes{kDefaultQueryLanes};
+  static std::atomic<int> lanes{0};
   return lanes;
 }
 
@@ -384,12 +383,26 @@ class CudaBackend {
     TRYON_CUDA_CHECK(cudaGetLastError());
   }
 
-  // Runs f(i, lanes) for i in [0, n), each on a group of
-  // tryon::cuda::query_lanes() threads of a warp (TileLanes), or f(i) where
-  // that is 1: for functions whose work a group shares (uses_lanes_v).
+  // Threads a group for a launch of n queries: 8, or 4, while the launch
+  // keeps to 512 threads a multiprocessor, else 1. Below that, a launch's
+  // time is its longest traversal, which a group shortens; above it, the
+  // threads a group leaves idle cost more than it saves (run 30, H200: best
+  // at 8 for 7,168 queries, at 4 for 15,656, at 1 for 100,000 and 1M).
+  int lanes_for(std::size_t n) const {
+    const int fixed = cuda_detail::query_lanes_setting().load();
+    if (fixed > 0) return fixed;
+    const std::size_t budget = static_cast<std::size_t>(multiprocessors_) * 512;
+    for (int lanes : {8, 4})
+      if (n * lanes <= budget) return lanes;
+    return 1;
+  }
+
+  // Runs f(i, lanes) for i in [0, n), each on a group of lanes_for(n)
+  // threads of a warp (TileLanes), or f(i) where that is 1: for functions
+  // whose work a group shares (uses_lanes_v).
   template <class F>
   void for_each_lanes(std::size_t n, const F& f) {
-    switch (cuda_detail::query_lanes_setting().load()) {
+    switch (lanes_for(n)) {
       case 4: return for_each_lanes_of<4>(n, f);
       case 8: return for_each_lanes_of<8>(n, f);
       case 16: return for_each_lanes_of<16>(n, f);
