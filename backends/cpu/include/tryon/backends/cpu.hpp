@@ -52,7 +52,7 @@ class CpuBackend {
     for (std::int64_t i = 0; i < count; ++i) f(static_cast<int>(i));
   }
 
-  // A function that can use a group of lanes a element (tryon::OneLane):
+  // A function that can use a group of lanes an element (tryon::OneLane):
   // here, one thread each, f(i).
   template <class F>
   void for_each_lanes(std::size_t n, const F& f) {
