@@ -2,6 +2,7 @@
 // They fail, not skip, when no device is present: CI leaves the label out
 // only on machines without a GPU.
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <memory>
@@ -372,6 +373,10 @@ TEST_CASE("cuda: results do not depend on the threads a query", "[cuda]") {
     }
   }
   cuda::set_query_lanes(0);
+  // The candidates were in use: some vertices touch the body (on the CPU,
+  // 50 of 441 at frame 12 with Gauss-Seidel, 70 with Jacobi).
+  const std::vector<int> contacts = sims[0]->contact_triangles();
+  REQUIRE(std::count_if(contacts.begin(), contacts.end(), [](int t) { return t >= 0; }) > 0);
   for (std::size_t k = 1; k < lanes.size(); ++k) {
     INFO(lanes[k] << " threads a query against 1");
     REQUIRE((sims[k]->positions() - sims[0]->positions()).cwiseAbs().maxCoeff() == 0.f);
