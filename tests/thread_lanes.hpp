@@ -63,6 +63,7 @@ class ThreadLanes {
     const auto all_values = exchange(value);
     return *std::min_element(all_values.begin(), all_values.end());
   }
+  unsigned min(unsigned value) const { return static_cast<unsigned>(min(static_cast<unsigned long long>(value))); }
 
  private:
   void barrier() const {

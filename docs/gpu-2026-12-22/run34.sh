@@ -1,0 +1,78 @@
+#!/usr/bin/env bash
+# Run 34, one call (about 480 s): this tree's build (.prebuilt/new: a
+# traversal round's 32-bit radius reduction and both loads, the feature
+# points on groups of lanes, the refit in chunks) against HEAD's
+# (.prebuilt/lanes, 95fa339) and this tree with both loads off
+# (.prebuilt/nolb, -DTRYON_QUERY_LOAD_BOTH=0):
+#  1. alone on the GPU, one process a build, medians of 3: the target frames
+#     (7K skirt and dress with both solvers, 100K and 1M with Jacobi), the
+#     1,056-walk CesiumMan batch, the LBVH build and refit, the nearest
+#     queries;
+#  2. ncu's time of every kernel of the 7K skirt's Jacobi frames, new and
+#     HEAD, graphs off;
+#  3. together: the new build's whole test_cuda and test_cuda_backend, and
+#     scripts/gpu_sanitize_all.sh on it (memcheck over every case, racecheck
+#     on the refit kernel in chunks over the LBVH and lanes cases).
+# Run from the repository root with .prebuilt/new, .prebuilt/lanes,
+# .prebuilt/nolb and .deps carried. STEPS (default "1 2 3") picks steps.
+set -u
+R=$(pwd -P) N=$(pwd -P)/.prebuilt/new B=$(pwd -P)/.prebuilt/lanes L=$(pwd -P)/.prebuilt/nolb M=/work/main
+NCU=${NCU:-/opt/nvidia/nsight-compute/2025.3.1/ncu}
+STEPS=${STEPS:-1 2 3}
+start=$(date +%s)
+nvidia-smi --query-gpu=name,driver_version --format=csv,noheader
+[ -e $M ] || { mkdir -p /work && ln -s "$R" $M; }
+[ "$(cd $M && pwd -P)" = "$R" ] || { echo "run34: $M is not this tree"; exit 1; }
+mkdir -p /tmp/deps; for f in .deps/*.deb; do dpkg -x "$f" /tmp/deps; done
+D=/tmp/deps/usr/lib/x86_64-linux-gnu
+[ -f $M/build/data/rumba/shell0.obj ] || cmake -DSRC=$M/data/cipc -DDEST=$M/build/data -P $M/cmake/unpack_scene.cmake > /dev/null || exit 1
+# The nolb build names its data under its own build folder: the same files.
+mkdir -p $M/build-nolb && ln -sfn $M/build/data $M/build-nolb/data
+LOGS=$OUT/logs; mkdir -p $LOGS
+bench() {  # bench DIR LOG FILTER: medians of 3
+  LD_LIBRARY_PATH=$1:$D timeout ${BENCH_LIMIT:-80} $1/bench_cuda --benchmark_filter="$3" \
+    --benchmark_repetitions=3 --benchmark_report_aggregates_only=true > $LOGS/$2.txt 2>&1
+  echo "$2: exit $?"
+  grep -E "median|rror" $LOGS/$2.txt | sed -E 's/min_time:0.300.manual_time_//; s/manual_time_//; s/ +/ /g'
+}
+ROWS='BM_RumbaFrame/garment:[01]/fused:0/jacobi:[01]/threads:0/|BM_RumbaFrame/garment:[23]/fused:0/jacobi:1/threads:0/'
+ROWS+='|BM_CesiumBatch/pairs:1056/blocks_per_sm:2/jacobi:0|BM_CudaLbvhBuild|BM_CudaLbvhRefit'
+ROWS+='|BM_CudaNearest/points:(7000|100000)/triangles:10000/lanes:(1|8)/'
+if [[ " $STEPS " == *" 1 "* ]]; then
+  bench $N new "$ROWS"
+  bench $B head "$ROWS"
+  bench $L nolb "$ROWS"
+  echo "(benchmarks done at $(( $(date +%s) - start )) s)"
+fi
+profile() {  # profile NAME DIR BENCHMARK
+  TRYON_CUDA_GRAPHS=0 LD_LIBRARY_PATH=$2:$D timeout 90 $NCU --clock-control none --cache-control none \
+    --metrics gpu__time_duration.sum --csv --print-units base $2/bench_cuda --benchmark_filter="$3" \
+    --benchmark_min_time=0.05 > $LOGS/$1.csv 2>&1
+  echo "$1: exit $?"
+  python3 $M/scripts/ncu_table.py $LOGS/$1.csv FeaturePoints > $LOGS/$1.txt 2>&1
+  head -14 $LOGS/$1.txt; grep total $LOGS/$1.txt
+  gzip $LOGS/$1.csv
+}
+if [[ " $STEPS " == *" 2 "* ]]; then
+  profile ncu_7k_new $N 'BM_RumbaFrame/garment:0/fused:0/jacobi:1/threads:0/'
+  profile ncu_7k_head $B 'BM_RumbaFrame/garment:0/fused:0/jacobi:1/threads:0/'
+  echo "(profiles done at $(( $(date +%s) - start )) s)"
+fi
+if [[ " $STEPS " == *" 3 "* ]]; then
+  export LD_LIBRARY_PATH=$N:$D
+  job() {  # job LOG SECONDS COMMAND...: one process, its verdict
+    local log=$1 limit=$2; shift 2
+    local s=$(date +%s)
+    timeout $limit "$@" > $LOGS/$log.log 2>&1
+    local rc=$?
+    echo "$log|exit $rc|$(( $(date +%s) - s )) s|$(grep -E 'SUMMARY|^All tests passed|^test cases:|FAILED' $LOGS/$log.log | sed 's/^=* *//' | tr '\n' ' ')"
+  }
+  job test_cuda_backend 100 $N/test_cuda_backend &
+  TEST_CUDA=$N/test_cuda TEST_CUDA_BACKEND=$N/test_cuda_backend RACECHECK_KERNELS=for_each_chunks \
+    RACECHECK_MATCH='LBVH|topology|brute force|threads a query|agrees with the CPU' \
+    JOBS=${JOBS:-14} LIMIT=${LIMIT:-200} TOTAL=${TOTAL:-230} OUT=$LOGS bash scripts/gpu_sanitize_all.sh
+  wait
+  echo "(tests done at $(( $(date +%s) - start )) s)"
+fi
+echo "(all done at $(( $(date +%s) - start )) s)"
+tar czf $OUT/logs.tgz -C $OUT logs && rm -r $LOGS
