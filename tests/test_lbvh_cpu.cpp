@@ -14,6 +14,7 @@
 using namespace tryon;
 using namespace bvh_cases;
 using thread_lanes::CountingLane;
+using thread_lanes::run_on_lanes;
 using thread_lanes::ThreadLanes;
 
 namespace {
@@ -59,15 +60,9 @@ std::vector<Nearest> nearest_by_lanes(const LbvhView& tree, const Soup& s, const
   std::vector<Nearest> out(pts.size(), Nearest{-2, 0.f});
   const NearestTriangleQueries<LbvhView> op{tree, s.verts.data(), s.tris.data(), pts.data(), radius * radius,
                                             out.data()};
-  typename ThreadLanes<G>::Shared shared;
-  std::vector<std::thread> lanes;
-  for (int r = 0; r < G; ++r)
-    lanes.emplace_back([&, r] {
-      const ThreadLanes<G> me(shared, r);
-      for (std::size_t i = 0; i < pts.size(); ++i) op(static_cast<int>(i), me);
-    });
-  for (std::thread& t : lanes) t.join();
-  *rounds = shared.rounds;
+  *rounds = run_on_lanes<G>([&](const ThreadLanes<G>& me) {
+    for (std::size_t i = 0; i < pts.size(); ++i) op(static_cast<int>(i), me);
+  });
   return out;
 }
 
@@ -212,19 +207,15 @@ template <int G>
 void require_lanes_overlaps(const LbvhView& tree, const std::vector<Aabb>& queries,
                             const std::vector<std::vector<int>>& want) {
   INFO(G << " lanes");
-  typename ThreadLanes<G>::Shared shared;
   std::vector<std::vector<int>> seen(queries.size() * G);  // per query and lane
   std::vector<int> stop_visits(queries.size() * G, 0);  // per query and lane
-  std::vector<std::thread> lanes;
-  for (int r = 0; r < G; ++r)
-    lanes.emplace_back([&, r] {
-      const ThreadLanes<G> me(shared, r);
-      for (std::size_t q = 0; q < queries.size(); ++q) {
-        query_overlap(tree, queries[q], [&](int prim) { return seen[q * G + r].push_back(prim), true; }, me);
-        query_overlap(tree, queries[q], [&](int) { return ++stop_visits[q * G + r], false; }, me);
-      }
-    });
-  for (std::thread& t : lanes) t.join();
+  run_on_lanes<G>([&](const ThreadLanes<G>& me) {
+    const std::size_t r = static_cast<std::size_t>(me.rank());
+    for (std::size_t q = 0; q < queries.size(); ++q) {
+      query_overlap(tree, queries[q], [&](int prim) { return seen[q * G + r].push_back(prim), true; }, me);
+      query_overlap(tree, queries[q], [&](int) { return ++stop_visits[q * G + r], false; }, me);
+    }
+  });
   for (std::size_t q = 0; q < queries.size(); ++q) {
     INFO("query " << q);
     std::vector<int> got;
@@ -305,14 +296,9 @@ TEST_CASE("feature points by a group of lanes equal one lane's exactly", "[bvh]"
     REQUIRE(hits > n / 2);
     Run many{points, points, {}};
     const FeaturePoints<LbvhView> op8 = features(many);
-    typename ThreadLanes<8>::Shared shared;
-    std::vector<std::thread> lanes;
-    for (int r = 0; r < 8; ++r)
-      lanes.emplace_back([&, r] {
-        const ThreadLanes<8> me(shared, r);
-        for (int i = 0; i < n; ++i) op8(i, me);
-      });
-    for (std::thread& th : lanes) th.join();
+    run_on_lanes<8>([&](const ThreadLanes<8>& me) {
+      for (int i = 0; i < n; ++i) op8(i, me);
+    });
     REQUIRE(many.hit == one.hit);
     REQUIRE(std::memcmp(many.x.data(), one.x.data(), n * sizeof(Vec3)) == 0);
     REQUIRE(std::memcmp(many.x_prev.data(), one.x_prev.data(), n * sizeof(Vec3)) == 0);

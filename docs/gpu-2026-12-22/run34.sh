@@ -15,6 +15,7 @@
 #     on the refit kernel in chunks over the LBVH and lanes cases).
 # Run from the repository root with .prebuilt/new, .prebuilt/lanes,
 # .prebuilt/nolb and .deps carried. STEPS (default "1 2 3") picks steps.
+# (The nolb build runs the Jacobi frames and the nearest queries only.)
 set -u
 R=$(pwd -P) N=$(pwd -P)/.prebuilt/new B=$(pwd -P)/.prebuilt/lanes L=$(pwd -P)/.prebuilt/nolb M=/work/main
 NCU=${NCU:-/opt/nvidia/nsight-compute/2025.3.1/ncu}
@@ -41,7 +42,8 @@ ROWS+='|BM_CudaNearest/points:(7000|100000)/triangles:10000/lanes:(1|8)/'
 if [[ " $STEPS " == *" 1 "* ]]; then
   bench $N new "$ROWS"
   bench $B head "$ROWS"
-  bench $L nolb "$ROWS"
+  LOAD_ROWS='BM_RumbaFrame/garment:[0-3]/fused:0/jacobi:1/threads:0/|BM_CudaNearest/points:(7000|100000)/triangles:10000/lanes:(1|8)/'
+  bench $L nolb "$LOAD_ROWS"
   echo "(benchmarks done at $(( $(date +%s) - start )) s)"
 fi
 profile() {  # profile NAME DIR BENCHMARK
@@ -70,7 +72,7 @@ if [[ " $STEPS " == *" 3 "* ]]; then
   job test_cuda_backend 100 $N/test_cuda_backend &
   TEST_CUDA=$N/test_cuda TEST_CUDA_BACKEND=$N/test_cuda_backend RACECHECK_KERNELS=for_each_chunks \
     RACECHECK_MATCH='LBVH|topology|brute force|threads a query|agrees with the CPU' \
-    JOBS=${JOBS:-14} LIMIT=${LIMIT:-200} TOTAL=${TOTAL:-230} OUT=$LOGS bash scripts/gpu_sanitize_all.sh
+    JOBS=${JOBS:-14} LIMIT=${LIMIT:-190} TOTAL=${TOTAL:-200} OUT=$LOGS bash scripts/gpu_sanitize_all.sh
   wait
   echo "(tests done at $(( $(date +%s) - start )) s)"
 fi
