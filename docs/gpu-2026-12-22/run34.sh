@@ -14,12 +14,12 @@
 #     scripts/gpu_sanitize_all.sh on it (memcheck over every case, racecheck
 #     on the refit kernel in chunks over the LBVH and lanes cases).
 # Run from the repository root with .prebuilt/new, .prebuilt/lanes,
-# .prebuilt/nolb and .deps carried. STEPS (default "1 2 3") picks steps.
+# .prebuilt/nolb and .deps carried. STEPS (default "1 3": the ncu step left out, for device time) picks steps.
 # (The nolb build runs the Jacobi frames and the nearest queries only.)
 set -u
 R=$(pwd -P) N=$(pwd -P)/.prebuilt/new B=$(pwd -P)/.prebuilt/lanes L=$(pwd -P)/.prebuilt/nolb M=/work/main
 NCU=${NCU:-/opt/nvidia/nsight-compute/2025.3.1/ncu}
-STEPS=${STEPS:-1 2 3}
+STEPS=${STEPS:-1 3}
 start=$(date +%s)
 nvidia-smi --query-gpu=name,driver_version --format=csv,noheader
 [ -e $M ] || { mkdir -p /work && ln -s "$R" $M; }
@@ -73,6 +73,37 @@ if [[ " $STEPS " == *" 3 "* ]]; then
   TEST_CUDA=$N/test_cuda TEST_CUDA_BACKEND=$N/test_cuda_backend RACECHECK_KERNELS=for_each_chunks \
     RACECHECK_MATCH='LBVH|topology|brute force|threads a query|agrees with the CPU' \
     JOBS=${JOBS:-14} LIMIT=${LIMIT:-190} TOTAL=${TOTAL:-200} OUT=$LOGS bash scripts/gpu_sanitize_all.sh
+  wait
+  echo "(tests done at $(( $(date +%s) - start )) s)"
+fi
+# The short form (STEPS="1q 3q", about 270 s, for a session low on device
+# time): new and HEAD's benchmarks only; then together the whole test_cuda,
+# test_cuda_backend, memcheck on the refit, lanes and brute-force cases and
+# racecheck on the refit kernel in chunks over the refit case.
+if [[ " $STEPS " == *" 1q "* ]]; then
+  bench $N new "$ROWS"
+  bench $B head "$ROWS"
+  echo "(benchmarks done at $(( $(date +%s) - start )) s)"
+fi
+if [[ " $STEPS " == *" 3q "* ]]; then
+  export LD_LIBRARY_PATH=$N:$D
+  quick() {  # quick LOG SECONDS COMMAND...: one process, its verdict
+    local log=$1 limit=$2; shift 2
+    local s=$(date +%s)
+    timeout $limit "$@" > $LOGS/$log.log 2>&1
+    local rc=$?
+    echo "$log|exit $rc|$(( $(date +%s) - s )) s|$(grep -E 'SUMMARY|^All tests passed|^test cases:|FAILED' $LOGS/$log.log | sed 's/^=* *//' | tr '\n' ' ')"
+  }
+  MC=(compute-sanitizer --tool memcheck --error-exitcode 9)
+  RC=(compute-sanitizer --tool racecheck --error-exitcode 9 --kernel-name kns=for_each_chunks)
+  quick test_cuda 170 $N/test_cuda &
+  quick test_cuda_backend 100 $N/test_cuda_backend &
+  quick mc-topology 170 "${MC[@]}" $N/test_cuda 'cuda: same Morton keys, topology and boxes as the CPU backend' &
+  quick mc-lanes 170 "${MC[@]}" $N/test_cuda 'cuda: results do not depend on the threads a query' &
+  quick mc-nearest 170 "${MC[@]}" $N/test_cuda 'cuda: queries equal brute force exactly, after build and refit' &
+  quick mc-cpu 170 "${MC[@]}" $N/test_cuda 'cuda: the GPU agrees with the CPU backend' &
+  quick rc-topology 170 env TRYON_CUDA_GRAPHS=0 "${RC[@]}" $N/test_cuda 'cuda: same Morton keys, topology and boxes as the CPU backend' &
+  quick rc-nearest 170 env TRYON_CUDA_GRAPHS=0 "${RC[@]}" $N/test_cuda 'cuda: queries equal brute force exactly, after build and refit' &
   wait
   echo "(tests done at $(( $(date +%s) - start )) s)"
 fi
