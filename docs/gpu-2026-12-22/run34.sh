@@ -107,5 +107,30 @@ if [[ " $STEPS " == *" 3q "* ]]; then
   wait
   echo "(tests done at $(( $(date +%s) - start )) s)"
 fi
+# The tiny form (STEPS="1t 3t", about 180 s): the Jacobi frames of the 7K
+# skirt and the dress and the LBVH refit, new and HEAD; then together the
+# whole test_cuda, and memcheck and racecheck (the refit kernel) on the
+# LBVH case.
+if [[ " $STEPS " == *" 1t "* ]]; then
+  TINY='BM_RumbaFrame/garment:[01]/fused:0/jacobi:1/threads:0/|BM_CudaLbvhRefit'
+  BENCH_LIMIT=40 bench $N new "$TINY"
+  BENCH_LIMIT=40 bench $B head "$TINY"
+  echo "(benchmarks done at $(( $(date +%s) - start )) s)"
+fi
+if [[ " $STEPS " == *" 3t "* ]]; then
+  export LD_LIBRARY_PATH=$N:$D
+  tiny() {  # tiny LOG SECONDS COMMAND...: one process, its verdict
+    local log=$1 limit=$2; shift 2
+    local s=$(date +%s)
+    timeout $limit "$@" > $LOGS/$log.log 2>&1
+    local rc=$?
+    echo "$log|exit $rc|$(( $(date +%s) - s )) s|$(grep -E 'SUMMARY|^All tests passed|^test cases:|FAILED' $LOGS/$log.log | sed 's/^=* *//' | tr '\n' ' ')"
+  }
+  tiny test_cuda 125 $N/test_cuda &
+  tiny mc-topology 125 compute-sanitizer --tool memcheck --error-exitcode 9 $N/test_cuda 'cuda: same Morton keys, topology and boxes as the CPU backend' &
+  tiny rc-topology 125 env TRYON_CUDA_GRAPHS=0 compute-sanitizer --tool racecheck --error-exitcode 9 --kernel-name kns=for_each_chunks $N/test_cuda 'cuda: same Morton keys, topology and boxes as the CPU backend' &
+  wait
+  echo "(tests done at $(( $(date +%s) - start )) s)"
+fi
 echo "(all done at $(( $(date +%s) - start )) s)"
 tar czf $OUT/logs.tgz -C $OUT logs && rm -r $LOGS
