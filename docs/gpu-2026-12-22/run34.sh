@@ -27,8 +27,13 @@ nvidia-smi --query-gpu=name,driver_version --format=csv,noheader
 mkdir -p /tmp/deps; for f in .deps/*.deb; do dpkg -x "$f" /tmp/deps; done
 D=/tmp/deps/usr/lib/x86_64-linux-gnu
 [ -f $M/build/data/rumba/shell0.obj ] || cmake -DSRC=$M/data/cipc -DDEST=$M/build/data -P $M/cmake/unpack_scene.cmake > /dev/null || exit 1
-# The nolb build names its data under its own build folder: the same files.
-mkdir -p $M/build-nolb && ln -sfn $M/build/data $M/build-nolb/data
+# The builds of make_prebuilt34.sh (in the worktree .branch) and of the
+# session of 2026-12-22 (build-nolb, build-lineinfo) name their data and
+# scenes under their own folders: the same files.
+for d in build-nolb build-lineinfo .branch/build .branch/build-nolb .branch/build-lineinfo; do
+  mkdir -p $M/$d && ln -sfn $M/build/data $M/$d/data
+done
+ln -sfn $M/examples $M/.branch/examples
 LOGS=$OUT/logs; mkdir -p $LOGS
 bench() {  # bench DIR LOG FILTER: medians of 3
   LD_LIBRARY_PATH=$1:$D timeout ${BENCH_LIMIT:-80} $1/bench_cuda --benchmark_filter="$3" \

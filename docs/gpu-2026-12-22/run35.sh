@@ -18,7 +18,13 @@ nvidia-smi --query-gpu=name,driver_version --format=csv,noheader
 mkdir -p /tmp/deps; for f in .deps/*.deb; do dpkg -x "$f" /tmp/deps; done
 export LD_LIBRARY_PATH=$N:/tmp/deps/usr/lib/x86_64-linux-gnu
 [ -f $M/build/data/rumba/shell0.obj ] || cmake -DSRC=$M/data/cipc -DDEST=$M/build/data -P $M/cmake/unpack_scene.cmake > /dev/null || exit 1
-mkdir -p $M/build-lineinfo && ln -sfn $M/build/data $M/build-lineinfo/data
+# The builds of make_prebuilt34.sh (in the worktree .branch) and of the
+# session of 2026-12-22 (build-nolb, build-lineinfo) name their data and
+# scenes under their own folders: the same files.
+for d in build-nolb build-lineinfo .branch/build .branch/build-nolb .branch/build-lineinfo; do
+  mkdir -p $M/$d && ln -sfn $M/build/data $M/$d/data
+done
+ln -sfn $M/examples $M/.branch/examples
 LOGS=$OUT/logs; mkdir -p $LOGS
 profile() {  # profile NAME KERNEL-REGEX SKIP COUNT
   TRYON_CUDA_GRAPHS=0 timeout 100 $NCU --set full --import-source yes --kernel-name-base demangled \
