@@ -41,6 +41,13 @@ bench() {  # bench DIR LOG FILTER: medians of 3
   echo "$2: exit $?"
   grep -E "median|rror" $LOGS/$2.txt | sed -E 's/min_time:0.300.manual_time_//; s/manual_time_//; s/ +/ /g'
 }
+job() {  # job LOG SECONDS COMMAND...: one process, its verdict
+  local log=$1 limit=$2; shift 2
+  local s=$(date +%s)
+  timeout $limit "$@" > $LOGS/$log.log 2>&1
+  local rc=$?
+  echo "$log|exit $rc|$(( $(date +%s) - s )) s|$(grep -E 'SUMMARY|^All tests passed|^test cases:|FAILED' $LOGS/$log.log | sed 's/^=* *//' | tr '\n' ' ')"
+}
 ROWS='BM_RumbaFrame/garment:[01]/fused:0/jacobi:[01]/threads:0/|BM_RumbaFrame/garment:[23]/fused:0/jacobi:1/threads:0/'
 ROWS+='|BM_CesiumBatch/pairs:1056/blocks_per_sm:2/jacobi:0|BM_CudaLbvhBuild|BM_CudaLbvhRefit'
 ROWS+='|BM_CudaNearest/points:(7000|100000)/triangles:10000/lanes:(1|8)/'
@@ -67,13 +74,6 @@ if [[ " $STEPS " == *" 2 "* ]]; then
 fi
 if [[ " $STEPS " == *" 3 "* ]]; then
   export LD_LIBRARY_PATH=$N:$D
-  job() {  # job LOG SECONDS COMMAND...: one process, its verdict
-    local log=$1 limit=$2; shift 2
-    local s=$(date +%s)
-    timeout $limit "$@" > $LOGS/$log.log 2>&1
-    local rc=$?
-    echo "$log|exit $rc|$(( $(date +%s) - s )) s|$(grep -E 'SUMMARY|^All tests passed|^test cases:|FAILED' $LOGS/$log.log | sed 's/^=* *//' | tr '\n' ' ')"
-  }
   job test_cuda_backend 100 $N/test_cuda_backend &
   TEST_CUDA=$N/test_cuda TEST_CUDA_BACKEND=$N/test_cuda_backend RACECHECK_KERNELS=for_each_chunks \
     RACECHECK_MATCH='LBVH|topology|brute force|threads a query|agrees with the CPU' \
@@ -92,23 +92,16 @@ if [[ " $STEPS " == *" 1q "* ]]; then
 fi
 if [[ " $STEPS " == *" 3q "* ]]; then
   export LD_LIBRARY_PATH=$N:$D
-  quick() {  # quick LOG SECONDS COMMAND...: one process, its verdict
-    local log=$1 limit=$2; shift 2
-    local s=$(date +%s)
-    timeout $limit "$@" > $LOGS/$log.log 2>&1
-    local rc=$?
-    echo "$log|exit $rc|$(( $(date +%s) - s )) s|$(grep -E 'SUMMARY|^All tests passed|^test cases:|FAILED' $LOGS/$log.log | sed 's/^=* *//' | tr '\n' ' ')"
-  }
   MC=(compute-sanitizer --tool memcheck --error-exitcode 9)
   RC=(compute-sanitizer --tool racecheck --error-exitcode 9 --kernel-name kns=for_each_chunks)
-  quick test_cuda 170 $N/test_cuda &
-  quick test_cuda_backend 100 $N/test_cuda_backend &
-  quick mc-topology 170 "${MC[@]}" $N/test_cuda 'cuda: same Morton keys, topology and boxes as the CPU backend' &
-  quick mc-lanes 170 "${MC[@]}" $N/test_cuda 'cuda: results do not depend on the threads a query' &
-  quick mc-nearest 170 "${MC[@]}" $N/test_cuda 'cuda: queries equal brute force exactly, after build and refit' &
-  quick mc-cpu 170 "${MC[@]}" $N/test_cuda 'cuda: the GPU agrees with the CPU backend' &
-  quick rc-topology 170 env TRYON_CUDA_GRAPHS=0 "${RC[@]}" $N/test_cuda 'cuda: same Morton keys, topology and boxes as the CPU backend' &
-  quick rc-nearest 170 env TRYON_CUDA_GRAPHS=0 "${RC[@]}" $N/test_cuda 'cuda: queries equal brute force exactly, after build and refit' &
+  job test_cuda 170 $N/test_cuda &
+  job test_cuda_backend 100 $N/test_cuda_backend &
+  job mc-topology 170 "${MC[@]}" $N/test_cuda 'cuda: same Morton keys, topology and boxes as the CPU backend' &
+  job mc-lanes 170 "${MC[@]}" $N/test_cuda 'cuda: results do not depend on the threads a query' &
+  job mc-nearest 170 "${MC[@]}" $N/test_cuda 'cuda: queries equal brute force exactly, after build and refit' &
+  job mc-cpu 170 "${MC[@]}" $N/test_cuda 'cuda: the GPU agrees with the CPU backend' &
+  job rc-topology 170 env TRYON_CUDA_GRAPHS=0 "${RC[@]}" $N/test_cuda 'cuda: same Morton keys, topology and boxes as the CPU backend' &
+  job rc-nearest 170 env TRYON_CUDA_GRAPHS=0 "${RC[@]}" $N/test_cuda 'cuda: queries equal brute force exactly, after build and refit' &
   wait
   echo "(tests done at $(( $(date +%s) - start )) s)"
 fi
@@ -124,16 +117,9 @@ if [[ " $STEPS " == *" 1t "* ]]; then
 fi
 if [[ " $STEPS " == *" 3t "* ]]; then
   export LD_LIBRARY_PATH=$N:$D
-  tiny() {  # tiny LOG SECONDS COMMAND...: one process, its verdict
-    local log=$1 limit=$2; shift 2
-    local s=$(date +%s)
-    timeout $limit "$@" > $LOGS/$log.log 2>&1
-    local rc=$?
-    echo "$log|exit $rc|$(( $(date +%s) - s )) s|$(grep -E 'SUMMARY|^All tests passed|^test cases:|FAILED' $LOGS/$log.log | sed 's/^=* *//' | tr '\n' ' ')"
-  }
-  tiny test_cuda 125 $N/test_cuda &
-  tiny mc-topology 125 compute-sanitizer --tool memcheck --error-exitcode 9 $N/test_cuda 'cuda: same Morton keys, topology and boxes as the CPU backend' &
-  tiny rc-topology 125 env TRYON_CUDA_GRAPHS=0 compute-sanitizer --tool racecheck --error-exitcode 9 --kernel-name kns=for_each_chunks $N/test_cuda 'cuda: same Morton keys, topology and boxes as the CPU backend' &
+  job test_cuda 125 $N/test_cuda &
+  job mc-topology 125 compute-sanitizer --tool memcheck --error-exitcode 9 $N/test_cuda 'cuda: same Morton keys, topology and boxes as the CPU backend' &
+  job rc-topology 125 env TRYON_CUDA_GRAPHS=0 compute-sanitizer --tool racecheck --error-exitcode 9 --kernel-name kns=for_each_chunks $N/test_cuda 'cuda: same Morton keys, topology and boxes as the CPU backend' &
   wait
   echo "(tests done at $(( $(date +%s) - start )) s)"
 fi
