@@ -1,6 +1,8 @@
-// The CPU's nearest queries (as ../gpu-2026-12-21/query_callgrind.cpp) and
-// point overlap queries (the feature points' kind) under callgrind, one
-// build per tree (95fa339 from git archive, this tree):
+// The CPU's nearest queries and point overlap queries (the feature points'
+// kind) under callgrind, one build per tree (b302452 and 95fa339 from git
+// archive, the branch refit-chunks); the nearest queries alone were the
+// measurement of 2026-12-21 (740.1M at b302452, 765.4M at 95fa339), which
+// this program gives again for 95fa339:
 //   g++ -O3 -std=c++17 -fopenmp -DNDEBUG -I$T/include -I$T/backends/cpu/include -I$T/tests \
 //       -o qcg query_callgrind2.cpp
 //   OMP_NUM_THREADS=1 valgrind --tool=callgrind ./qcg

@@ -17,24 +17,10 @@
 # .prebuilt/nolb and .deps carried. STEPS (default "1 3": the ncu step left out, for device time) picks steps.
 # (The nolb build runs the Jacobi frames and the nearest queries only.)
 set -u
-R=$(pwd -P) N=$(pwd -P)/.prebuilt/new B=$(pwd -P)/.prebuilt/lanes L=$(pwd -P)/.prebuilt/nolb M=/work/main
+N=$(pwd -P)/.prebuilt/new B=$(pwd -P)/.prebuilt/lanes L=$(pwd -P)/.prebuilt/nolb
 NCU=${NCU:-/opt/nvidia/nsight-compute/2025.3.1/ncu}
 STEPS=${STEPS:-1 3}
-start=$(date +%s)
-nvidia-smi --query-gpu=name,driver_version --format=csv,noheader
-[ -e $M ] || { mkdir -p /work && ln -s "$R" $M; }
-[ "$(cd $M && pwd -P)" = "$R" ] || { echo "run34: $M is not this tree"; exit 1; }
-mkdir -p /tmp/deps; for f in .deps/*.deb; do dpkg -x "$f" /tmp/deps; done
-D=/tmp/deps/usr/lib/x86_64-linux-gnu
-[ -f $M/build/data/rumba/shell0.obj ] || cmake -DSRC=$M/data/cipc -DDEST=$M/build/data -P $M/cmake/unpack_scene.cmake > /dev/null || exit 1
-# The builds of make_prebuilt34.sh (in the worktree .branch) and of the
-# session of 2026-12-22 (build-nolb, build-lineinfo) name their data and
-# scenes under their own folders: the same files.
-for d in build-nolb build-lineinfo .branch/build .branch/build-nolb .branch/build-lineinfo; do
-  mkdir -p $M/$d && ln -sfn $M/build/data $M/$d/data
-done
-ln -sfn $M/examples $M/.branch/examples
-LOGS=$OUT/logs; mkdir -p $LOGS
+source docs/gpu-2026-12-22/device_setup.sh
 bench() {  # bench DIR LOG FILTER: medians of 3
   LD_LIBRARY_PATH=$1:$D timeout ${BENCH_LIMIT:-80} $1/bench_cuda --benchmark_filter="$3" \
     --benchmark_repetitions=3 --benchmark_report_aggregates_only=true > $LOGS/$2.txt 2>&1

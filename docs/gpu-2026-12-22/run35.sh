@@ -9,23 +9,10 @@
 # $OUT/logs. Run from the repository root with .prebuilt/lineinfo and .deps
 # carried.
 set -u
-R=$(pwd -P) N=$(pwd -P)/.prebuilt/lineinfo M=/work/main
+N=$(pwd -P)/.prebuilt/lineinfo
 NCU=${NCU:-/opt/nvidia/nsight-compute/2025.3.1/ncu}
-start=$(date +%s)
-nvidia-smi --query-gpu=name,driver_version --format=csv,noheader
-[ -e $M ] || { mkdir -p /work && ln -s "$R" $M; }
-[ "$(cd $M && pwd -P)" = "$R" ] || { echo "run35: $M is not this tree"; exit 1; }
-mkdir -p /tmp/deps; for f in .deps/*.deb; do dpkg -x "$f" /tmp/deps; done
-export LD_LIBRARY_PATH=$N:/tmp/deps/usr/lib/x86_64-linux-gnu
-[ -f $M/build/data/rumba/shell0.obj ] || cmake -DSRC=$M/data/cipc -DDEST=$M/build/data -P $M/cmake/unpack_scene.cmake > /dev/null || exit 1
-# The builds of make_prebuilt34.sh (in the worktree .branch) and of the
-# session of 2026-12-22 (build-nolb, build-lineinfo) name their data and
-# scenes under their own folders: the same files.
-for d in build-nolb build-lineinfo .branch/build .branch/build-nolb .branch/build-lineinfo; do
-  mkdir -p $M/$d && ln -sfn $M/build/data $M/$d/data
-done
-ln -sfn $M/examples $M/.branch/examples
-LOGS=$OUT/logs; mkdir -p $LOGS
+source docs/gpu-2026-12-22/device_setup.sh
+export LD_LIBRARY_PATH=$N:$D
 profile() {  # profile NAME KERNEL-REGEX SKIP COUNT
   TRYON_CUDA_GRAPHS=0 timeout 100 $NCU --set full --import-source yes --kernel-name-base demangled \
     --kernel-name "regex:$2" --launch-skip $3 --launch-count $4 -f -o $LOGS/$1 \
