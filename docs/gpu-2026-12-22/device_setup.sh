@@ -1,8 +1,9 @@
-# Sourced by run34.sh and run35.sh on the device, from the repository root:
+# Sourced by run34.sh, run35.sh and run36.sh on the device, from the repository root:
 # links /work/main to this tree (the binaries name their data there),
 # unpacks the GPU dependencies (.deps) and the Rumba scene, links the data
 # and scenes into the other builds' folders, and makes $LOGS. Sets R, M, D
-# (the dependencies' libraries), LOGS and start.
+# (the dependencies' libraries), LOGS and start, and defines job (one
+# process under a time limit, and its verdict in one line).
 R=$(pwd -P) M=/work/main
 start=$(date +%s)
 nvidia-smi --query-gpu=name,driver_version --format=csv,noheader
@@ -19,3 +20,12 @@ for d in build-nolb build-lineinfo .branch/build .branch/build-nolb .branch/buil
 done
 ln -sfn $M/examples $M/.branch/examples
 LOGS=$OUT/logs; mkdir -p $LOGS
+# job LOG SECONDS COMMAND...: runs one process into $LOGS/LOG.log and prints
+# its exit status, seconds and the test or sanitizer summary lines.
+job() {
+  local log=$1 limit=$2; shift 2
+  local s=$(date +%s)
+  timeout $limit "$@" > $LOGS/$log.log 2>&1
+  local rc=$?
+  echo "$log|exit $rc|$(( $(date +%s) - s )) s|$(grep -E 'SUMMARY|^All tests passed|^test cases:|FAILED|No test' $LOGS/$log.log | sed 's/^=* *//' | tr '\n' ' ')"
+}

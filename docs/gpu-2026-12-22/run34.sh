@@ -27,13 +27,6 @@ bench() {  # bench DIR LOG FILTER: medians of 3
   echo "$2: exit $?"
   grep -E "median|rror" $LOGS/$2.txt | sed -E 's/min_time:0.300.manual_time_//; s/manual_time_//; s/ +/ /g'
 }
-job() {  # job LOG SECONDS COMMAND...: one process, its verdict
-  local log=$1 limit=$2; shift 2
-  local s=$(date +%s)
-  timeout $limit "$@" > $LOGS/$log.log 2>&1
-  local rc=$?
-  echo "$log|exit $rc|$(( $(date +%s) - s )) s|$(grep -E 'SUMMARY|^All tests passed|^test cases:|FAILED' $LOGS/$log.log | sed 's/^=* *//' | tr '\n' ' ')"
-}
 ROWS='BM_RumbaFrame/garment:[01]/fused:0/jacobi:[01]/threads:0/|BM_RumbaFrame/garment:[23]/fused:0/jacobi:1/threads:0/'
 ROWS+='|BM_CesiumBatch/pairs:1056/blocks_per_sm:2/jacobi:0|BM_CudaLbvhBuild|BM_CudaLbvhRefit'
 ROWS+='|BM_CudaNearest/points:(7000|100000)/triangles:10000/lanes:(1|8)/'
