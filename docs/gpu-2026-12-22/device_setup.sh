@@ -3,7 +3,8 @@
 # unpacks the GPU dependencies (.deps) and the Rumba scene, links the data
 # and scenes into the other builds' folders, and makes $LOGS. Sets R, M, D
 # (the dependencies' libraries), LOGS and start, and defines job (one
-# process under a time limit, and its verdict in one line).
+# process under a time limit, and its verdict in one line) and chunk_checks
+# (the tests and sanitizers of the branch refit-chunks).
 R=$(pwd -P) M=/work/main
 start=$(date +%s)
 nvidia-smi --query-gpu=name,driver_version --format=csv,noheader
@@ -28,4 +29,26 @@ job() {
   timeout $limit "$@" > $LOGS/$log.log 2>&1
   local rc=$?
   echo "$log|exit $rc|$(( $(date +%s) - s )) s|$(grep -E 'SUMMARY|^All tests passed|^test cases:|FAILED|No test' $LOGS/$log.log | sed 's/^=* *//' | tr '\n' ' ')"
+}
+# chunk_checks DIR: together, DIR's whole test_cuda and test_cuda_backend,
+# memcheck on the refit, lanes, brute-force and CPU-agreement cases, and
+# racecheck on the refit kernel in chunks over the refit and brute-force
+# cases (graphs off, for racecheck).
+chunk_checks() {
+  local dir=$1
+  export LD_LIBRARY_PATH=$dir:$D
+  local MC=(compute-sanitizer --tool memcheck --error-exitcode 9)
+  local RC=(compute-sanitizer --tool racecheck --error-exitcode 9 --kernel-name kns=for_each_chunks)
+  # Catch2 reads a comma in a name as "or": escaped.
+  local TOPOLOGY='cuda: same Morton keys\, topology and boxes as the CPU backend'
+  local NEAREST='cuda: queries equal brute force exactly\, after build and refit'
+  job test_cuda 170 $dir/test_cuda &
+  job test_cuda_backend 100 $dir/test_cuda_backend &
+  job mc-topology 150 "${MC[@]}" $dir/test_cuda "$TOPOLOGY" &
+  job mc-lanes 150 "${MC[@]}" $dir/test_cuda 'cuda: results do not depend on the threads a query' &
+  job mc-nearest 150 "${MC[@]}" $dir/test_cuda "$NEAREST" &
+  job mc-cpu 150 "${MC[@]}" $dir/test_cuda 'cuda: the GPU agrees with the CPU backend' &
+  job rc-topology 150 env TRYON_CUDA_GRAPHS=0 "${RC[@]}" $dir/test_cuda "$TOPOLOGY" &
+  job rc-nearest 150 env TRYON_CUDA_GRAPHS=0 "${RC[@]}" $dir/test_cuda "$NEAREST" &
+  wait
 }

@@ -1,47 +1,15 @@
 #!/usr/bin/env bash
-# Makes what run34.sh and run35.sh run, on a machine without a GPU (Release,
-# sm_90), in /work/main:
-#  - .prebuilt/lanes: main's test_cuda, test_cuda_backend, bench_cuda and
-#    libtryon_cuda.so (build/; main's library is 95fa339's);
-#  - .prebuilt/new: the same four of the branch refit-chunks (or, where the
-#    checkout lacks the branch, of main with docs/gpu-2026-12-22/
-#    refit-chunks.patch applied), built in the worktree .branch;
-#  - .prebuilt/nolb: that build's bench_cuda and library with
-#    -DTRYON_QUERY_LOAD_BOTH=0 (both loads off), in .branch/build-nolb;
-#  - .prebuilt/lineinfo: the same with -lineinfo, for run35.sh's ncu;
-#  - .deps (scripts/fetch_gpu_deps.sh).
-# The binaries name their data by absolute paths under /work/main, which the
-# run scripts remake on the device. On this repository's 2-core machine the
-# four builds took about 10 minutes in all on 2026-12-22.
+# Makes what run34.sh and run35.sh run, on a machine without a GPU, in
+# /work/main: make_prebuilt36.sh's builds (.prebuilt/lanes, .prebuilt/new,
+# .deps), then .prebuilt/lineinfo, the branch's bench_cuda and library built
+# with -lineinfo, for run35.sh's ncu. Run 34 also ran a build with
+# -DTRYON_QUERY_LOAD_BOTH=0 (.prebuilt/nolb), a switch that the branch has
+# dropped since (f06fb3b); this script as it made that build is at ae04da4.
 set -euo pipefail
 cd "$(git rev-parse --show-toplevel)"
-[ "$(pwd -P)" = /work/main ] || { echo "make_prebuilt34: run it in /work/main, not $(pwd -P)"; exit 1; }
-for d in /.prebuilt/ /.branch/; do grep -qx "$d" .git/info/exclude 2>/dev/null || echo "$d" >> .git/info/exclude; done
-bash scripts/setup.sh
-bash scripts/fetch_gpu_deps.sh > /dev/null
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release > /dev/null
-cmake --build build -j2 --target test_cuda test_cuda_backend bench_cuda
-mkdir -p .prebuilt/lanes .prebuilt/new .prebuilt/nolb .prebuilt/lineinfo
-cp build/tests/test_cuda build/tests/test_cuda_backend build/bench/bench_cuda build/backends/cuda/libtryon_cuda.so .prebuilt/lanes/
-if [ ! -d .branch ]; then
-  if git rev-parse -q --verify refit-chunks > /dev/null; then
-    git worktree add --detach .branch refit-chunks
-  else
-    git worktree add --detach .branch HEAD
-    (cd .branch && git apply docs/gpu-2026-12-22/refit-chunks.patch)
-  fi
-fi
-# The branch's builds name their data under .branch: the same files.
-build_branch() {  # build_branch DIR CUDA_FLAGS TARGETS...
-  local dir=$1 flags=$2; shift 2
-  cmake -S .branch -B "$dir" -DCMAKE_BUILD_TYPE=Release -DCMAKE_CUDA_FLAGS="$flags" > /dev/null
-  cmake --build "$dir" -j2 --target "$@"
-}
-build_branch .branch/build "" test_cuda test_cuda_backend bench_cuda
-cp .branch/build/tests/test_cuda .branch/build/tests/test_cuda_backend .branch/build/bench/bench_cuda \
-  .branch/build/backends/cuda/libtryon_cuda.so .prebuilt/new/
-build_branch .branch/build-nolb -DTRYON_QUERY_LOAD_BOTH=0 bench_cuda
-cp .branch/build-nolb/bench/bench_cuda .branch/build-nolb/backends/cuda/libtryon_cuda.so .prebuilt/nolb/
-build_branch .branch/build-lineinfo -lineinfo bench_cuda
+bash docs/gpu-2026-12-22/make_prebuilt36.sh
+cmake -S .branch -B .branch/build-lineinfo -DCMAKE_BUILD_TYPE=Release -DCMAKE_CUDA_FLAGS=-lineinfo > /dev/null
+cmake --build .branch/build-lineinfo -j2 --target bench_cuda
+mkdir -p .prebuilt/lineinfo
 cp .branch/build-lineinfo/bench/bench_cuda .branch/build-lineinfo/backends/cuda/libtryon_cuda.so .prebuilt/lineinfo/
-du -sh .prebuilt/* .deps
+du -sh .prebuilt/lineinfo

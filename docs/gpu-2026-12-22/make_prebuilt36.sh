@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Makes what run36.sh runs, on a machine without a GPU (Release, sm_90), in
-# /work/main (make_prebuilt34.sh made run 34's, with two builds more):
+# /work/main (make_prebuilt34.sh runs it, then one build more for run35.sh):
 #  - .prebuilt/lanes: main's test_cuda, test_cuda_backend, bench_cuda and
 #    libtryon_cuda.so (build/; main's library is 95fa339's);
 #  - .prebuilt/new: the same four of the branch refit-chunks (or, where the

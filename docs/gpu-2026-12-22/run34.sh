@@ -16,6 +16,9 @@
 # Run from the repository root with .prebuilt/new, .prebuilt/lanes,
 # .prebuilt/nolb and .deps carried. STEPS (default "1 3": the ncu step left out, for device time) picks steps.
 # (The nolb build runs the Jacobi frames and the nearest queries only.)
+# Kept as run 34 ran it but for the sanitizer names (escaped, in
+# chunk_checks): make_prebuilt34.sh no longer makes .prebuilt/nolb (the
+# branch has dropped the switch), so steps 1 and 2 need ae04da4's script.
 set -u
 N=$(pwd -P)/.prebuilt/new B=$(pwd -P)/.prebuilt/lanes L=$(pwd -P)/.prebuilt/nolb
 NCU=${NCU:-/opt/nvidia/nsight-compute/2025.3.1/ncu}
@@ -70,18 +73,7 @@ if [[ " $STEPS " == *" 1q "* ]]; then
   echo "(benchmarks done at $(( $(date +%s) - start )) s)"
 fi
 if [[ " $STEPS " == *" 3q "* ]]; then
-  export LD_LIBRARY_PATH=$N:$D
-  MC=(compute-sanitizer --tool memcheck --error-exitcode 9)
-  RC=(compute-sanitizer --tool racecheck --error-exitcode 9 --kernel-name kns=for_each_chunks)
-  job test_cuda 170 $N/test_cuda &
-  job test_cuda_backend 100 $N/test_cuda_backend &
-  job mc-topology 170 "${MC[@]}" $N/test_cuda 'cuda: same Morton keys, topology and boxes as the CPU backend' &
-  job mc-lanes 170 "${MC[@]}" $N/test_cuda 'cuda: results do not depend on the threads a query' &
-  job mc-nearest 170 "${MC[@]}" $N/test_cuda 'cuda: queries equal brute force exactly, after build and refit' &
-  job mc-cpu 170 "${MC[@]}" $N/test_cuda 'cuda: the GPU agrees with the CPU backend' &
-  job rc-topology 170 env TRYON_CUDA_GRAPHS=0 "${RC[@]}" $N/test_cuda 'cuda: same Morton keys, topology and boxes as the CPU backend' &
-  job rc-nearest 170 env TRYON_CUDA_GRAPHS=0 "${RC[@]}" $N/test_cuda 'cuda: queries equal brute force exactly, after build and refit' &
-  wait
+  chunk_checks $N  # run 34 ran these with the commas unescaped: 4 matched no test
   echo "(tests done at $(( $(date +%s) - start )) s)"
 fi
 # The tiny form (STEPS="1t 3t", about 180 s): the Jacobi frames of the 7K
@@ -97,8 +89,8 @@ fi
 if [[ " $STEPS " == *" 3t "* ]]; then
   export LD_LIBRARY_PATH=$N:$D
   job test_cuda 125 $N/test_cuda &
-  job mc-topology 125 compute-sanitizer --tool memcheck --error-exitcode 9 $N/test_cuda 'cuda: same Morton keys, topology and boxes as the CPU backend' &
-  job rc-topology 125 env TRYON_CUDA_GRAPHS=0 compute-sanitizer --tool racecheck --error-exitcode 9 --kernel-name kns=for_each_chunks $N/test_cuda 'cuda: same Morton keys, topology and boxes as the CPU backend' &
+  job mc-topology 125 compute-sanitizer --tool memcheck --error-exitcode 9 $N/test_cuda 'cuda: same Morton keys\, topology and boxes as the CPU backend' &
+  job rc-topology 125 env TRYON_CUDA_GRAPHS=0 compute-sanitizer --tool racecheck --error-exitcode 9 --kernel-name kns=for_each_chunks $N/test_cuda 'cuda: same Morton keys\, topology and boxes as the CPU backend' &
   wait
   echo "(tests done at $(( $(date +%s) - start )) s)"
 fi

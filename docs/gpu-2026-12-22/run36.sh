@@ -36,21 +36,7 @@ if [[ " $STEPS " == *" 1 "* ]]; then
   echo "(benchmarks done at $(( $(date +%s) - start )) s)"
 fi
 if [[ " $STEPS " == *" 2 "* ]]; then
-  export LD_LIBRARY_PATH=$N:$D
-  MC=(compute-sanitizer --tool memcheck --error-exitcode 9)
-  RC=(compute-sanitizer --tool racecheck --error-exitcode 9 --kernel-name kns=for_each_chunks)
-  # Catch2 reads a comma in a name as "or": escaped.
-  TOPOLOGY='cuda: same Morton keys\, topology and boxes as the CPU backend'
-  NEAREST='cuda: queries equal brute force exactly\, after build and refit'
-  job test_cuda 170 $N/test_cuda &
-  job test_cuda_backend 100 $N/test_cuda_backend &
-  job mc-topology 150 "${MC[@]}" $N/test_cuda "$TOPOLOGY" &
-  job mc-lanes 150 "${MC[@]}" $N/test_cuda 'cuda: results do not depend on the threads a query' &
-  job mc-nearest 150 "${MC[@]}" $N/test_cuda "$NEAREST" &
-  job mc-cpu 150 "${MC[@]}" $N/test_cuda 'cuda: the GPU agrees with the CPU backend' &
-  job rc-topology 150 env TRYON_CUDA_GRAPHS=0 "${RC[@]}" $N/test_cuda "$TOPOLOGY" &
-  job rc-nearest 150 env TRYON_CUDA_GRAPHS=0 "${RC[@]}" $N/test_cuda "$NEAREST" &
-  wait
+  chunk_checks $N
   echo "(tests done at $(( $(date +%s) - start )) s)"
 fi
 echo "(all done at $(( $(date +%s) - start )) s)"
