@@ -49,6 +49,23 @@ TEST_CASE("cuda: same Morton keys, topology and boxes as the CPU backend", "[cud
       const auto cb = cpu.boxes().to_host();
       REQUIRE(std::memcmp(cb.data(), g.boxes.data(), cb.size() * sizeof(Aabb)) == 0);
       REQUIRE(g.status.depth == cpu.status().depth);
+      // A refit, which the GPU runs in chunks of the tree (a block's
+      // subtree in shared memory): the same boxes and records, twice in a
+      // row (the counters carry over).
+      for (int pass = 0; pass < 2; ++pass) {
+        Soup m = s;
+        for (Vec3& v : m.verts) v += Vec3{0.01f, -0.02f, 0.005f} * std::sin(v.x * 40.f + static_cast<float>(pass));
+        const std::vector<Aabb> moved = m.boxes();
+        cpu.refit(moved.data(), n);
+        gpu.refit(moved);
+        const cuda::LbvhSnapshot r = gpu.snapshot();
+        const auto rb = cpu.boxes().to_host();
+        REQUIRE(std::memcmp(rb.data(), r.boxes.data(), rb.size() * sizeof(Aabb)) == 0);
+        if (n > 1) {
+          const auto rn = cpu.nodes().to_host();
+          REQUIRE(std::memcmp(rn.data(), r.nodes.data(), rn.size() * sizeof(LbvhNode)) == 0);
+        }
+      }
     }
 }
 

@@ -1,4 +1,5 @@
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <random>
@@ -8,10 +9,12 @@
 #include "tree_checks.hpp"
 #include "tryon/backends/cpu.hpp"
 #include "tryon/bvh/lbvh.hpp"
+#include "tryon/cloth/kernels.hpp"
 
 using namespace tryon;
 using namespace bvh_cases;
 using thread_lanes::CountingLane;
+using thread_lanes::run_on_lanes;
 using thread_lanes::ThreadLanes;
 
 namespace {
@@ -57,15 +60,9 @@ std::vector<Nearest> nearest_by_lanes(const LbvhView& tree, const Soup& s, const
   std::vector<Nearest> out(pts.size(), Nearest{-2, 0.f});
   const NearestTriangleQueries<LbvhView> op{tree, s.verts.data(), s.tris.data(), pts.data(), radius * radius,
                                             out.data()};
-  typename ThreadLanes<G>::Shared shared;
-  std::vector<std::thread> lanes;
-  for (int r = 0; r < G; ++r)
-    lanes.emplace_back([&, r] {
-      const ThreadLanes<G> me(shared, r);
-      for (std::size_t i = 0; i < pts.size(); ++i) op(static_cast<int>(i), me);
-    });
-  for (std::thread& t : lanes) t.join();
-  *rounds = shared.rounds;
+  *rounds = run_on_lanes<G>([&](const ThreadLanes<G>& me) {
+    for (std::size_t i = 0; i < pts.size(); ++i) op(static_cast<int>(i), me);
+  });
   return out;
 }
 
@@ -204,6 +201,110 @@ TEST_CASE("nearest queries by a group of lanes equal one lane's exactly", "[bvh]
   }
 }
 
+// The lanes' overlap query: every overlap visited once, by one lane, and a
+// visit that says stop ends the query for every lane in its round.
+template <int G>
+void require_lanes_overlaps(const LbvhView& tree, const std::vector<Aabb>& queries,
+                            const std::vector<std::vector<int>>& want) {
+  INFO(G << " lanes");
+  std::vector<std::vector<int>> seen(queries.size() * G);  // per query and lane
+  std::vector<int> stop_visits(queries.size() * G, 0);  // per query and lane
+  run_on_lanes<G>([&](const ThreadLanes<G>& me) {
+    const std::size_t r = static_cast<std::size_t>(me.rank());
+    for (std::size_t q = 0; q < queries.size(); ++q) {
+      query_overlap(tree, queries[q], [&](int prim) { return seen[q * G + r].push_back(prim), true; }, me);
+      query_overlap(tree, queries[q], [&](int) { return ++stop_visits[q * G + r], false; }, me);
+    }
+  });
+  for (std::size_t q = 0; q < queries.size(); ++q) {
+    INFO("query " << q);
+    std::vector<int> got;
+    for (int r = 0; r < G; ++r) got.insert(got.end(), seen[q * G + r].begin(), seen[q * G + r].end());
+    std::sort(got.begin(), got.end());
+    REQUIRE(got == want[q]);  // sorted, so a prim visited twice would show
+    // Every visit says stop: the first round that reaches a leaf is the
+    // last, with one visit on each lane at most.
+    int stops = 0;
+    for (int r = 0; r < G; ++r) stops += stop_visits[q * G + r];
+    REQUIRE((stops >= 1 && stops <= G));
+  }
+}
+
+TEST_CASE("overlap queries by a group of lanes visit each overlap once", "[bvh]") {
+  for (Layout layout : {Layout::random, Layout::clustered, Layout::duplicates}) {
+    INFO("layout " << static_cast<int>(layout));
+    const Soup s = make_soup(3000, layout, 31);
+    CpuTree t;
+    t.build(s.boxes());
+    // Boxes around triangles: every query has overlaps, in any layout.
+    std::vector<Aabb> queries;
+    for (int q = 0; q < 40; ++q) {
+      const Tri& f = s.tris[(q * 7919) % s.tris.size()];
+      queries.push_back(inflate(triangle_aabb(s.verts[f.a], s.verts[f.b], s.verts[f.c]), 0.05f));
+    }
+    const auto want = brute_overlaps(s.boxes(), queries);
+    std::size_t total = 0;
+    for (const auto& w : want) total += w.size();
+    REQUIRE(total > 4 * queries.size());  // queries that reach many leaves, which the lanes share
+    require_lanes_overlaps<4>(t.tree.view(), queries, want);
+    require_lanes_overlaps<8>(t.tree.view(), queries, want);
+  }
+}
+
+// The feature points by a group of lanes (each lane's own best of the
+// prisms it visits, then the lanes' best): the same hits and positions,
+// bit for bit, as one lane's, also where several prisms hold a point.
+TEST_CASE("feature points by a group of lanes equal one lane's exactly", "[bvh]") {
+  for (Layout layout : {Layout::random, Layout::clustered}) {
+    INFO("layout " << static_cast<int>(layout));
+    const Soup before = make_soup(2000, layout, 41, 0.05f);
+    // Each triangle of the soup (its own three corners) moves 3 cm along its
+    // normal; a point in front of every eighth sweeps into its prism. (The
+    // host lanes' lockstep is slow: a few hundred points.)
+    Soup after = before;
+    std::vector<Vec3> points = random_points(100, 42);
+    for (std::size_t t = 0; t < before.tris.size(); ++t) {
+      const Tri& f = before.tris[t];
+      const Vec3 n = triangle_normal(before.verts[f.a], before.verts[f.b], before.verts[f.c]);
+      for (int v : {f.a, f.b, f.c}) after.verts[v] = before.verts[v] + n * 0.03f;
+      if (t % 8 == 0)
+        points.push_back((before.verts[f.a] + before.verts[f.b] + before.verts[f.c]) * (1.f / 3.f) + n * 0.01f);
+    }
+    std::vector<Aabb> swept(before.tris.size());
+    CpuBackend be;
+    be.for_each(swept.size(), SweptBoxes{before.verts.data(), after.verts.data(), before.tris.data(), 0.005f, swept.data()});
+    CpuTree t;
+    t.build(swept);
+    const int n = static_cast<int>(points.size());
+    const std::vector<float> inv_mass(n, 1.f);
+    struct Run {
+      std::vector<Vec3> x, x_prev;
+      std::vector<int> hit;
+    };
+    const auto features = [&](Run& r) {
+      r.hit.assign(n, -2);
+      return FeaturePoints<LbvhView>{r.x.data(),          r.x_prev.data(),    inv_mass.data(), before.verts.data(),
+                                     after.verts.data(), before.tris.data(), t.tree.view(),   0.005f,
+                                     r.hit.data()};
+    };
+    Run one{points, points, {}};
+    const FeaturePoints<LbvhView> op1 = features(one);
+    for (int i = 0; i < n; ++i) op1(i);
+    int hits = 0;
+    for (int h : one.hit) hits += h >= 0;
+    INFO(hits << " of " << n << " points hit");
+    REQUIRE(hits > n / 2);
+    Run many{points, points, {}};
+    const FeaturePoints<LbvhView> op8 = features(many);
+    run_on_lanes<8>([&](const ThreadLanes<8>& me) {
+      for (int i = 0; i < n; ++i) op8(i, me);
+    });
+    REQUIRE(many.hit == one.hit);
+    REQUIRE(std::memcmp(many.x.data(), one.x.data(), n * sizeof(Vec3)) == 0);
+    REQUIRE(std::memcmp(many.x_prev.data(), one.x_prev.data(), n * sizeof(Vec3)) == 0);
+  }
+}
+
 // The refit counters are not cleared between refits (each node's count
 // keeps its parity): refits in a row, on alternating boxes, each give the
 // same boxes and records as the first refit on those boxes.
@@ -232,6 +333,143 @@ TEST_CASE("refits in a row give the boxes of the same topology's first refit", "
     const auto& want_nodes = moved ? moved_nodes : built_nodes;
     REQUIRE(std::memcmp(boxes.data(), want_boxes.data(), boxes.size() * sizeof(Aabb)) == 0);
     REQUIRE(std::memcmp(nodes.data(), want_nodes.data(), nodes.size() * sizeof(LbvhNode)) == 0);
+  }
+}
+
+// A GPU block's share of a refit (CudaBackend::for_each on RefitBoxes),
+// on the host: chunk [begin, end) of the leaves with its zeroed slots.
+struct HostChunk {
+  static constexpr bool has_slots = true;
+  int begin, end;
+  lbvh_detail::RefitBoxes::ChunkSlot* slots;
+  long* slot_uses;  // counts the walk's steps in the chunk
+  bool holds(int lo, int hi) const { return lo >= begin && hi < end; }
+  lbvh_detail::RefitBoxes::ChunkSlot& slot(int element) const {
+    ++*slot_uses;
+    REQUIRE((element >= begin && element < end));
+    return slots[element - begin];
+  }
+};
+
+// The refit in the tree's chunks (the subtrees of at most
+// kRefitChunkLeaves leaves that the build lists), or in fixed windows of
+// `window` leaves (0: the tree's chunks): each chunk's leaves walked one
+// after another in a shuffled order (a walk that arrives first at a node
+// stops there, as a thread does), the chunks in a shuffled order too.
+// Returns the walks' steps through slots.
+long refit_in_chunks(Lbvh<CpuBackend>& tree, CpuBackend& be, const std::vector<Aabb>& boxes, int window,
+                     unsigned seed) {
+  const int n = static_cast<int>(boxes.size());
+  std::vector<int> begins;  // the chunks' first leaves, then n
+  if (window == 0) {
+    const auto listed = tree.chunk_begin().to_host();
+    const int count = tree.chunk_count().to_host()[0];
+    begins.assign(listed.begin(), listed.begin() + count + 1);
+  } else {
+    for (int b = 0; b < n; b += window) begins.push_back(b);
+    begins.push_back(n);
+  }
+  const LbvhRefit program = tree.refit_program(boxes.data());
+  be.for_each(program.status_entries, program.clear_status);
+  std::vector<int> order(begins.size() - 1);
+  for (std::size_t c = 0; c < order.size(); ++c) order[c] = static_cast<int>(c);
+  std::mt19937 rng(seed);
+  std::shuffle(order.begin(), order.end(), rng);
+  long slot_uses = 0;
+  for (int c : order) {
+    const int begin = begins[c], end = begins[c + 1];
+    std::vector<lbvh_detail::RefitBoxes::ChunkSlot> slots(end - begin);
+    for (auto& slot : slots) slot = {empty_aabb(), 0u};
+    std::vector<int> leaves;
+    for (int i = begin; i < end; ++i) leaves.push_back(i);
+    std::shuffle(leaves.begin(), leaves.end(), rng);
+    for (int i : leaves) program.boxes(i, HostChunk{begin, end, slots.data(), &slot_uses});
+  }
+  return slot_uses;
+}
+
+// The build's chunks: they cover the leaves in order, each is a whole
+// subtree of at most kRefitChunkLeaves leaves, and each such subtree's
+// parent has more (the largest such subtrees).
+void check_chunks(Lbvh<CpuBackend>& tree, int n) {
+  const auto begin = tree.chunk_begin().to_host();
+  const int count = tree.chunk_count().to_host()[0];
+  REQUIRE(count >= 1);
+  REQUIRE(begin[0] == 0);
+  REQUIRE(begin[count] == n);
+  if (n == 1) return;
+  const auto left = tree.left().to_host(), right = tree.right().to_host(), parent = tree.parent().to_host();
+  // Each node's leaf range: nodes listed from the root down, then ranges
+  // from the list's end up.
+  const int leaf0 = n - 1;
+  std::vector<int> lo(2 * n - 1), hi(2 * n - 1), order{0};
+  for (std::size_t k = 0; k < order.size(); ++k)
+    if (order[k] < leaf0) {
+      order.push_back(left[order[k]]);
+      order.push_back(right[order[k]]);
+    }
+  for (std::size_t k = order.size(); k-- > 0;) {
+    const int v = order[k];
+    if (v >= leaf0) lo[v] = hi[v] = v - leaf0;
+    else lo[v] = lo[left[v]], hi[v] = hi[right[v]];
+  }
+  const auto size = [&](int v) { return hi[v] - lo[v] + 1; };
+  for (int c = 0; c < count; ++c) {
+    INFO("chunk " << c << " of " << count);
+    REQUIRE(begin[c] < begin[c + 1]);
+    // The subtree: the highest ancestor of its first leaf that starts there
+    // and ends no later than the chunk.
+    int v = leaf0 + begin[c];
+    while (parent[v] >= 0 && lo[parent[v]] == begin[c] && hi[parent[v]] < begin[c + 1]) v = parent[v];
+    REQUIRE(hi[v] == begin[c + 1] - 1);
+    REQUIRE(size(v) <= lbvh_detail::kRefitChunkLeaves);
+    if (parent[v] >= 0) REQUIRE(size(parent[v]) > lbvh_detail::kRefitChunkLeaves);
+  }
+}
+
+// The GPU's refit keeps a node's count and box in its block while all of
+// the node's leaves are the block's: the same boxes and records, bit for
+// bit, as the plain refit, and the two kinds in any order in a row.
+TEST_CASE("a refit in chunks of leaves equals the plain refit", "[bvh]") {
+  for (int n : {1, 2, 700, 5000}) {
+    const Soup one = make_soup(n, Layout::random, 50);
+    CpuTree t;
+    t.build(one.boxes());
+    check_chunks(t.tree, n);
+  }
+  for (Layout layout : {Layout::random, Layout::clustered, Layout::duplicates}) {
+    INFO("layout " << static_cast<int>(layout));
+    const Soup s = make_soup(5000, layout, 51);
+    Soup m = s;
+    std::mt19937 rng(52);
+    std::uniform_real_distribution<float> d(-0.05f, 0.05f);
+    for (Vec3& v : m.verts) v += Vec3{d(rng), d(rng), d(rng)};
+    CpuTree t;
+    t.build(s.boxes());
+    t.refit(m.boxes());
+    const auto want_boxes = t.tree.boxes().to_host();
+    const auto want_nodes = t.tree.nodes().to_host();
+    t.refit(s.boxes());
+    check_chunks(t.tree, 5000);
+    for (int chunk : {0, 1, 64, 1000, 8192}) {
+      INFO("windows of " << chunk << " leaves (0: the tree's chunks)");
+      for (int r = 0; r < 3; ++r) {  // chunks, plain, chunks: the counters' parity holds across both
+        t.boxes = m.boxes();
+        if (r == 1) {
+          t.refit(t.boxes);
+        } else {
+          const long in_chunk = refit_in_chunks(t.tree, t.be, t.boxes, chunk, 53 + r);
+          if (chunk == 1) REQUIRE(in_chunk == 0);  // no node has a single leaf
+          else REQUIRE(in_chunk > 0);
+        }
+        t.check();
+        const auto boxes = t.tree.boxes().to_host();
+        const auto nodes = t.tree.nodes().to_host();
+        REQUIRE(std::memcmp(boxes.data(), want_boxes.data(), boxes.size() * sizeof(Aabb)) == 0);
+        REQUIRE(std::memcmp(nodes.data(), want_nodes.data(), nodes.size() * sizeof(LbvhNode)) == 0);
+        t.refit(s.boxes());  // other boxes between, so that each refit has something to change
+      }
+    }
   }
 }
 

@@ -9,6 +9,8 @@
 #include <cstdint>
 #include <cstring>
 #include <mutex>
+#include <thread>
+#include <vector>
 
 #include "tryon/bvh/bvh_view.hpp"
 
@@ -63,6 +65,7 @@ class ThreadLanes {
     const auto all_values = exchange(value);
     return *std::min_element(all_values.begin(), all_values.end());
   }
+  unsigned min(unsigned value) const { return static_cast<unsigned>(min(static_cast<unsigned long long>(value))); }
 
  private:
   void barrier() const {
@@ -87,6 +90,17 @@ class ThreadLanes {
   Shared* shared_;
   int rank_;
 };
+
+// Runs body(lanes) on G host threads, each with its lane of one group;
+// returns the rounds that the group's queries took in all.
+template <int G, class Body>
+long run_on_lanes(const Body& body) {
+  typename ThreadLanes<G>::Shared shared;
+  std::vector<std::thread> threads;
+  for (int r = 0; r < G; ++r) threads.emplace_back([&, r] { body(ThreadLanes<G>(shared, r)); });
+  for (std::thread& t : threads) t.join();
+  return shared.rounds;
+}
 
 // One lane that counts its rounds (a step each: one node or leaf).
 struct CountingLane : OneLane {

@@ -57,6 +57,19 @@ TRYON_INLINE unsigned atomic_add_acq_rel(unsigned* address, unsigned value) {
 #endif
 }
 
+// The same at block scope, for a counter in a GPU block's shared memory
+// (any address on the CPU): cheaper, and ordered only among the block's
+// threads.
+TRYON_INLINE unsigned atomic_add_acq_rel_block(unsigned* address, unsigned value) {
+#if defined(__CUDA_ARCH__)
+  unsigned old;
+  asm volatile("atom.acq_rel.cta.add.u32 %0, [%1], %2;" : "=r"(old) : "l"(address), "r"(value) : "memory");
+  return old;
+#else
+  return __atomic_fetch_add(address, value, __ATOMIC_ACQ_REL);
+#endif
+}
+
 TRYON_INLINE unsigned atomic_add(unsigned* address, unsigned value) {
 #if defined(__CUDA_ARCH__)
   return atomicAdd(address, value);

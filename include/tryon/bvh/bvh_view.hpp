@@ -46,37 +46,6 @@ struct BruteForceView {
   int num_prims = 0;
 };
 
-// Calls visit(prim) for every primitive whose box overlaps `query`, until
-// visit returns false. Primitives come in tree order.
-template <class Visit>
-TRYON_HD void query_overlap(const LbvhView& bvh, const Aabb& query, Visit&& visit) {
-  if (bvh.num_prims == 0 || !overlaps(bvh.boxes[0], query)) return;
-  int stack[kBvhStackSize];
-  int top = 0;
-  stack[top++] = bvh.root();
-  while (top > 0) {
-    const int code = stack[--top];
-    if (is_leaf_code(code)) {
-      if (!visit(~code)) return;
-      continue;
-    }
-    const LbvhNode node = bvh.nodes[code];
-    if (overlaps(node.box[1], query)) stack[top++] = node.child[1];
-    if (overlaps(node.box[0], query)) stack[top++] = node.child[0];
-  }
-}
-
-template <class Visit>
-TRYON_HD void query_overlap(const BruteForceView& bf, const Aabb& query, Visit&& visit) {
-  for (int i = 0; i < bf.num_prims; ++i)
-    if (overlaps(bf.prim_boxes[i], query) && !visit(i)) return;
-}
-
-template <class View, class Visit>
-TRYON_HD void query_point(const View& view, Vec3 p, Visit&& visit) {
-  query_overlap(view, Aabb{p, p}, visit);
-}
-
 // The threads that answer one query together (query_nearest). OneLane: one
 // thread a query, as on the CPU and in the fused kernels. A backend may pass
 // a group of `size` lanes instead (the CUDA backend: threads of one warp),
@@ -87,7 +56,8 @@ TRYON_HD void query_point(const View& view, Vec3 p, Visit&& visit) {
 //   int count_below(unsigned mask) those below this lane's bit;
 //   int nth_lane(unsigned mask, int n)  the lane of mask's n-th set bit (from 0);
 //   T shuffle(T value, int lane)   lane's value (int, float);
-//   unsigned long long min(unsigned long long)  the smallest of the lanes';
+//   unsigned min(unsigned), unsigned long long min(unsigned long long)
+//                                  the smallest of the lanes';
 // and `all`, the mask of every lane. A group (OneLane too) is told of each
 // round of a traversal, which takes one entry on each lane: round(), for
 // counting them.
@@ -109,6 +79,27 @@ struct UsesLanes<F, std::void_t<decltype(F::uses_lanes)>> : std::bool_constant<F
 template <class F>
 constexpr bool uses_lanes_v = UsesLanes<F>::value;
 
+// A backend's for_each may also run a per-element function in the chunks
+// that the function lists, each on one GPU block whose threads share a slot
+// of the function's `ChunkSlot` type per element, zeroed, in the block's
+// fast memory. Such a function says so with `static constexpr bool
+// uses_chunks = true` and provides chunk_size (the most elements a chunk),
+// chunks() and chunk_start(c) (chunk c is [chunk_start(c),
+// chunk_start(c + 1)), the chunks together every element once), and
+// chunk_blocks (the blocks a launch); it takes f(i, chunk), where chunk has
+// holds(lo, hi) (whether elements lo to hi are all the chunk's) and
+// slot(element). f(i) is f(i, NoChunk{}), the form without slots (the CPU,
+// the fused kernels).
+struct NoChunk {
+  static constexpr bool has_slots = false;
+};
+template <class F, class = void>
+struct UsesChunks : std::false_type {};
+template <class F>
+struct UsesChunks<F, std::void_t<decltype(F::uses_chunks)>> : std::bool_constant<F::uses_chunks> {};
+template <class F>
+constexpr bool uses_chunks_v = UsesChunks<F>::value;
+
 // Nearest primitive to p among those closer than sqrt(max_distance2), with a
 // radius that shrinks as better primitives are found. distance2(prim) gives a
 // primitive's squared distance. Ties go to the lower primitive index, so the
@@ -119,28 +110,47 @@ struct Nearest {
 };
 
 namespace bvh_detail {
+// A non-negative float's bits, which order as the float does.
+TRYON_INLINE unsigned distance_bits(float d2) {
+  unsigned bits;
+  std::memcpy(&bits, &d2, sizeof bits);
+  return bits;
+}
+TRYON_INLINE float from_distance_bits(unsigned bits) {
+  float d2;
+  std::memcpy(&d2, &bits, sizeof d2);
+  return d2;
+}
 // A nearest-query answer as one integer whose order is the answer's order:
 // the distance's bits (non-negative floats order as their bits), then the
 // index, with -1 (none) after every index.
 TRYON_INLINE unsigned long long nearest_key(Nearest n) {
-  unsigned bits;
-  std::memcpy(&bits, &n.distance2, sizeof bits);
-  return (static_cast<unsigned long long>(bits) << 32) | static_cast<unsigned>(n.prim);
+  return (static_cast<unsigned long long>(distance_bits(n.distance2)) << 32) | static_cast<unsigned>(n.prim);
 }
 TRYON_INLINE Nearest from_nearest_key(unsigned long long key) {
-  const unsigned bits = static_cast<unsigned>(key >> 32);
-  Nearest n{static_cast<int>(static_cast<unsigned>(key)), 0.f};
-  std::memcpy(&n.distance2, &bits, sizeof bits);
-  return n;
+  return Nearest{static_cast<int>(static_cast<unsigned>(key)), from_distance_bits(static_cast<unsigned>(key >> 32))};
 }
+
+// Whether a traversal round loads both a node's record and a primitive's
+// distance, whatever it pops. On a GPU the lanes of a warp pop leaves and
+// nodes alike in one round, and branches would wait for one load and then
+// the other; both loads at once wait for one. A CPU takes the branch.
+#if defined(TRYON_QUERY_LOAD_BOTH) && !TRYON_QUERY_LOAD_BOTH  // EXPERIMENT: for timing both ways
+constexpr bool kLoadBoth = false;
+#elif defined(__CUDA_ARCH__)
+constexpr bool kLoadBoth = true;
+#else
+constexpr bool kLoadBoth = false;
+#endif
 
 // One round of work sharing among a query's lanes: each lane that has no
 // entry left takes the bottom entry (the largest subtree it holds) of a lane
 // that holds two or more, the k-th such lane's for the k-th idle lane.
 // Returns false once no lane holds an entry. A lane's entries are
-// [bottom, top) of its stack; a taken entry lands at 0, where an entry of
-// the tree's top level may stand, so the stack never needs more room than a
-// lane's own traversal.
+// [bottom, top) of its stack, each with its box distance in stack_d2 (null:
+// none kept); a taken entry lands at 0, where an entry of the tree's top
+// level may stand, so the stack never needs more room than a lane's own
+// traversal.
 template <class Lanes>
 TRYON_HD bool share_entries(const Lanes& lanes, int* stack, float* stack_d2, int& bottom, int& top) {
   const bool idle = top == bottom;
@@ -154,10 +164,10 @@ TRYON_HD bool share_entries(const Lanes& lanes, int* stack, float* stack_d2, int
   const bool takes = idle && idle_rank < moves;
   const int from = takes ? lanes.nth_lane(spare_lanes, idle_rank) : lanes.rank();
   const int code = lanes.shuffle(top > bottom ? stack[bottom] : 0, from);
-  const float d2 = lanes.shuffle(top > bottom ? stack_d2[bottom] : 0.f, from);
+  const float d2 = stack_d2 ? lanes.shuffle(top > bottom ? stack_d2[bottom] : 0.f, from) : 0.f;
   if (takes) {
     stack[0] = code;
-    stack_d2[0] = d2;
+    if (stack_d2) stack_d2[0] = d2;
     bottom = 0;
     top = 1;
   } else if (top - bottom >= 2 && lanes.count_below(spare_lanes) < moves) {
@@ -167,12 +177,63 @@ TRYON_HD bool share_entries(const Lanes& lanes, int* stack, float* stack_d2, int
 }
 }  // namespace bvh_detail
 
+// Calls visit(prim) for every primitive whose box overlaps `query`, until
+// visit returns false. With one lane (the default) primitives come in tree
+// order. With a group of lanes (OneLane), the lanes share the traversal as
+// query_nearest's do: each primitive is visited once, by one lane, and the
+// lanes stop after the round in which any lane's visit returned false.
+template <class Visit, class Lanes = OneLane>
+TRYON_HD void query_overlap(const LbvhView& bvh, const Aabb& query, Visit&& visit, const Lanes& lanes = Lanes{}) {
+  if (bvh.num_prims == 0 || !overlaps(bvh.boxes[0], query)) return;
+  int stack[kBvhStackSize];
+  int bottom = 0, top = 0;  // this lane's entries: [bottom, top)
+  if (lanes.rank() == 0) stack[top++] = bvh.root();
+  for (;;) {
+    if constexpr (Lanes::size > 1) {
+      if (!bvh_detail::share_entries(lanes, stack, static_cast<float*>(nullptr), bottom, top)) return;
+    } else {
+      if (top == 0) return;
+    }
+    lanes.round();
+    bool stop = false;
+    if (top > bottom) {
+      const int code = stack[--top];
+      if (is_leaf_code(code)) {
+        stop = !visit(~code);
+      } else {
+        const LbvhNode node = bvh.nodes[code];
+        if (overlaps(node.box[1], query)) stack[top++] = node.child[1];
+        if (overlaps(node.box[0], query)) stack[top++] = node.child[0];
+      }
+    }
+    if constexpr (Lanes::size > 1) {
+      if (lanes.ballot(stop) != 0u) return;
+    } else {
+      if (stop) return;
+    }
+    if (top == bottom) top = bottom = 0;
+  }
+}
+
+// Every lane of a group visits every overlap.
+template <class Visit, class Lanes = OneLane>
+TRYON_HD void query_overlap(const BruteForceView& bf, const Aabb& query, Visit&& visit, const Lanes& = Lanes{}) {
+  for (int i = 0; i < bf.num_prims; ++i)
+    if (overlaps(bf.prim_boxes[i], query) && !visit(i)) return;
+}
+
+template <class View, class Visit, class Lanes = OneLane>
+TRYON_HD void query_point(const View& view, Vec3 p, Visit&& visit, const Lanes& lanes = Lanes{}) {
+  query_overlap(view, Aabb{p, p}, visit, lanes);
+}
+
 // With a group of lanes (OneLane above), the lanes walk the tree together:
 // each lane keeps its own stack, takes one entry a round, and an idle lane
 // takes an entry of a lane with entries to spare; the radius is the
 // nearest that any lane has found so far. The answer is the same as one
 // lane's: the nearest in (distance, index) order, which no order of visits
-// changes.
+// changes. distance2 may also be called for primitive 0 in a round that
+// pops a node (kLoadBoth), whose answer is then not used.
 template <class Distance2, class Lanes = OneLane>
 TRYON_HD Nearest query_nearest(const LbvhView& bvh, Vec3 p, float max_distance2, Distance2&& distance2,
                                const Lanes& lanes = Lanes{}) {
@@ -191,7 +252,9 @@ TRYON_HD Nearest query_nearest(const LbvhView& bvh, Vec3 p, float max_distance2,
   for (;;) {
     float radius2 = best.distance2;  // the lanes' nearest so far
     if constexpr (Lanes::size > 1) {
-      radius2 = bvh_detail::from_nearest_key(lanes.min(bvh_detail::nearest_key(best))).distance2;
+      // The distance alone: one 32-bit reduction a round (the index only
+      // breaks ties, in the answer's reduction at the end).
+      radius2 = bvh_detail::from_distance_bits(lanes.min(bvh_detail::distance_bits(best.distance2)));
       // Entries beyond the radius would be skipped when popped: drop them
       // now, so that no lane is given one.
       while (top > bottom && stack_d2[bottom] > radius2) ++bottom;
@@ -204,13 +267,22 @@ TRYON_HD Nearest query_nearest(const LbvhView& bvh, Vec3 p, float max_distance2,
     while (top > bottom && stack_d2[top - 1] > radius2) --top;
     if (top > bottom) {
       const int code = stack[--top];
-      if (is_leaf_code(code)) {
+      const bool leaf = is_leaf_code(code);
+      LbvhNode node{};
+      float d2 = 0.f;
+      if constexpr (bvh_detail::kLoadBoth) {
+        node = bvh.nodes[leaf ? 0 : code];  // a tree of one leaf has node 0 too, unread
+        d2 = distance2(leaf ? ~code : 0);
+      } else if (leaf) {
+        d2 = distance2(~code);
+      } else {
+        node = bvh.nodes[code];
+      }
+      if (leaf) {
         const int prim = ~code;
-        const float d2 = distance2(prim);
         if (d2 < best.distance2 || (d2 == best.distance2 && (best.prim < 0 || prim < best.prim)))
           best = {prim, d2};
       } else {
-        const LbvhNode node = bvh.nodes[code];
         const float dl = distance_squared(node.box[0], p), dr = distance_squared(node.box[1], p);
         // Push the farther child first so that the nearer one is visited first.
         const bool left_first = dl <= dr;

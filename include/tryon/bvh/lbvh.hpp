@@ -53,6 +53,10 @@ TRYON_INLINE int common_prefix(const std::uint32_t* codes, int n, int i, int j) 
   return count_leading_zeros(a ^ b);
 }
 
+// The refit's chunks (RefitBoxes): the largest subtrees of at most this
+// many leaves, one GPU block each.
+constexpr int kRefitChunkLeaves = 1024;
+
 // One internal node: find its key range and split (Karras 2012, Figure 4).
 struct BuildTopology {
   const std::uint32_t* codes;
@@ -62,7 +66,9 @@ struct BuildTopology {
   int* right;
   int* parent;
   int* sibling;
-  LbvhNode* nodes;  // their child codes
+  int* range_end;    // the end of each node's leaf range other than its own index
+  int* chunk_start;  // per leaf, zeroed: 1 where a refit chunk starts
+  LbvhNode* nodes;   // their child codes
   TRYON_HD void operator()(int i) const {
     const int d = common_prefix(codes, n, i, i + 1) - common_prefix(codes, n, i, i - 1) >= 0 ? 1 : -1;
     const int delta_min = common_prefix(codes, n, i, i - d);
@@ -89,12 +95,39 @@ struct BuildTopology {
     const int r_child = hi == split + 1 ? leaf0 + split + 1 : split + 1;
     left[i] = l_child;
     right[i] = r_child;
+    range_end[i] = j;
+    // A child of at most kRefitChunkLeaves leaves under a node of more
+    // starts a chunk; so does a small tree's root.
+    if (hi - lo + 1 > kRefitChunkLeaves) {
+      if (split - lo + 1 <= kRefitChunkLeaves) chunk_start[lo] = 1;
+      if (hi - split <= kRefitChunkLeaves) chunk_start[split + 1] = 1;
+    } else if (i == 0) {
+      chunk_start[0] = 1;
+    }
     parent[l_child] = i;
     parent[r_child] = i;
     sibling[l_child] = r_child;
     sibling[r_child] = l_child;
     nodes[i].child[0] = lo == split ? leaf_code(static_cast<int>(leaf_prim[split])) : split;
     nodes[i].child[1] = hi == split + 1 ? leaf_code(static_cast<int>(leaf_prim[split + 1])) : split + 1;
+  }
+};
+
+// The chunks' list from their starts (chunk_index: the starts' exclusive
+// scan): chunk_begin[c] is chunk c's first leaf, chunk_begin[count] = n.
+struct ListChunks {
+  const int* chunk_start;
+  const int* chunk_index;
+  int n;
+  int* chunk_begin;  // n + 1 entries at most
+  int* chunk_count;
+  TRYON_HD void operator()(int i) const {
+    if (chunk_start[i]) chunk_begin[chunk_index[i]] = i;
+    if (i == n - 1) {
+      const int count = chunk_index[i] + chunk_start[i];
+      chunk_begin[count] = n;
+      *chunk_count = count;
+    }
   }
 };
 
@@ -112,12 +145,23 @@ struct BuildTopology {
 // The node's record (LbvhNode) gets both children's boxes from the same
 // thread. Heights, for the tree's depth, only at a build (`height` null: a
 // refit, whose topology and depth are the build's).
+// In chunks (uses_chunks: on a GPU, a block per subtree of at most
+// kRefitChunkLeaves leaves, listed at the build), the nodes of the block's
+// subtree count their arrivals and pass their boxes in the block's shared
+// slots, under block-scope order: the walk's lower levels then wait for
+// the block's memory, not the device's. Only the nodes above the chunks
+// take the device-scope add (on the Rumba body, 12 of the deepest leaf's
+// 31 levels).
 struct RefitBoxes {
   const Aabb* prim_boxes;
   const unsigned* leaf_prim;
   const int* left;
   const int* parent;
   const int* sibling;
+  const int* range_end;    // BuildTopology::range_end
+  const int* chunk_begin;  // ListChunks
+  const int* chunk_count;
+  int chunk_blocks;        // blocks a launch in chunks (host value)
   Aabb* boxes;  // internal nodes; a lone leaf's at [0]
   LbvhNode* nodes;
   int* height;         // per internal node, or null
@@ -129,7 +173,17 @@ struct RefitBoxes {
     const Aabb b = prim_boxes[prim];
     return is_finite(b.lo) && is_finite(b.hi) ? b : empty_aabb();
   }
-  TRYON_HD void operator()(int i) const {
+  struct ChunkSlot {
+    Aabb box;           // a node's, for its sibling's thread
+    unsigned arrivals;  // zero at the start of the chunk's launch
+  };
+  static constexpr bool uses_chunks = true;
+  static constexpr int chunk_size = kRefitChunkLeaves;
+  TRYON_HD int chunks() const { return *chunk_count; }
+  TRYON_HD int chunk_start(int c) const { return chunk_begin[c]; }
+  TRYON_HD void operator()(int i) const { (*this)(i, NoChunk{}); }
+  template <class Chunk>
+  TRYON_HD void operator()(int i, const Chunk& chunk) const {
     const int leaf0 = n - 1;
     int node = leaf0 + i;
     const unsigned prim = leaf_prim[i];
@@ -147,12 +201,29 @@ struct RefitBoxes {
       const int sib = sibling[node], next = parent[p];
       const bool own_is_left = left[p] == node, sib_is_leaf = sib >= leaf0;
       const unsigned sib_prim = sib_is_leaf ? leaf_prim[sib - leaf0] : 0u;
-      if ((atomic_add_acq_rel(&arrivals[p], 1u) & 1u) == 0) return;
-      const Aabb sib_box = sib_is_leaf ? leaf_box(sib_prim) : load_coherent(&boxes[sib]);
+      bool in_chunk = false;  // the node's leaves all in this block's chunk
+      if constexpr (Chunk::has_slots) {
+        const int end = range_end[p];
+        in_chunk = height == nullptr && chunk.holds(p < end ? p : end, p < end ? end : p);
+      }
+      Aabb sib_box;
+      if constexpr (Chunk::has_slots) {
+        if (in_chunk) {
+          if ((atomic_add_acq_rel_block(&chunk.slot(p).arrivals, 1u) & 1u) == 0) return;
+          sib_box = sib_is_leaf ? leaf_box(sib_prim) : chunk.slot(sib).box;
+        }
+      }
+      if (!in_chunk) {
+        if ((atomic_add_acq_rel(&arrivals[p], 1u) & 1u) == 0) return;
+        sib_box = sib_is_leaf ? leaf_box(sib_prim) : load_coherent(&boxes[sib]);
+      }
       nodes[p].box[own_is_left ? 0 : 1] = box;
       nodes[p].box[own_is_left ? 1 : 0] = sib_box;
       box = merge(box, sib_box);
       boxes[p] = box;
+      if constexpr (Chunk::has_slots) {
+        if (in_chunk) chunk.slot(p).box = box;  // published by the add at the parent
+      }
       if (height) {
         const int hs = sib_is_leaf ? 0 : load_coherent(&height[sib]);
         h = 1 + (h > hs ? h : hs);
@@ -209,14 +280,19 @@ class Lbvh {
     be.reduce(prim_boxes, static_cast<std::size_t>(n), empty_aabb(), lbvh_detail::MergeBoxes{}, scene_.data());
     be.for_each(n, lbvh_detail::MortonKeys{prim_boxes, scene_.data(), codes_.data(), leaf_prim_.data()});
     be.sort_pairs(codes_.data(), leaf_prim_.data(), static_cast<std::size_t>(n), 30);
+    be.fill(chunk_start_.data(), static_cast<std::size_t>(n), n > 1 ? 0 : 1);
     if (n > 1) {
       be.for_each(n - 1, lbvh_detail::BuildTopology{codes_.data(), n, leaf_prim_.data(), left_.data(), right_.data(),
-                                                    parent_.data(), sibling_.data(), nodes_.data()});
+                                                    parent_.data(), sibling_.data(), range_end_.data(),
+                                                    chunk_start_.data(), nodes_.data()});
       be.fill(arrivals_.data(), arrivals_.size(), 0u);
     } else {
       be.fill(parent_.data(), 1, -1);  // a lone leaf is the root
       be.fill(sibling_.data(), 1, -1);
     }
+    be.exclusive_scan(chunk_start_.data(), chunk_index_.data(), static_cast<std::size_t>(n));
+    be.for_each(n, lbvh_detail::ListChunks{chunk_start_.data(), chunk_index_.data(), n, chunk_begin_.data(),
+                                           chunk_count_.data()});
     refit_program(prim_boxes, true).run(be);
     if (check) throw_if_invalid();
   }
@@ -237,7 +313,9 @@ class Lbvh {
     return Refit{Fill<int>{heights ? status_.data() : status_.data() + 1, 0},
                  heights ? 2 : 1,
                  lbvh_detail::RefitBoxes{prim_boxes, leaf_prim_.data(), left_.data(), parent_.data(), sibling_.data(),
-                                         boxes_.data(), nodes_.data(), heights ? height_.data() : nullptr,
+                                         range_end_.data(), chunk_begin_.data(), chunk_count_.data(),
+                                         refit_chunk_blocks(), boxes_.data(), nodes_.data(),
+                                         heights ? height_.data() : nullptr,
                                          arrivals_.data(), status_.data(), n_}};
   }
 
@@ -282,6 +360,10 @@ class Lbvh {
   const typename Backend::template Buffer<unsigned>& leaf_prim() const { return leaf_prim_; }
   const typename Backend::template Buffer<Aabb>& boxes() const { return boxes_; }
   const typename Backend::template Buffer<LbvhNode>& nodes() const { return nodes_; }
+  // The refit's chunks: chunk_count()[0] of them, chunk c the leaves
+  // [chunk_begin()[c], chunk_begin()[c + 1]).
+  const typename Backend::template Buffer<int>& chunk_begin() const { return chunk_begin_; }
+  const typename Backend::template Buffer<int>& chunk_count() const { return chunk_count_; }
 
  private:
   void resize(int n) {
@@ -291,6 +373,11 @@ class Lbvh {
     leaf_prim_.resize(n);
     left_.resize(n > 1 ? n - 1 : 1);
     right_.resize(n > 1 ? n - 1 : 1);
+    range_end_.resize(n > 1 ? n - 1 : 1);
+    chunk_start_.resize(n);
+    chunk_index_.resize(n);
+    chunk_begin_.resize(static_cast<std::size_t>(n) + 1);
+    chunk_count_.resize(1);
     nodes_.resize(n > 1 ? n - 1 : 1);
     arrivals_.resize(n > 1 ? n - 1 : 1);
     parent_.resize(nodes);
@@ -299,6 +386,10 @@ class Lbvh {
     height_.resize(n > 1 ? n - 1 : 1);
     status_.resize(2);
   }
+  // Blocks for a refit in chunks: about the chunks of a balanced tree, whose
+  // subtrees of at most kRefitChunkLeaves hold half that or more; a block
+  // takes the next chunk past the grid where there are more.
+  int refit_chunk_blocks() const { return 2 * ((n_ + lbvh_detail::kRefitChunkLeaves - 1) / lbvh_detail::kRefitChunkLeaves); }
   void status_host(int* v) {
     const auto host = status_.to_host();
     v[0] = host[0];
@@ -311,7 +402,8 @@ class Lbvh {
   typename Backend::template Buffer<std::uint32_t> codes_;
   typename Backend::template Buffer<unsigned> leaf_prim_;
   typename Backend::template Buffer<LbvhNode> nodes_;
-  typename Backend::template Buffer<int> left_, right_, parent_, sibling_, height_, status_;
+  typename Backend::template Buffer<int> left_, right_, parent_, sibling_, range_end_, height_, status_;
+  typename Backend::template Buffer<int> chunk_start_, chunk_index_, chunk_begin_, chunk_count_;  // ListChunks
   typename Backend::template Buffer<unsigned> arrivals_;  // RefitBoxes::arrivals
 };
 

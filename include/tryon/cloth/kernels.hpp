@@ -181,24 +181,52 @@ struct FeaturePoints {
   View dbvh;
   float thickness;
   int* hit_triangle;  // per vertex: the driving triangle, or -1
-  TRYON_HD void operator()(int i) const {
-    hit_triangle[i] = -1;
-    if (inv_mass[i] == 0.f) return;
+  // A backend may run each vertex's query on several threads (OneLane).
+  static constexpr bool uses_lanes = true;
+  template <class Lanes>
+  TRYON_HD void operator()(int i, const Lanes& lanes) const {
+    if (inv_mass[i] == 0.f) {
+      if (lanes.rank() == 0) hit_triangle[i] = -1;
+      return;
+    }
     const Vec3 p = x[i];
     int best = -1;
     float best_h = 0.f;
-    query_point(dbvh, p, [&](int t) {
-      const Tri f = tris[t];
-      float h;
-      if (in_swept_prism(p, body_prev[f.a], body_prev[f.b], body_prev[f.c], body_cur[f.a], body_cur[f.b],
-                         body_cur[f.c], thickness, h)) {
-        if (best < 0 || fabsf(h) < fabsf(best_h) || (fabsf(h) == fabsf(best_h) && t < best)) {
-          best = t;
-          best_h = h;
-        }
+    query_point(
+        dbvh, p,
+        [&](int t) {
+          const Tri f = tris[t];
+          float h;
+          if (in_swept_prism(p, body_prev[f.a], body_prev[f.b], body_prev[f.c], body_cur[f.a], body_cur[f.b],
+                             body_cur[f.c], thickness, h)) {
+            if (best < 0 || fabsf(h) < fabsf(best_h) || (fabsf(h) == fabsf(best_h) && t < best)) {
+              best = t;
+              best_h = h;
+            }
+          }
+          return true;
+        },
+        lanes);
+    if constexpr (Lanes::size > 1) {
+      // Each lane's best is of the triangles it visited; the order above,
+      // (|h|, index), is a key's order, so the smallest key is the one
+      // lane's choice. Its h comes from the lane that found it.
+      const unsigned long long none = ~0ull;
+      const unsigned long long own =
+          best < 0 ? none
+                   : (static_cast<unsigned long long>(bvh_detail::distance_bits(fabsf(best_h))) << 32) |
+                         static_cast<unsigned>(best);
+      const unsigned long long key = lanes.min(own);
+      if (key == none) {
+        best = -1;
+      } else {
+        const int finder = lanes.nth_lane(lanes.ballot(own == key), 0);
+        best_h = lanes.shuffle(best_h, finder);
+        best = static_cast<int>(static_cast<unsigned>(key));
       }
-      return true;
-    });
+    }
+    if (lanes.rank() != 0) return;  // lane 0 writes the vertex
+    hit_triangle[i] = -1;
     if (best < 0) return;
     const Tri f = tris[best];
     float u, v, w;
@@ -211,6 +239,7 @@ struct FeaturePoints {
     x_prev[i] = x_prev[i] + moved;
     hit_triangle[i] = best;
   }
+  TRYON_HD void operator()(int i) const { (*this)(i, OneLane{}); }
 };
 
 // ---------------------------------------------------------------- the iterations

@@ -5,6 +5,7 @@
 #include <cuda_runtime.h>
 
 #include <cooperative_groups.h>
+#include <cooperative_groups/reduce.h>
 
 #include <cub/device/device_radix_sort.cuh>
 #include <cub/device/device_reduce.cuh>
@@ -96,6 +97,35 @@ __global__ void for_each_offset_kernel(int begin, int n, F f) {
   if (i < n) f(begin + i);
 }
 
+// A function's chunks (tryon::UsesChunks), one block each: chunk c is the
+// elements [f.chunk_start(c), f.chunk_start(c + 1)) of f.chunks(), each
+// with a zeroed F::ChunkSlot in shared memory; a block takes the next chunk
+// past the grid where there are more.
+template <class Slot>
+struct BlockChunk {
+  static constexpr bool has_slots = true;
+  int begin, end;  // the block's elements
+  Slot* slots;
+  __device__ bool holds(int lo, int hi) const { return lo >= begin && hi < end; }
+  __device__ Slot& slot(int element) const { return slots[element - begin]; }
+};
+template <class F>
+__global__ void __launch_bounds__(F::chunk_size) for_each_chunks_kernel(F f) {
+  using Slot = typename F::ChunkSlot;
+  static_assert(sizeof(Slot) % sizeof(unsigned) == 0, "for_each_chunks_kernel: slots of whole words");
+  constexpr int words = F::chunk_size * static_cast<int>(sizeof(Slot) / sizeof(unsigned));
+  __shared__ alignas(16) unsigned raw[words];
+  const int chunks = f.chunks();
+  for (int c = blockIdx.x; c < chunks; c += gridDim.x) {
+    for (int k = threadIdx.x; k < words; k += blockDim.x) raw[k] = 0u;
+    __syncthreads();
+    const int begin = f.chunk_start(c), end = f.chunk_start(c + 1);
+    const int i = begin + static_cast<int>(threadIdx.x);
+    if (i < end) f(i, BlockChunk<Slot>{begin, end, reinterpret_cast<Slot*>(raw)});
+    __syncthreads();  // before the slots are zeroed for the next chunk
+  }
+}
+
 // Threads that answer one nearest query together (CudaBackend::for_each_lanes),
 // for the whole program (0: chosen per launch): tryon::cuda::set_query_lanes.
 inline std::atomic<int>& query_lanes_setting() {
@@ -124,6 +154,10 @@ struct TileLanes {
   template <class T>
   __device__ T shuffle(T value, int lane) const {
     return tile.shfl(value, lane);
+  }
+  // One reduction instruction (sm_80 and up).
+  __device__ unsigned min(unsigned value) const {
+    return cooperative_groups::reduce(tile, value, cooperative_groups::less<unsigned>());
   }
   __device__ unsigned long long min(unsigned long long value) const {
     for (int offset = G / 2; offset > 0; offset /= 2) {
@@ -377,6 +411,11 @@ class CudaBackend {
   template <class F>
   void for_each(std::size_t n, const F& f) {
     if (n == 0) return;
+    if constexpr (uses_chunks_v<F>) {  // f's chunks cover [0, n)
+      cuda_detail::for_each_chunks_kernel<<<f.chunk_blocks, F::chunk_size, 0, lane_.stream>>>(f);
+      TRYON_CUDA_CHECK(cudaGetLastError());
+      return;
+    }
     const int block = threads_for(n);
     const int grid = static_cast<int>((n + block - 1) / block);
     cuda_detail::for_each_kernel<<<grid, block, 0, lane_.stream>>>(static_cast<int>(n), f);
