@@ -379,7 +379,7 @@ long refit_in_chunks(Lbvh<CpuBackend>& tree, CpuBackend& be, const std::vector<A
   for (int c : order) {
     const int begin = begins[c], end = begins[c + 1];
     std::vector<lbvh_detail::RefitBoxes::ChunkSlot> slots(end - begin);
-    for (auto& slot : slots) slot = {empty_aabb(), 0u};
+    for (auto& slot : slots) slot = {0u};
     std::vector<int> leaves;
     for (int i = begin; i < end; ++i) leaves.push_back(i);
     std::shuffle(leaves.begin(), leaves.end(), rng);

@@ -85,8 +85,9 @@ constexpr bool uses_lanes_v = UsesLanes<F>::value;
 // fast memory. Such a function says so with `static constexpr bool
 // uses_chunks = true` and provides chunk_size (the most elements a chunk),
 // chunks() and chunk_start(c) (chunk c is [chunk_start(c),
-// chunk_start(c + 1)), the chunks together every element once), and
-// chunk_blocks (the blocks a launch); it takes f(i, chunk), where chunk has
+// chunk_start(c + 1)), the chunks together every element once),
+// chunk_blocks (the blocks a launch) and chunked() (whether this launch
+// runs in chunks, a host call); it takes f(i, chunk), where chunk has
 // holds(lo, hi) (whether elements lo to hi are all the chunk's) and
 // slot(element). f(i) is f(i, NoChunk{}), the form without slots (the CPU,
 // the fused kernels).
@@ -130,18 +131,6 @@ TRYON_INLINE unsigned long long nearest_key(Nearest n) {
 TRYON_INLINE Nearest from_nearest_key(unsigned long long key) {
   return Nearest{static_cast<int>(static_cast<unsigned>(key)), from_distance_bits(static_cast<unsigned>(key >> 32))};
 }
-
-// Whether a traversal round loads both a node's record and a primitive's
-// distance, whatever it pops. On a GPU the lanes of a warp pop leaves and
-// nodes alike in one round, and branches would wait for one load and then
-// the other; both loads at once wait for one. A CPU takes the branch.
-#if defined(TRYON_QUERY_LOAD_BOTH) && !TRYON_QUERY_LOAD_BOTH  // EXPERIMENT: for timing both ways
-constexpr bool kLoadBoth = false;
-#elif defined(__CUDA_ARCH__)
-constexpr bool kLoadBoth = true;
-#else
-constexpr bool kLoadBoth = false;
-#endif
 
 // One round of work sharing among a query's lanes: each lane that has no
 // entry left takes the bottom entry (the largest subtree it holds) of a lane
@@ -232,8 +221,7 @@ TRYON_HD void query_point(const View& view, Vec3 p, Visit&& visit, const Lanes& 
 // takes an entry of a lane with entries to spare; the radius is the
 // nearest that any lane has found so far. The answer is the same as one
 // lane's: the nearest in (distance, index) order, which no order of visits
-// changes. distance2 may also be called for primitive 0 in a round that
-// pops a node (kLoadBoth), whose answer is then not used.
+// changes.
 template <class Distance2, class Lanes = OneLane>
 TRYON_HD Nearest query_nearest(const LbvhView& bvh, Vec3 p, float max_distance2, Distance2&& distance2,
                                const Lanes& lanes = Lanes{}) {
@@ -270,10 +258,7 @@ TRYON_HD Nearest query_nearest(const LbvhView& bvh, Vec3 p, float max_distance2,
       const bool leaf = is_leaf_code(code);
       LbvhNode node{};
       float d2 = 0.f;
-      if constexpr (bvh_detail::kLoadBoth) {
-        node = bvh.nodes[leaf ? 0 : code];  // a tree of one leaf has node 0 too, unread
-        d2 = distance2(leaf ? ~code : 0);
-      } else if (leaf) {
+      if (leaf) {
         d2 = distance2(~code);
       } else {
         node = bvh.nodes[code];

@@ -25,6 +25,19 @@ TRYON_INLINE Aabb load_coherent(const Aabb* box) {
   return *box;
 #endif
 }
+// Reads a box that a thread of this GPU block wrote before a block-scope
+// release that this thread has acquired: a block-scope load, which the
+// multiprocessor's own L1 may serve.
+TRYON_INLINE Aabb load_block_coherent(const Aabb* box) {
+#if defined(__CUDA_ARCH__)
+  const float* f = reinterpret_cast<const float*>(box);
+  float v[6];
+  for (int k = 0; k < 6; ++k) asm volatile("ld.relaxed.cta.global.f32 %0, [%1];" : "=f"(v[k]) : "l"(f + k) : "memory");
+  return {{v[0], v[1], v[2]}, {v[3], v[4], v[5]}};
+#else
+  return *box;
+#endif
+}
 TRYON_INLINE int load_coherent(const int* v) {
 #if defined(__CUDA_ARCH__)
   return __ldcg(v);
@@ -146,12 +159,15 @@ struct ListChunks {
 // thread. Heights, for the tree's depth, only at a build (`height` null: a
 // refit, whose topology and depth are the build's).
 // In chunks (uses_chunks: on a GPU, a block per subtree of at most
-// kRefitChunkLeaves leaves, listed at the build), the nodes of the block's
-// subtree count their arrivals and pass their boxes in the block's shared
-// slots, under block-scope order: the walk's lower levels then wait for
-// the block's memory, not the device's. Only the nodes above the chunks
-// take the device-scope add (on the Rumba body, 12 of the deepest leaf's
-// 31 levels).
+// kRefitChunkLeaves leaves, listed at the build; a refit, not a build), the
+// nodes of the block's subtree count their arrivals in the block's shared
+// slots, with a block-scope acquire-release add: the walk's lower levels
+// then wait for the block's memory, not the device's. The boxes still go
+// through global memory, read at block scope after that add (racecheck,
+// which checks shared memory only and not the order that atomics give,
+// would flag a handoff of boxes in shared memory). Only the nodes above the
+// chunks take the device-scope add (on the Rumba body, 12 of the deepest
+// leaf's 31 levels).
 struct RefitBoxes {
   const Aabb* prim_boxes;
   const unsigned* leaf_prim;
@@ -174,11 +190,13 @@ struct RefitBoxes {
     return is_finite(b.lo) && is_finite(b.hi) ? b : empty_aabb();
   }
   struct ChunkSlot {
-    Aabb box;           // a node's, for its sibling's thread
     unsigned arrivals;  // zero at the start of the chunk's launch
   };
   static constexpr bool uses_chunks = true;
   static constexpr int chunk_size = kRefitChunkLeaves;
+  // A build's refit (heights) runs the plain walk: its walks all take the
+  // device-scope add, for the heights.
+  bool chunked() const { return height == nullptr; }
   TRYON_HD int chunks() const { return *chunk_count; }
   TRYON_HD int chunk_start(int c) const { return chunk_begin[c]; }
   TRYON_HD void operator()(int i) const { (*this)(i, NoChunk{}); }
@@ -204,13 +222,13 @@ struct RefitBoxes {
       bool in_chunk = false;  // the node's leaves all in this block's chunk
       if constexpr (Chunk::has_slots) {
         const int end = range_end[p];
-        in_chunk = height == nullptr && chunk.holds(p < end ? p : end, p < end ? end : p);
+        in_chunk = chunk.holds(p < end ? p : end, p < end ? end : p);
       }
       Aabb sib_box;
       if constexpr (Chunk::has_slots) {
         if (in_chunk) {
           if ((atomic_add_acq_rel_block(&chunk.slot(p).arrivals, 1u) & 1u) == 0) return;
-          sib_box = sib_is_leaf ? leaf_box(sib_prim) : chunk.slot(sib).box;
+          sib_box = sib_is_leaf ? leaf_box(sib_prim) : load_block_coherent(&boxes[sib]);
         }
       }
       if (!in_chunk) {
@@ -221,9 +239,6 @@ struct RefitBoxes {
       nodes[p].box[own_is_left ? 1 : 0] = sib_box;
       box = merge(box, sib_box);
       boxes[p] = box;
-      if constexpr (Chunk::has_slots) {
-        if (in_chunk) chunk.slot(p).box = box;  // published by the add at the parent
-      }
       if (height) {
         const int hs = sib_is_leaf ? 0 : load_coherent(&height[sib]);
         h = 1 + (h > hs ? h : hs);

@@ -412,9 +412,11 @@ class CudaBackend {
   void for_each(std::size_t n, const F& f) {
     if (n == 0) return;
     if constexpr (uses_chunks_v<F>) {  // f's chunks cover [0, n)
-      cuda_detail::for_each_chunks_kernel<<<f.chunk_blocks, F::chunk_size, 0, lane_.stream>>>(f);
-      TRYON_CUDA_CHECK(cudaGetLastError());
-      return;
+      if (f.chunked()) {
+        cuda_detail::for_each_chunks_kernel<<<f.chunk_blocks, F::chunk_size, 0, lane_.stream>>>(f);
+        TRYON_CUDA_CHECK(cudaGetLastError());
+        return;
+      }
     }
     const int block = threads_for(n);
     const int grid = static_cast<int>((n + block - 1) / block);
