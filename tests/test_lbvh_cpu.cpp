@@ -336,6 +336,17 @@ TEST_CASE("refits in a row give the boxes of the same topology's first refit", "
   }
 }
 
+// The build's chunks, in the leaves' order (the build lists them in none).
+std::vector<IndexRange> listed_chunks(const Lbvh<CpuBackend>& tree) {
+  const int count = tree.chunk_count().to_host()[0];
+  const auto listed = tree.chunks().to_host();
+  REQUIRE(count >= 0);
+  REQUIRE(count <= static_cast<int>(listed.size()));
+  std::vector<IndexRange> chunks(listed.begin(), listed.begin() + count);
+  std::sort(chunks.begin(), chunks.end(), [](IndexRange a, IndexRange b) { return a.begin < b.begin; });
+  return chunks;
+}
+
 // A GPU block's share of a refit (CudaBackend::for_each on RefitBoxes),
 // on the host: chunk [begin, end) of the leaves with its zeroed slots.
 struct HostChunk {
@@ -360,44 +371,47 @@ struct HostChunk {
 long refit_in_chunks(Lbvh<CpuBackend>& tree, CpuBackend& be, const std::vector<Aabb>& boxes, int window,
                      unsigned seed) {
   const int n = static_cast<int>(boxes.size());
-  std::vector<int> begins;  // the chunks' first leaves, then n
+  std::vector<IndexRange> chunks;
   if (window == 0) {
-    const auto listed = tree.chunk_begin().to_host();
-    const int count = tree.chunk_count().to_host()[0];
-    begins.assign(listed.begin(), listed.begin() + count + 1);
+    chunks = listed_chunks(tree);
   } else {
-    for (int b = 0; b < n; b += window) begins.push_back(b);
-    begins.push_back(n);
+    for (int b = 0; b < n; b += window) chunks.push_back({b, std::min(b + window, n)});
   }
   const LbvhRefit program = tree.refit_program(boxes.data());
+  REQUIRE(program.boxes.chunked());
   be.for_each(program.status_entries, program.clear_status);
-  std::vector<int> order(begins.size() - 1);
-  for (std::size_t c = 0; c < order.size(); ++c) order[c] = static_cast<int>(c);
   std::mt19937 rng(seed);
-  std::shuffle(order.begin(), order.end(), rng);
+  std::shuffle(chunks.begin(), chunks.end(), rng);
   long slot_uses = 0;
-  for (int c : order) {
-    const int begin = begins[c], end = begins[c + 1];
-    std::vector<lbvh_detail::RefitBoxes::ChunkSlot> slots(end - begin);
+  for (const IndexRange& c : chunks) {
+    std::vector<lbvh_detail::RefitBoxes::ChunkSlot> slots(c.end - c.begin);
     for (auto& slot : slots) slot = {0u};
     std::vector<int> leaves;
-    for (int i = begin; i < end; ++i) leaves.push_back(i);
+    for (int i = c.begin; i < c.end; ++i) leaves.push_back(i);
     std::shuffle(leaves.begin(), leaves.end(), rng);
-    for (int i : leaves) program.boxes(i, HostChunk{begin, end, slots.data(), &slot_uses});
+    for (int i : leaves) program.boxes(i, HostChunk{c.begin, c.end, slots.data(), &slot_uses});
   }
   return slot_uses;
 }
 
-// The build's chunks: they cover the leaves in order, each is a whole
-// subtree of at most kRefitChunkLeaves leaves, and each such subtree's
-// parent has more (the largest such subtrees).
+// The build's chunks: they cover the leaves once, each is a whole subtree
+// of at most kRefitChunkLeaves leaves, and each such subtree's parent has
+// more (the largest such subtrees). A lone leaf has none, and its refit
+// runs the plain walk.
 void check_chunks(Lbvh<CpuBackend>& tree, int n) {
-  const auto begin = tree.chunk_begin().to_host();
-  const int count = tree.chunk_count().to_host()[0];
-  REQUIRE(count >= 1);
-  REQUIRE(begin[0] == 0);
-  REQUIRE(begin[count] == n);
-  if (n == 1) return;
+  const std::vector<IndexRange> chunks = listed_chunks(tree);
+  std::vector<Aabb> boxes(n, Aabb{{0.f, 0.f, 0.f}, {1.f, 1.f, 1.f}});
+  if (n == 1) {
+    REQUIRE(chunks.empty());
+    REQUIRE_FALSE(tree.refit_program(boxes.data()).boxes.chunked());
+    return;
+  }
+  REQUIRE(tree.refit_program(boxes.data()).boxes.chunked());
+  REQUIRE_FALSE(tree.refit_program(boxes.data(), true).boxes.chunked());  // a build's, with heights
+  REQUIRE_FALSE(chunks.empty());
+  REQUIRE(chunks.front().begin == 0);
+  REQUIRE(chunks.back().end == n);
+  for (std::size_t c = 1; c < chunks.size(); ++c) REQUIRE(chunks[c].begin == chunks[c - 1].end);
   const auto left = tree.left().to_host(), right = tree.right().to_host(), parent = tree.parent().to_host();
   // Each node's leaf range: nodes listed from the root down, then ranges
   // from the list's end up.
@@ -414,14 +428,14 @@ void check_chunks(Lbvh<CpuBackend>& tree, int n) {
     else lo[v] = lo[left[v]], hi[v] = hi[right[v]];
   }
   const auto size = [&](int v) { return hi[v] - lo[v] + 1; };
-  for (int c = 0; c < count; ++c) {
-    INFO("chunk " << c << " of " << count);
-    REQUIRE(begin[c] < begin[c + 1]);
+  for (const IndexRange& c : chunks) {
+    INFO("chunk [" << c.begin << ", " << c.end << ") of " << chunks.size());
+    REQUIRE(c.begin < c.end);
     // The subtree: the highest ancestor of its first leaf that starts there
     // and ends no later than the chunk.
-    int v = leaf0 + begin[c];
-    while (parent[v] >= 0 && lo[parent[v]] == begin[c] && hi[parent[v]] < begin[c + 1]) v = parent[v];
-    REQUIRE(hi[v] == begin[c + 1] - 1);
+    int v = leaf0 + c.begin;
+    while (parent[v] >= 0 && lo[parent[v]] == c.begin && hi[parent[v]] < c.end) v = parent[v];
+    REQUIRE(hi[v] == c.end - 1);
     REQUIRE(size(v) <= lbvh_detail::kRefitChunkLeaves);
     if (parent[v] >= 0) REQUIRE(size(parent[v]) > lbvh_detail::kRefitChunkLeaves);
   }

@@ -84,13 +84,15 @@ constexpr bool uses_lanes_v = UsesLanes<F>::value;
 // of the function's `ChunkSlot` type per element, zeroed, in the block's
 // fast memory. Such a function says so with `static constexpr bool
 // uses_chunks = true` and provides chunk_size (the most elements a chunk),
-// chunks() and chunk_start(c) (chunk c is [chunk_start(c),
-// chunk_start(c + 1)), the chunks together every element once),
-// chunk_blocks (the blocks a launch) and chunked() (whether this launch
-// runs in chunks, a host call); it takes f(i, chunk), where chunk has
-// holds(lo, hi) (whether elements lo to hi are all the chunk's) and
-// slot(element). f(i) is f(i, NoChunk{}), the form without slots (the CPU,
-// the fused kernels).
+// chunks() and chunk(c) (chunk c's elements, an IndexRange; the chunks
+// together hold every element once, in any order), chunk_blocks (the
+// blocks a launch) and chunked() (whether this launch runs in chunks, a
+// host call); it takes f(i, chunk), where chunk has holds(lo, hi) (whether
+// elements lo to hi are all the chunk's) and slot(element). f(i) is
+// f(i, NoChunk{}), the form without slots (the CPU, the fused kernels).
+struct IndexRange {
+  int begin, end;  // [begin, end)
+};
 struct NoChunk {
   static constexpr bool has_slots = false;
 };

@@ -51,9 +51,11 @@ struct MortonKeys {
   const Aabb* scene;  // one box, in backend memory
   std::uint32_t* keys;
   std::uint32_t* values;
+  int* chunk_count;  // zeroed here, for BuildTopology's list (no launch of its own)
   TRYON_HD void operator()(int i) const {
     keys[i] = morton30(to_unit_cube(*scene, centroid(prim_boxes[i])));
     values[i] = static_cast<std::uint32_t>(i);
+    if (i == 0) *chunk_count = 0;
   }
 };
 
@@ -79,9 +81,10 @@ struct BuildTopology {
   int* right;
   int* parent;
   int* sibling;
-  int* range_end;    // the end of each node's leaf range other than its own index
-  int* chunk_start;  // per leaf, zeroed: 1 where a refit chunk starts
-  LbvhNode* nodes;   // their child codes
+  int* range_end;     // the end of each node's leaf range other than its own index
+  IndexRange* chunks;  // the refit's chunks, appended in no set order
+  int* chunk_count;    // zeroed (MortonKeys)
+  LbvhNode* nodes;     // their child codes
   TRYON_HD void operator()(int i) const {
     const int d = common_prefix(codes, n, i, i + 1) - common_prefix(codes, n, i, i - 1) >= 0 ? 1 : -1;
     const int delta_min = common_prefix(codes, n, i, i - d);
@@ -109,13 +112,14 @@ struct BuildTopology {
     left[i] = l_child;
     right[i] = r_child;
     range_end[i] = j;
-    // A child of at most kRefitChunkLeaves leaves under a node of more
-    // starts a chunk; so does a small tree's root.
+    // A child of at most kRefitChunkLeaves leaves under a node of more is
+    // a chunk; so is a small tree's root. The list's order does not change
+    // the refit's result, so an atomic append will do.
     if (hi - lo + 1 > kRefitChunkLeaves) {
-      if (split - lo + 1 <= kRefitChunkLeaves) chunk_start[lo] = 1;
-      if (hi - split <= kRefitChunkLeaves) chunk_start[split + 1] = 1;
+      if (split - lo + 1 <= kRefitChunkLeaves) chunks[atomic_add(chunk_count, 1)] = {lo, split + 1};
+      if (hi - split <= kRefitChunkLeaves) chunks[atomic_add(chunk_count, 1)] = {split + 1, hi + 1};
     } else if (i == 0) {
-      chunk_start[0] = 1;
+      chunks[atomic_add(chunk_count, 1)] = {0, n};
     }
     parent[l_child] = i;
     parent[r_child] = i;
@@ -123,24 +127,6 @@ struct BuildTopology {
     sibling[r_child] = l_child;
     nodes[i].child[0] = lo == split ? leaf_code(static_cast<int>(leaf_prim[split])) : split;
     nodes[i].child[1] = hi == split + 1 ? leaf_code(static_cast<int>(leaf_prim[split + 1])) : split + 1;
-  }
-};
-
-// The chunks' list from their starts (chunk_index: the starts' exclusive
-// scan): chunk_begin[c] is chunk c's first leaf, chunk_begin[count] = n.
-struct ListChunks {
-  const int* chunk_start;
-  const int* chunk_index;
-  int n;
-  int* chunk_begin;  // n + 1 entries at most
-  int* chunk_count;
-  TRYON_HD void operator()(int i) const {
-    if (chunk_start[i]) chunk_begin[chunk_index[i]] = i;
-    if (i == n - 1) {
-      const int count = chunk_index[i] + chunk_start[i];
-      chunk_begin[count] = n;
-      *chunk_count = count;
-    }
   }
 };
 
@@ -174,8 +160,8 @@ struct RefitBoxes {
   const int* left;
   const int* parent;
   const int* sibling;
-  const int* range_end;    // BuildTopology::range_end
-  const int* chunk_begin;  // ListChunks
+  const int* range_end;       // BuildTopology::range_end
+  const IndexRange* chunk_list;  // BuildTopology::chunks
   const int* chunk_count;
   int chunk_blocks;        // blocks a launch in chunks (host value)
   Aabb* boxes;  // internal nodes; a lone leaf's at [0]
@@ -195,13 +181,13 @@ struct RefitBoxes {
   static constexpr bool uses_chunks = true;
   static constexpr int chunk_size = kRefitChunkLeaves;
   // A build's refit (heights) runs the plain walk: its walks all take the
-  // device-scope add, for the heights.
-  bool chunked() const { return height == nullptr; }
+  // device-scope add, for the heights. A lone leaf has no chunk.
+  bool chunked() const { return height == nullptr && n > 1; }
   TRYON_HD int chunks() const { return *chunk_count; }
-  TRYON_HD int chunk_start(int c) const { return chunk_begin[c]; }
+  TRYON_HD IndexRange chunk(int c) const { return chunk_list[c]; }
   TRYON_HD void operator()(int i) const { (*this)(i, NoChunk{}); }
   template <class Chunk>
-  TRYON_HD void operator()(int i, const Chunk& chunk) const {
+  TRYON_HD void operator()(int i, const Chunk& block) const {
     const int leaf0 = n - 1;
     int node = leaf0 + i;
     const unsigned prim = leaf_prim[i];
@@ -222,12 +208,12 @@ struct RefitBoxes {
       bool in_chunk = false;  // the node's leaves all in this block's chunk
       if constexpr (Chunk::has_slots) {
         const int end = range_end[p];
-        in_chunk = chunk.holds(p < end ? p : end, p < end ? end : p);
+        in_chunk = block.holds(p < end ? p : end, p < end ? end : p);
       }
       Aabb sib_box;
       if constexpr (Chunk::has_slots) {
         if (in_chunk) {
-          if ((atomic_add_acq_rel_block(&chunk.slot(p).arrivals, 1u) & 1u) == 0) return;
+          if ((atomic_add_acq_rel_block(&block.slot(p).arrivals, 1u) & 1u) == 0) return;
           sib_box = sib_is_leaf ? leaf_box(sib_prim) : load_block_coherent(&boxes[sib]);
         }
       }
@@ -293,21 +279,18 @@ class Lbvh {
     resize(n);
     Backend& be = *backend_;
     be.reduce(prim_boxes, static_cast<std::size_t>(n), empty_aabb(), lbvh_detail::MergeBoxes{}, scene_.data());
-    be.for_each(n, lbvh_detail::MortonKeys{prim_boxes, scene_.data(), codes_.data(), leaf_prim_.data()});
+    be.for_each(n, lbvh_detail::MortonKeys{prim_boxes, scene_.data(), codes_.data(), leaf_prim_.data(),
+                                           chunk_count_.data()});
     be.sort_pairs(codes_.data(), leaf_prim_.data(), static_cast<std::size_t>(n), 30);
-    be.fill(chunk_start_.data(), static_cast<std::size_t>(n), n > 1 ? 0 : 1);
     if (n > 1) {
       be.for_each(n - 1, lbvh_detail::BuildTopology{codes_.data(), n, leaf_prim_.data(), left_.data(), right_.data(),
                                                     parent_.data(), sibling_.data(), range_end_.data(),
-                                                    chunk_start_.data(), nodes_.data()});
+                                                    chunks_.data(), chunk_count_.data(), nodes_.data()});
       be.fill(arrivals_.data(), arrivals_.size(), 0u);
     } else {
       be.fill(parent_.data(), 1, -1);  // a lone leaf is the root
       be.fill(sibling_.data(), 1, -1);
     }
-    be.exclusive_scan(chunk_start_.data(), chunk_index_.data(), static_cast<std::size_t>(n));
-    be.for_each(n, lbvh_detail::ListChunks{chunk_start_.data(), chunk_index_.data(), n, chunk_begin_.data(),
-                                           chunk_count_.data()});
     refit_program(prim_boxes, true).run(be);
     if (check) throw_if_invalid();
   }
@@ -328,7 +311,7 @@ class Lbvh {
     return Refit{Fill<int>{heights ? status_.data() : status_.data() + 1, 0},
                  heights ? 2 : 1,
                  lbvh_detail::RefitBoxes{prim_boxes, leaf_prim_.data(), left_.data(), parent_.data(), sibling_.data(),
-                                         range_end_.data(), chunk_begin_.data(), chunk_count_.data(),
+                                         range_end_.data(), chunks_.data(), chunk_count_.data(),
                                          refit_chunk_blocks(), boxes_.data(), nodes_.data(),
                                          heights ? height_.data() : nullptr,
                                          arrivals_.data(), status_.data(), n_}};
@@ -375,9 +358,9 @@ class Lbvh {
   const typename Backend::template Buffer<unsigned>& leaf_prim() const { return leaf_prim_; }
   const typename Backend::template Buffer<Aabb>& boxes() const { return boxes_; }
   const typename Backend::template Buffer<LbvhNode>& nodes() const { return nodes_; }
-  // The refit's chunks: chunk_count()[0] of them, chunk c the leaves
-  // [chunk_begin()[c], chunk_begin()[c + 1]).
-  const typename Backend::template Buffer<int>& chunk_begin() const { return chunk_begin_; }
+  // The refit's chunks: the first chunk_count()[0] entries of chunks(),
+  // in no set order (none for a lone leaf).
+  const typename Backend::template Buffer<IndexRange>& chunks() const { return chunks_; }
   const typename Backend::template Buffer<int>& chunk_count() const { return chunk_count_; }
 
  private:
@@ -389,9 +372,7 @@ class Lbvh {
     left_.resize(n > 1 ? n - 1 : 1);
     right_.resize(n > 1 ? n - 1 : 1);
     range_end_.resize(n > 1 ? n - 1 : 1);
-    chunk_start_.resize(n);
-    chunk_index_.resize(n);
-    chunk_begin_.resize(static_cast<std::size_t>(n) + 1);
+    chunks_.resize(n);  // a caterpillar of a tree has nearly a chunk a leaf
     chunk_count_.resize(1);
     nodes_.resize(n > 1 ? n - 1 : 1);
     arrivals_.resize(n > 1 ? n - 1 : 1);
@@ -418,7 +399,8 @@ class Lbvh {
   typename Backend::template Buffer<unsigned> leaf_prim_;
   typename Backend::template Buffer<LbvhNode> nodes_;
   typename Backend::template Buffer<int> left_, right_, parent_, sibling_, range_end_, height_, status_;
-  typename Backend::template Buffer<int> chunk_start_, chunk_index_, chunk_begin_, chunk_count_;  // ListChunks
+  typename Backend::template Buffer<IndexRange> chunks_;  // BuildTopology::chunks
+  typename Backend::template Buffer<int> chunk_count_;
   typename Backend::template Buffer<unsigned> arrivals_;  // RefitBoxes::arrivals
 };
 

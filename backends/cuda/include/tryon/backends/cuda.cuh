@@ -97,10 +97,10 @@ __global__ void for_each_offset_kernel(int begin, int n, F f) {
   if (i < n) f(begin + i);
 }
 
-// A function's chunks (tryon::UsesChunks), one block each: chunk c is the
-// elements [f.chunk_start(c), f.chunk_start(c + 1)) of f.chunks(), each
-// with a zeroed F::ChunkSlot in shared memory; a block takes the next chunk
-// past the grid where there are more.
+// A function's chunks (tryon::UsesChunks), one block each: chunk c of
+// f.chunks() is the elements f.chunk(c), each with a zeroed F::ChunkSlot in
+// shared memory; a block takes the next chunk past the grid where there are
+// more.
 template <class Slot>
 struct BlockChunk {
   static constexpr bool has_slots = true;
@@ -119,9 +119,9 @@ __global__ void __launch_bounds__(F::chunk_size) for_each_chunks_kernel(F f) {
   for (int c = blockIdx.x; c < chunks; c += gridDim.x) {
     for (int k = threadIdx.x; k < words; k += blockDim.x) raw[k] = 0u;
     __syncthreads();
-    const int begin = f.chunk_start(c), end = f.chunk_start(c + 1);
-    const int i = begin + static_cast<int>(threadIdx.x);
-    if (i < end) f(i, BlockChunk<Slot>{begin, end, reinterpret_cast<Slot*>(raw)});
+    const IndexRange chunk = f.chunk(c);
+    const int i = chunk.begin + static_cast<int>(threadIdx.x);
+    if (i < chunk.end) f(i, BlockChunk<Slot>{chunk.begin, chunk.end, reinterpret_cast<Slot*>(raw)});
     __syncthreads();  // before the slots are zeroed for the next chunk
   }
 }
