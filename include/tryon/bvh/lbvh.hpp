@@ -25,6 +25,19 @@ TRYON_INLINE Aabb load_coherent(const Aabb* box) {
   return *box;
 #endif
 }
+// Reads a box that a thread of this GPU block wrote before a block-scope
+// release that this thread has acquired: a block-scope load, which the
+// multiprocessor's own L1 may serve.
+TRYON_INLINE Aabb load_block_coherent(const Aabb* box) {
+#if defined(__CUDA_ARCH__)
+  const float* f = reinterpret_cast<const float*>(box);
+  float v[6];
+  for (int k = 0; k < 6; ++k) asm volatile("ld.relaxed.cta.global.f32 %0, [%1];" : "=f"(v[k]) : "l"(f + k) : "memory");
+  return {{v[0], v[1], v[2]}, {v[3], v[4], v[5]}};
+#else
+  return *box;
+#endif
+}
 TRYON_INLINE int load_coherent(const int* v) {
 #if defined(__CUDA_ARCH__)
   return __ldcg(v);
@@ -38,9 +51,11 @@ struct MortonKeys {
   const Aabb* scene;  // one box, in backend memory
   std::uint32_t* keys;
   std::uint32_t* values;
+  int* chunk_count;  // zeroed here, for BuildTopology's list (no launch of its own)
   TRYON_HD void operator()(int i) const {
     keys[i] = morton30(to_unit_cube(*scene, centroid(prim_boxes[i])));
     values[i] = static_cast<std::uint32_t>(i);
+    if (i == 0) *chunk_count = 0;
   }
 };
 
@@ -53,6 +68,10 @@ TRYON_INLINE int common_prefix(const std::uint32_t* codes, int n, int i, int j) 
   return count_leading_zeros(a ^ b);
 }
 
+// The refit's chunks (RefitBoxes): the largest subtrees of at most this
+// many leaves, one GPU block each.
+constexpr int kRefitChunkLeaves = 1024;
+
 // One internal node: find its key range and split (Karras 2012, Figure 4).
 struct BuildTopology {
   const std::uint32_t* codes;
@@ -62,7 +81,10 @@ struct BuildTopology {
   int* right;
   int* parent;
   int* sibling;
-  LbvhNode* nodes;  // their child codes
+  int* range_end;     // the end of each node's leaf range other than its own index
+  IndexRange* chunks;  // the refit's chunks, appended in no set order
+  int* chunk_count;    // zeroed (MortonKeys)
+  LbvhNode* nodes;     // their child codes
   TRYON_HD void operator()(int i) const {
     const int d = common_prefix(codes, n, i, i + 1) - common_prefix(codes, n, i, i - 1) >= 0 ? 1 : -1;
     const int delta_min = common_prefix(codes, n, i, i - d);
@@ -89,6 +111,16 @@ struct BuildTopology {
     const int r_child = hi == split + 1 ? leaf0 + split + 1 : split + 1;
     left[i] = l_child;
     right[i] = r_child;
+    range_end[i] = j;
+    // A child of at most kRefitChunkLeaves leaves under a node of more is
+    // a chunk; so is a small tree's root. The list's order does not change
+    // the refit's result, so an atomic append will do.
+    if (hi - lo + 1 > kRefitChunkLeaves) {
+      if (split - lo + 1 <= kRefitChunkLeaves) chunks[atomic_add(chunk_count, 1)] = {lo, split + 1};
+      if (hi - split <= kRefitChunkLeaves) chunks[atomic_add(chunk_count, 1)] = {split + 1, hi + 1};
+    } else if (i == 0) {
+      chunks[atomic_add(chunk_count, 1)] = {0, n};
+    }
     parent[l_child] = i;
     parent[r_child] = i;
     sibling[l_child] = r_child;
@@ -112,12 +144,26 @@ struct BuildTopology {
 // The node's record (LbvhNode) gets both children's boxes from the same
 // thread. Heights, for the tree's depth, only at a build (`height` null: a
 // refit, whose topology and depth are the build's).
+// In chunks (uses_chunks: on a GPU, a block per subtree of at most
+// kRefitChunkLeaves leaves, listed at the build; a refit, not a build), the
+// nodes of the block's subtree count their arrivals in the block's shared
+// slots, with a block-scope acquire-release add: the walk's lower levels
+// then wait for the block's memory, not the device's. The boxes still go
+// through global memory, read at block scope after that add (racecheck,
+// which checks shared memory only and not the order that atomics give,
+// would flag a handoff of boxes in shared memory). Only the nodes above the
+// chunks take the device-scope add (on the Rumba body, 12 of the deepest
+// leaf's 31 levels).
 struct RefitBoxes {
   const Aabb* prim_boxes;
   const unsigned* leaf_prim;
   const int* left;
   const int* parent;
   const int* sibling;
+  const int* range_end;       // BuildTopology::range_end
+  const IndexRange* chunk_list;  // BuildTopology::chunks
+  const int* chunk_count;
+  int chunk_blocks;        // blocks a launch in chunks (host value)
   Aabb* boxes;  // internal nodes; a lone leaf's at [0]
   LbvhNode* nodes;
   int* height;         // per internal node, or null
@@ -129,7 +175,19 @@ struct RefitBoxes {
     const Aabb b = prim_boxes[prim];
     return is_finite(b.lo) && is_finite(b.hi) ? b : empty_aabb();
   }
-  TRYON_HD void operator()(int i) const {
+  struct ChunkSlot {
+    unsigned arrivals;  // zero at the start of the chunk's launch
+  };
+  static constexpr bool uses_chunks = true;
+  static constexpr int chunk_size = kRefitChunkLeaves;
+  // A build's refit (heights) runs the plain walk: its walks all take the
+  // device-scope add, for the heights. A lone leaf has no chunk.
+  bool chunked() const { return height == nullptr && n > 1; }
+  TRYON_HD int chunks() const { return *chunk_count; }
+  TRYON_HD IndexRange chunk(int c) const { return chunk_list[c]; }
+  TRYON_HD void operator()(int i) const { (*this)(i, NoChunk{}); }
+  template <class Chunk>
+  TRYON_HD void operator()(int i, const Chunk& block) const {
     const int leaf0 = n - 1;
     int node = leaf0 + i;
     const unsigned prim = leaf_prim[i];
@@ -147,8 +205,22 @@ struct RefitBoxes {
       const int sib = sibling[node], next = parent[p];
       const bool own_is_left = left[p] == node, sib_is_leaf = sib >= leaf0;
       const unsigned sib_prim = sib_is_leaf ? leaf_prim[sib - leaf0] : 0u;
-      if ((atomic_add_acq_rel(&arrivals[p], 1u) & 1u) == 0) return;
-      const Aabb sib_box = sib_is_leaf ? leaf_box(sib_prim) : load_coherent(&boxes[sib]);
+      bool in_chunk = false;  // the node's leaves all in this block's chunk
+      if constexpr (Chunk::has_slots) {
+        const int end = range_end[p];
+        in_chunk = block.holds(p < end ? p : end, p < end ? end : p);
+      }
+      Aabb sib_box;
+      if constexpr (Chunk::has_slots) {
+        if (in_chunk) {
+          if ((atomic_add_acq_rel_block(&block.slot(p).arrivals, 1u) & 1u) == 0) return;
+          sib_box = sib_is_leaf ? leaf_box(sib_prim) : load_block_coherent(&boxes[sib]);
+        }
+      }
+      if (!in_chunk) {
+        if ((atomic_add_acq_rel(&arrivals[p], 1u) & 1u) == 0) return;
+        sib_box = sib_is_leaf ? leaf_box(sib_prim) : load_coherent(&boxes[sib]);
+      }
       nodes[p].box[own_is_left ? 0 : 1] = box;
       nodes[p].box[own_is_left ? 1 : 0] = sib_box;
       box = merge(box, sib_box);
@@ -207,11 +279,13 @@ class Lbvh {
     resize(n);
     Backend& be = *backend_;
     be.reduce(prim_boxes, static_cast<std::size_t>(n), empty_aabb(), lbvh_detail::MergeBoxes{}, scene_.data());
-    be.for_each(n, lbvh_detail::MortonKeys{prim_boxes, scene_.data(), codes_.data(), leaf_prim_.data()});
+    be.for_each(n, lbvh_detail::MortonKeys{prim_boxes, scene_.data(), codes_.data(), leaf_prim_.data(),
+                                           chunk_count_.data()});
     be.sort_pairs(codes_.data(), leaf_prim_.data(), static_cast<std::size_t>(n), 30);
     if (n > 1) {
       be.for_each(n - 1, lbvh_detail::BuildTopology{codes_.data(), n, leaf_prim_.data(), left_.data(), right_.data(),
-                                                    parent_.data(), sibling_.data(), nodes_.data()});
+                                                    parent_.data(), sibling_.data(), range_end_.data(),
+                                                    chunks_.data(), chunk_count_.data(), nodes_.data()});
       be.fill(arrivals_.data(), arrivals_.size(), 0u);
     } else {
       be.fill(parent_.data(), 1, -1);  // a lone leaf is the root
@@ -237,7 +311,9 @@ class Lbvh {
     return Refit{Fill<int>{heights ? status_.data() : status_.data() + 1, 0},
                  heights ? 2 : 1,
                  lbvh_detail::RefitBoxes{prim_boxes, leaf_prim_.data(), left_.data(), parent_.data(), sibling_.data(),
-                                         boxes_.data(), nodes_.data(), heights ? height_.data() : nullptr,
+                                         range_end_.data(), chunks_.data(), chunk_count_.data(),
+                                         refit_chunk_blocks(), boxes_.data(), nodes_.data(),
+                                         heights ? height_.data() : nullptr,
                                          arrivals_.data(), status_.data(), n_}};
   }
 
@@ -282,6 +358,10 @@ class Lbvh {
   const typename Backend::template Buffer<unsigned>& leaf_prim() const { return leaf_prim_; }
   const typename Backend::template Buffer<Aabb>& boxes() const { return boxes_; }
   const typename Backend::template Buffer<LbvhNode>& nodes() const { return nodes_; }
+  // The refit's chunks: the first chunk_count()[0] entries of chunks(),
+  // in no set order (none for a lone leaf).
+  const typename Backend::template Buffer<IndexRange>& chunks() const { return chunks_; }
+  const typename Backend::template Buffer<int>& chunk_count() const { return chunk_count_; }
 
  private:
   void resize(int n) {
@@ -291,6 +371,9 @@ class Lbvh {
     leaf_prim_.resize(n);
     left_.resize(n > 1 ? n - 1 : 1);
     right_.resize(n > 1 ? n - 1 : 1);
+    range_end_.resize(n > 1 ? n - 1 : 1);
+    chunks_.resize(n);  // a caterpillar of a tree has nearly a chunk a leaf
+    chunk_count_.resize(1);
     nodes_.resize(n > 1 ? n - 1 : 1);
     arrivals_.resize(n > 1 ? n - 1 : 1);
     parent_.resize(nodes);
@@ -299,6 +382,10 @@ class Lbvh {
     height_.resize(n > 1 ? n - 1 : 1);
     status_.resize(2);
   }
+  // Blocks for a refit in chunks: about the chunks of a balanced tree, whose
+  // subtrees of at most kRefitChunkLeaves hold half that or more; a block
+  // takes the next chunk past the grid where there are more.
+  int refit_chunk_blocks() const { return 2 * ((n_ + lbvh_detail::kRefitChunkLeaves - 1) / lbvh_detail::kRefitChunkLeaves); }
   void status_host(int* v) {
     const auto host = status_.to_host();
     v[0] = host[0];
@@ -311,7 +398,9 @@ class Lbvh {
   typename Backend::template Buffer<std::uint32_t> codes_;
   typename Backend::template Buffer<unsigned> leaf_prim_;
   typename Backend::template Buffer<LbvhNode> nodes_;
-  typename Backend::template Buffer<int> left_, right_, parent_, sibling_, height_, status_;
+  typename Backend::template Buffer<int> left_, right_, parent_, sibling_, range_end_, height_, status_;
+  typename Backend::template Buffer<IndexRange> chunks_;  // BuildTopology::chunks
+  typename Backend::template Buffer<int> chunk_count_;
   typename Backend::template Buffer<unsigned> arrivals_;  // RefitBoxes::arrivals
 };
 
