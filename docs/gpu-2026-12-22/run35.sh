@@ -6,7 +6,8 @@
 # (JacobiSubstep), the constraint pass, the query stages (Chain), the
 # feature points and the refit in chunks. Prints each kernel's duration,
 # warp-state (stall) breakdown and source hot spots; the reports are in
-# $OUT/logs. Run from the repository root with .prebuilt/lineinfo and .deps
+# $OUT/logs. Clocks are left to the card (--clock-control none, as in
+# run 32). Run from the repository root with .prebuilt/lineinfo and .deps
 # carried.
 set -u
 N=$(pwd -P)/.prebuilt/lineinfo
@@ -14,7 +15,7 @@ NCU=${NCU:-/opt/nvidia/nsight-compute/2025.3.1/ncu}
 source docs/gpu-2026-12-22/device_setup.sh
 export LD_LIBRARY_PATH=$N:$D
 profile() {  # profile NAME KERNEL-REGEX SKIP COUNT
-  TRYON_CUDA_GRAPHS=0 timeout 100 $NCU --set full --import-source yes --kernel-name-base demangled \
+  TRYON_CUDA_GRAPHS=0 timeout 100 $NCU --clock-control none --set full --import-source yes --kernel-name-base demangled \
     --kernel-name "regex:$2" --launch-skip $3 --launch-count $4 -f -o $LOGS/$1 \
     $N/bench_cuda --benchmark_filter='BM_RumbaFrame/garment:0/fused:0/jacobi:1/threads:0/' \
     --benchmark_min_time=0.05 > $LOGS/$1.run.log 2>&1
