@@ -7,6 +7,9 @@
 #    checkout lacks the branch, of main with docs/gpu-2026-12-22/
 #    refit-chunks.patch applied), built in the worktree .branch;
 #  - .deps (scripts/fetch_gpu_deps.sh).
+# Since the merge (32003b6) main holds the branch, and the patch that this
+# script applies where the checkout lacks the branch is gone (it is at
+# 984f6de): for main's builds use make_prebuilt38.sh.
 # The binaries name their data by absolute paths under /work/main, which the
 # run scripts remake on the device. On this repository's 2-core machine the
 # four builds of make_prebuilt34.sh took 9 minutes in all on 2026-12-22.

@@ -24,8 +24,10 @@ profile() {  # profile NAME KERNEL-REGEX SKIP COUNT
   python3 - $LOGS/$1.details.csv <<'PY'
 import csv, sys
 rows = list(csv.reader(open(sys.argv[1])))
-if not rows: sys.exit()
-h = rows[0]
+# ncu may print notes before the header: it is the first row naming the metrics.
+head = [k for k, r in enumerate(rows) if "Metric Name" in r]
+if not head: print("no details:", " ".join(" ".join(r) for r in rows[:3])[:300]); sys.exit()
+h = rows[head[0]]; rows = rows[head[0]:]
 ix = {k: h.index(k) for k in ("ID", "Kernel Name", "Section Name", "Metric Name", "Metric Value") if k in h}
 want = ("Duration", "Registers Per Thread", "Achieved Occupancy", "Warp Cycles Per Issued Instruction",
         "Stall Long Scoreboard", "Local Memory Spilling Requests", "L1/TEX Hit Rate", "L2 Hit Rate")
@@ -36,9 +38,18 @@ for r in rows[1:]:
         print(r[ix["ID"]], r[ix["Kernel Name"]][:60], "|", name, "=", r[ix["Metric Value"]])
 PY
   $NCU -i $LOGS/$1.ncu-rep --page raw --csv --metrics \
-    smsp__pcsamp_warps_issue_stalled_long_scoreboard,smsp__pcsamp_warps_issue_stalled_short_scoreboard,smsp__pcsamp_warps_issue_stalled_wait,smsp__pcsamp_warps_issue_stalled_barrier,smsp__pcsamp_warps_issue_stalled_membar,smsp__pcsamp_warps_issue_stalled_lg_throttle,smsp__pcsamp_warps_issue_stalled_no_instructions,smsp__pcsamp_warps_issue_stalled_selected,smsp__pcsamp_sample_count \
+    $(printf "smsp__pcsamp_warps_issue_stalled_%s," long_scoreboard short_scoreboard wait barrier membar lg_throttle mio_throttle math_pipe_throttle tex_throttle branch_resolving dispatch_stall no_instructions not_selected selected drain misc sleeping)smsp__pcsamp_sample_count \
     > $LOGS/$1.stalls.csv 2>&1
-  cut -c1-400 $LOGS/$1.stalls.csv | tail -n +1 | head -8
+  python3 - $LOGS/$1.stalls.csv <<'PY'
+import csv, sys
+rows = [r for r in csv.reader(open(sys.argv[1])) if len(r) > 11]
+if len(rows) < 3: print("no stall samples"); sys.exit()
+h = rows[0]
+for r in rows[2:]:  # rows[1] holds the units
+    m = {h[k].replace("smsp__pcsamp_", "").replace("warps_issue_stalled_", ""): r[k].replace(",", "") for k in range(11, len(h))}
+    n = float(m.pop("sample_count")) or 1.0
+    print(r[0], r[4][:70], "| samples", int(n), "|", ", ".join("%s %.0f%%" % (k, 100 * float(v) / n) for k, v in m.items()))
+PY
   $NCU -i $LOGS/$1.ncu-rep --page source --csv --print-source cuda > $LOGS/$1.source.csv 2>&1
   echo "source page: $(wc -l < $LOGS/$1.source.csv) lines"
 }
@@ -48,4 +59,7 @@ profile chain 'tryon::Chain<' 6 2
 profile features 'FeaturePoints' 2 1
 profile refit 'for_each_chunks' 4 2
 echo "(all done at $(( $(date +%s) - start )) s)"
+# The reports themselves (.ncu-rep) were over the 16 MiB a file that comes
+# back (run 38): they stay behind unless KEEP_REPORTS=1.
+[ "${KEEP_REPORTS:-0}" = 1 ] || rm -f $LOGS/*.ncu-rep
 tar czf $OUT/logs.tgz -C $OUT logs && rm -r $LOGS

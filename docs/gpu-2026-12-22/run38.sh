@@ -12,7 +12,7 @@
 #  2. run35.sh with what time is left: ncu's stall reasons of the 7K
 #     skirt's stages (.prebuilt/lineinfo: the same code with -lineinfo).
 # Run from the repository root with .prebuilt/new, .prebuilt/lineinfo and
-# .deps carried. STEPS="1" or "2" runs one step.
+# .deps carried (make_prebuilt38.sh). STEPS="1" or "2" runs one step.
 set -u
 STEPS=${STEPS:-1 2}
 R=$(pwd -P) N=$(pwd -P)/.prebuilt/new M=/work/main
