@@ -9,7 +9,8 @@
 # every phase with both solvers), and test_cuda_backend; no memcheck (run
 # 38: 0 errors in every case); the whole test_cuda plainly.
 # Run from the repository root with .prebuilt/new and .deps carried
-# (make_prebuilt38.sh). Logs in $OUT/sanitize-logs.tgz.
+# (make_prebuilt38.sh). Logs in $OUT/sanitize-logs.tgz. SKIP, JOBS, LIMIT and
+# TOTAL may be set (run40.sh does).
 set -u
 R=$(pwd -P) N=$(pwd -P)/.prebuilt/new M=/work/main
 [ -e $M ] || { mkdir -p /work && ln -s "$R" $M; }
@@ -19,6 +20,6 @@ mkdir -p /tmp/deps; for f in .deps/*.deb; do dpkg -x "$f" /tmp/deps; done
 export LD_LIBRARY_PATH=$N:/tmp/deps/usr/lib/x86_64-linux-gnu
 export TEST_CUDA=$N/test_cuda TEST_CUDA_BACKEND=$N/test_cuda_backend
 export RACECHECK_KERNELS='fused_kernel cub for_each_chunks' MEMCHECK_MATCH='^$'
-export SKIP='fused and multi-kernel paths agree|too large for a block|small fused single garment|cluster.s size|Gauss-Seidel, [12] block'
+export SKIP=${SKIP-'fused and multi-kernel paths agree|too large for a block|small fused single garment|cluster.s size|Gauss-Seidel, [12] block'}
 export JOBS=${JOBS:-15} LIMIT=${LIMIT:-330} TOTAL=${TOTAL:-350}
 bash scripts/gpu_sanitize_all.sh 2>&1 | grep -vE '^racecheck-[0-9]+[|].*SUMMARY: 0 hazards.*All tests passed'
