@@ -5,7 +5,6 @@
 #include <cuda_runtime.h>
 
 #include <cooperative_groups.h>
-#include <cooperative_groups/reduce.h>
 
 #include <cub/device/device_radix_sort.cuh>
 #include <cub/device/device_reduce.cuh>
@@ -134,46 +133,62 @@ inline std::atomic<int>& query_lanes_setting() {
 }
 
 // G threads of one warp as a group of lanes (tryon::OneLane says what a
-// group provides): they run one element's function together.
+// group provides): they run one element's function together, with the
+// warp's own instructions on the group's mask (with cooperative_groups'
+// tile, the SASS of the 7K skirt's first query kernel was 1,688
+// instructions, against 1,608: a branchy nth_lane, more checks). The
+// minimum is a butterfly of shuffles, which serves the warp's groups at
+// once: __reduce_min_sync on a group's mask runs them one after another
+// (WARPSYNC.EXCLUSIVE), and run 41 measured it slower (the dress's Jacobi
+// frame by 1.8 %; docs/gpu-fast-path.md).
 template <int G>
 struct TileLanes {
   static_assert(G >= 2 && G <= 32 && (G & (G - 1)) == 0, "TileLanes: 2, 4, 8, 16 or 32 lanes");
   static constexpr int size = G;
   static constexpr unsigned all = G == 32 ? 0xffffffffu : (1u << G) - 1u;
-  cooperative_groups::thread_block_tile<G> tile;
-  __device__ int rank() const { return static_cast<int>(tile.thread_rank()); }
-  __device__ void sync() const { tile.sync(); }
+  int lane;       // this thread's rank in the group
+  int first;      // the group's first lane in its warp
+  unsigned mask;  // the group's lanes in the warp
+  // The group of thread `t` of a block (a block a multiple of G threads:
+  // the groups never straddle a warp).
+  __device__ explicit TileLanes(int t)
+      : lane(t & (G - 1)), first(t & 31 & ~(G - 1)), mask(all << (t & 31 & ~(G - 1))) {}
+  __device__ int rank() const { return lane; }
+  __device__ void sync() const { __syncwarp(mask); }
   __device__ void round() const {}
-  __device__ unsigned ballot(bool b) const { return tile.ballot(b); }
-  __device__ int count(unsigned mask) const { return __popc(mask); }
-  __device__ int count_below(unsigned mask) const { return __popc(mask & ((1u << rank()) - 1u)); }
-  __device__ int nth_lane(unsigned mask, int n) const {
-    for (int k = 0; k < n; ++k) mask &= mask - 1u;  // clear the n lowest set bits
-    return __ffs(static_cast<int>(mask)) - 1;
+  __device__ unsigned ballot(bool b) const { return (__ballot_sync(mask, b) >> first) & all; }
+  __device__ int count(unsigned m) const { return __popc(m); }
+  __device__ int count_below(unsigned m) const { return __popc(m & ((1u << lane) - 1u)); }
+  __device__ int nth_lane(unsigned m, int n) const {
+    // Clear the n lowest set bits (n < G), predicated rather than a loop.
+#pragma unroll
+    for (int k = 0; k < G - 1; ++k)
+      if (k < n) m &= m - 1u;
+    return __ffs(static_cast<int>(m)) - 1;
   }
   template <class T>
-  __device__ T shuffle(T value, int lane) const {
-    return tile.shfl(value, lane);
+  __device__ T shuffle(T value, int from) const {
+    return __shfl_sync(mask, value, from, G);
   }
-  // One reduction instruction (sm_80 and up).
-  __device__ unsigned min(unsigned value) const {
-    return cooperative_groups::reduce(tile, value, cooperative_groups::less<unsigned>());
-  }
-  __device__ unsigned long long min(unsigned long long value) const {
+  __device__ unsigned min(unsigned value) const { return butterfly_min(value); }  // the 32-bit one
+  __device__ unsigned long long min(unsigned long long value) const { return butterfly_min(value); }
+
+ private:
+  template <class T>
+  __device__ T butterfly_min(T value) const {
     for (int offset = G / 2; offset > 0; offset /= 2) {
-      const unsigned long long other = tile.shfl_xor(value, offset);
+      const T other = __shfl_xor_sync(mask, value, offset, G);
       value = other < value ? other : value;
     }
     return value;
   }
 };
 
-// Element i on the G threads of tile i: n * G threads, a block a multiple of G.
+// Element i on the G threads of group i: n * G threads, a block a multiple of G.
 template <int G, class F>
 __global__ void for_each_lanes_kernel(int n, F f) {
-  const auto tile = cooperative_groups::tiled_partition<G>(cooperative_groups::this_thread_block());
   const int i = static_cast<int>((blockIdx.x * blockDim.x + threadIdx.x) / G);
-  if (i < n) f(i, TileLanes<G>{tile});  // the same for a tile's threads
+  if (i < n) f(i, TileLanes<G>(static_cast<int>(threadIdx.x)));  // the same for a group's threads
 }
 
 // Consecutive small groups of CudaBackend::for_each_group, run by one block
