@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Makes what run41.sh runs, on a machine without a GPU (Release, sm_90), in
-# /work/main, at the commit that moved TileLanes to the warp's instructions
-# (the change is to one file, cuda.cuh), three builds in build/ in turn:
+# /work/main, three builds in build/ in turn of this tree with cuda.cuh (the
+# one file that 53e7498 changed in the code, moving TileLanes to the warp's
+# instructions) taken from 53e7498 and its parent:
 #  - .prebuilt/new ("base"): cuda.cuh as in the commit's parent;
 #  - .prebuilt/try ("redux"): TileLanes::min(unsigned) as __reduce_min_sync
 #    on the group's mask;
@@ -24,9 +25,9 @@ build_into() {  # build_into DEST
   mkdir -p "$1"
   cp build/tests/test_cuda build/tests/test_cuda_backend build/bench/bench_cuda build/backends/cuda/libtryon_cuda.so "$1"/
 }
-git show HEAD~1:$F > $F && build_into .prebuilt/new
-git checkout -q -- $F
+git show 53e7498~1:$F > $F && build_into .prebuilt/new
+git show 53e7498:$F > $F
 sed -i 's|{ return butterfly_min(value); }  // the 32-bit one|{ return __reduce_min_sync(mask, value); }|' $F
 grep -q '__reduce_min_sync(mask' $F && build_into .prebuilt/try
-git checkout -q -- $F && build_into .prebuilt/tryb
+git show 53e7498:$F > $F && build_into .prebuilt/tryb
 du -sh .prebuilt/new .prebuilt/try .prebuilt/tryb
