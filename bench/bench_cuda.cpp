@@ -197,11 +197,20 @@ static void time_batch(benchmark::State& state, cuda::BatchSimulator<Verlet>& ba
     state.SetIterationTime(std::chrono::duration<double>(t1 - t0).count());
     device.push_back(batch.last_frame_ms());
   }
+  // The median is a frame that rebuilds no tree; the mean over whole
+  // rebuild cycles (the batch benchmarks run 20 frames: two cycles of 10) is the
+  // rate a batch keeps up, and the largest frame is a rebuild's.
+  double device_sum = 0.0;
+  for (double ms : device) device_sum += ms;
   std::sort(device.begin(), device.end());
   const double device_ms = device.empty() ? 0.0 : device[device.size() / 2];
+  const double device_mean_ms = device.empty() ? 0.0 : device_sum / static_cast<double>(device.size());
   state.counters["fused"] = batch.fused() ? 1 : 0;
   state.counters["device_ms"] = device_ms;
   state.counters["device_pairs_per_s"] = device_ms > 0 ? pairs / (device_ms * 1e-3) : 0.0;
+  state.counters["device_mean_ms"] = device_mean_ms;
+  state.counters["device_max_ms"] = device.empty() ? 0.0 : device.back();
+  state.counters["device_mean_pairs_per_s"] = device_mean_ms > 0 ? pairs / (device_mean_ms * 1e-3) : 0.0;
   state.counters["pairs_per_s"] = benchmark::Counter(pairs, benchmark::Counter::kIsIterationInvariantRate);
 }
 
@@ -230,7 +239,7 @@ static void BM_RumbaBatch(benchmark::State& state) {
       [&](std::size_t) { batch.step(poses); });
 }
 BENCHMARK(BM_RumbaBatch)->ArgNames({"pairs", "jacobi"})->Args({132, 0})->Args({132, 1})
-    ->UseManualTime()->Unit(benchmark::kMillisecond)->MinTime(0.3);
+    ->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(20);
 
 // range(0) pairs of CesiumMan (skinned glTF, 3,273 vertices) wearing a 7K
 // skirt (56 x 128 vertices): only the joint transforms go to the GPU each
@@ -261,7 +270,7 @@ static void BM_CesiumBatch(benchmark::State& state) {
 // 7K skirt): two blocks fit a multiprocessor.
 BENCHMARK(BM_CesiumBatch)->ArgNames({"pairs", "blocks_per_sm", "jacobi"})
     ->Args({528, 2, 0})->Args({1056, 2, 0})->Args({1056, 1, 1})->Args({1056, 2, 1})
-    ->UseManualTime()->Unit(benchmark::kMillisecond)->MinTime(0.3);
+    ->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(20);
 
 int main(int argc, char** argv) {
   std::string why;

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "tree_checks.hpp"
 #include "tryon/backends/cuda.cuh"
 
 using namespace tryon;
@@ -123,4 +124,41 @@ TEST_CASE("cuda backend: fork_join's branches sort at once, in a graph", "[cuda]
     big.require_equal(sorted(p));
   }
   for (std::uint32_t round = 3; round < 6; ++round) replay_and_check(round);
+}
+
+TEST_CASE("cuda backend: 64-bit keys sort stably", "[cuda]") {
+  require_device();
+  CudaBackend backend;
+  for (std::size_t n : {std::size_t{0}, std::size_t{1}, std::size_t{5000}, std::size_t{1} << 20}) {
+    std::vector<std::uint64_t> keys(n);
+    std::vector<std::uint32_t> values(n);
+    std::uint64_t s = n + 1;
+    for (std::size_t i = 0; i < n; ++i) {
+      s = s * 6364136223846793005ull + 1442695040888963407ull;
+      // A tree's index (0 to 1,055) above a 30-bit code with repeats, as
+      // Lbvh::BatchBuild sorts them.
+      keys[i] = ((s >> 33) % 1056) << 30 | ((s >> 8) & 0xfffu);
+      values[i] = static_cast<std::uint32_t>(i);
+    }
+    std::vector<std::uint32_t> order(n);
+    std::iota(order.begin(), order.end(), 0u);
+    std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return keys[a] < keys[b]; });
+    std::vector<std::uint64_t> want(n);
+    for (std::size_t i = 0; i < n; ++i) want[i] = keys[order[i]];
+    CudaBackend::Buffer<std::uint64_t> dk;
+    CudaBackend::Buffer<std::uint32_t> dv;
+    dk.upload(keys);
+    dv.upload(values);
+    backend.sort_pairs(dk.data(), dv.data(), n, 41);
+    backend.synchronize();
+    REQUIRE(dk.to_host() == want);
+    REQUIRE(dv.to_host() == order);
+  }
+}
+
+TEST_CASE("cuda backend: trees built as a batch equal trees built one by one", "[cuda]") {
+  require_device();
+  bvh_cases::check_batch_build<CudaBackend>({700, 0, 1, 2, 3, 5000, 1, 2500, 64, 65});
+  // Many trees of a body's size, as a batch of pairs rebuilds them.
+  bvh_cases::check_batch_build<CudaBackend>(std::vector<int>(300, 3000));
 }

@@ -97,6 +97,29 @@ TEST_CASE("cpu radix sort is a stable sort by key", "[backend]") {
   }
 }
 
+TEST_CASE("cpu radix sort of 64-bit keys is a stable sort by key", "[backend]") {
+  CpuBackend be;
+  for (int n : {0, 1, 2, 1000, 100000}) {
+    std::mt19937_64 rng(n);
+    std::vector<std::uint64_t> keys(n);
+    std::vector<std::uint32_t> values(n);
+    for (int i = 0; i < n; ++i) {
+      // A tree's index above a 30-bit code, as Lbvh::BatchBuild sorts them.
+      keys[i] = ((rng() % 37) << 30) | (rng() & 0x3fffffffu);
+      if (i % 7 == 0 && i > 0) keys[i] = keys[i - 1];  // equal keys keep input order
+      values[i] = static_cast<std::uint32_t>(i);
+    }
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> ref;
+    for (int i = 0; i < n; ++i) ref.push_back({keys[i], values[i]});
+    std::stable_sort(ref.begin(), ref.end(), [](auto a, auto b) { return a.first < b.first; });
+    be.sort_pairs(keys.data(), values.data(), n, 36);
+    for (int i = 0; i < n; ++i) {
+      REQUIRE(keys[i] == ref[i].first);
+      REQUIRE(values[i] == ref[i].second);
+    }
+  }
+}
+
 TEST_CASE("cpu scan and reduce", "[backend]") {
   CpuBackend be;
   std::vector<int> in(100001);
@@ -135,6 +158,24 @@ TEST_CASE("LBVH of 0, 1 and 2 primitives", "[bvh]") {
   t.build(same.boxes());
   t.check();
   require_same(t.nearest(same, pts, 10.f), brute_nearest(same, pts, 10.f));
+}
+
+TEST_CASE("trees built as a batch equal trees built one by one", "[bvh]") {
+  check_batch_build<CpuBackend>({700, 0, 1, 2, 3, 5000, 1, 2500, 64, 65});
+}
+
+TEST_CASE("a batch build rejects mismatched inputs", "[bvh]") {
+  CpuBackend be;
+  Lbvh<CpuBackend> tree(be);
+  std::vector<Aabb> boxes(4, Aabb{{0.f, 0.f, 0.f}, {1.f, 1.f, 1.f}});
+  using Batch = Lbvh<CpuBackend>::BatchBuild;
+  REQUIRE_THROWS_WITH(Batch(be, {&tree}, {boxes.data()}, {4, 4}),
+                      Catch::Contains("1 trees, 1 box arrays and 2 counts"));
+  REQUIRE_THROWS_WITH(Batch(be, {&tree}, {boxes.data()}, {-1}), Catch::Contains("negative primitive count"));
+  REQUIRE_THROWS_WITH(Batch(be, {nullptr}, {boxes.data()}, {4}), Catch::Contains("null or on another backend"));
+  CpuBackend other;
+  Lbvh<CpuBackend> elsewhere(other);
+  REQUIRE_THROWS_WITH(Batch(be, {&elsewhere}, {boxes.data()}, {4}), Catch::Contains("null or on another backend"));
 }
 
 TEST_CASE("LBVH queries equal brute force exactly, after build and refit", "[bvh]") {

@@ -5,8 +5,9 @@
 // On a GPU backend with the fused path, a frame of the whole batch is one
 // copy of every body pose and one kernel launch, one thread block per pair
 // (tryon/cloth/frame.hpp, FusedFrame); frames that rebuild a tree run the
-// part before the rebuild as one launch, the rebuilds pair by pair, then the
-// cloth as one launch; each kind of frame is captured into a CUDA graph.
+// part before the rebuild as one launch, every pair's rebuild at once
+// (Lbvh::BatchBuild: a few launches, not a dozen a pair), then the cloth as
+// one launch; each kind of frame is captured into a CUDA graph.
 // Elsewhere (the CPU backend, SimParams::frame_path = multi_kernel, or a
 // garment too large for a block) each pair runs its own frame in turn.
 #pragma once
@@ -157,9 +158,27 @@ class BatchSimulator {
                                                         packed_joints_.data() + joint_offsets_[i]));
       programs_.upload(programs);
       backend_.template prepare_fused<FusedProgram>(shared_bytes_, jacobi());
+      prepare_batch_builds();
       fused_ = true;
       set_blocks_per_sm(0);
     }
+  }
+
+  // The rebuilds of the fused path: every pair's tree of a kind at once.
+  void prepare_batch_builds() {
+    std::vector<Tree*> dbvh, sbvh;
+    std::vector<const Aabb*> swept, tris;
+    std::vector<int> counts;
+    for (auto& s : instances_) {
+      dbvh.push_back(&s->dbvh_);
+      sbvh.push_back(&s->sbvh_);
+      swept.push_back(s->swept_boxes_.data());
+      tris.push_back(s->tri_boxes_.data());
+      counts.push_back(s->num_body_tris_);
+    }
+    if (instances_.front()->params_.feature_points)
+      dbvh_builds_.reset(new typename Tree::BatchBuild(backend_, dbvh, swept, counts));
+    sbvh_builds_.reset(new typename Tree::BatchBuild(backend_, sbvh, tris, counts));
   }
 
   // f(i) for every pair, on the host's threads; the error of the lowest
@@ -207,10 +226,8 @@ class BatchSimulator {
           return;
         }
         backend_.run_fused(programs_.data(), n, before, shared_bytes_, blocks_per_sm_, jacobi());
-        for (auto& s : instances_) {
-          if (r.dbvh) s->update_tree(s->dbvh_, true, s->swept_boxes_.data());
-          if (r.sbvh) s->update_tree(s->sbvh_, true, s->tri_boxes_.data());
-        }
+        if (r.dbvh) dbvh_builds_->build();
+        if (r.sbvh) sbvh_builds_->build();
         backend_.run_fused(programs_.data(), n, kFusedCloth, shared_bytes_, blocks_per_sm_, jacobi());
       });
     }
@@ -218,8 +235,11 @@ class BatchSimulator {
     timed_ = true;
   }
 
+  using Tree = typename Instance::BvhType;
+
   Backend backend_;  // shared by the pairs: declared first, destroyed last
   std::vector<std::unique_ptr<Instance>> instances_;
+  std::unique_ptr<typename Tree::BatchBuild> dbvh_builds_, sbvh_builds_;  // the fused path's rebuilds
   std::vector<int> input_offsets_, joint_offsets_;  // pair i's body vertices and joints in the packed inputs
   std::vector<Vec3> packed_host_;
   std::vector<JointTransform> packed_joints_host_;

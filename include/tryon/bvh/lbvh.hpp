@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "tryon/bvh/bvh_view.hpp"
 #include "tryon/error.hpp"
@@ -46,14 +47,20 @@ TRYON_INLINE int load_coherent(const int* v) {
 #endif
 }
 
+// A primitive's key: the Morton code of its box's centre in the scene box,
+// in the low 30 bits (kMortonBits), below `high` (a batch of trees: the
+// tree's index, so that one sort orders every tree's keys; Lbvh::BatchBuild).
+constexpr int kMortonBits = 30;
+template <class Key>
 struct MortonKeys {
   const Aabb* prim_boxes;
   const Aabb* scene;  // one box, in backend memory
-  std::uint32_t* keys;
+  Key high;
+  Key* keys;
   std::uint32_t* values;
   int* chunk_count;  // zeroed here, for BuildTopology's list (no launch of its own)
   TRYON_HD void operator()(int i) const {
-    keys[i] = morton30(to_unit_cube(*scene, centroid(prim_boxes[i])));
+    keys[i] = high | static_cast<Key>(morton30(to_unit_cube(*scene, centroid(prim_boxes[i]))));
     values[i] = static_cast<std::uint32_t>(i);
     if (i == 0) *chunk_count = 0;
   }
@@ -85,7 +92,9 @@ struct BuildTopology {
   IndexRange* chunks;  // the refit's chunks, appended in no set order
   int* chunk_count;    // zeroed (MortonKeys)
   LbvhNode* nodes;     // their child codes
+  unsigned* arrivals;  // RefitBoxes' counters, zeroed here (no launch of their own)
   TRYON_HD void operator()(int i) const {
+    arrivals[i] = 0u;
     const int d = common_prefix(codes, n, i, i + 1) - common_prefix(codes, n, i, i - 1) >= 0 ? 1 : -1;
     const int delta_min = common_prefix(codes, n, i, i - d);
     int l_max = 2;
@@ -237,6 +246,68 @@ struct RefitBoxes {
   }
 };
 
+// The stages of many trees' builds as one launch each (Lbvh::BatchBuild):
+// element g of the launch is element g - offsets[t] of tree t's stage,
+// where offsets[t] <= g < offsets[t + 1] (offsets: count + 1, ascending; a
+// tree with no elements in a stage has two equal offsets).
+template <class Stage>
+struct EachTree {
+  const Stage* stages;  // one a tree
+  const int* offsets;
+  int count;
+  TRYON_HD void operator()(int g) const {
+    int lo = 0, hi = count;  // offsets[lo] <= g < offsets[hi]
+    while (hi - lo > 1) {
+      const int mid = (lo + hi) / 2;
+      if (offsets[mid] <= g)
+        lo = mid;
+      else
+        hi = mid;
+    }
+    stages[lo](g - offsets[lo]);
+  }
+};
+
+// A batch's scene boxes: each tree's primitive boxes merged in kSceneParts
+// strided parts, then the parts. Minimum and maximum are exact in any
+// order, so the box is the one a tree's own build reduces.
+constexpr int kSceneParts = 64;
+struct ScenePart {
+  const Aabb* prim_boxes;
+  int n;
+  Aabb* parts;  // kSceneParts
+  TRYON_HD void operator()(int c) const {
+    Aabb b = empty_aabb();
+    for (int i = c; i < n; i += kSceneParts) b = merge(b, prim_boxes[i]);
+    parts[c] = b;
+  }
+};
+struct SceneMerge {
+  const Aabb* parts;  // kSceneParts
+  Aabb* scene;
+  TRYON_HD void operator()(int) const {
+    Aabb b = empty_aabb();
+    for (int c = 0; c < kSceneParts; ++c) b = merge(b, parts[c]);
+    *scene = b;
+  }
+};
+
+// A tree's part of a batch's sort, into the tree's own codes and leaf order.
+struct SortedCodes {
+  const std::uint64_t* keys;     // this tree's, sorted
+  const std::uint32_t* values;
+  std::uint32_t* codes;
+  unsigned* leaf_prim;
+  int* parent;   // a lone leaf is the root: set here (BuildTopology sets a tree's root)
+  int* sibling;
+  int n;
+  TRYON_HD void operator()(int i) const {
+    codes[i] = static_cast<std::uint32_t>(keys[i] & ((std::uint64_t{1} << kMortonBits) - 1));
+    leaf_prim[i] = values[i];
+    if (n == 1) parent[0] = sibling[0] = -1;
+  }
+};
+
 }  // namespace lbvh_detail
 
 // A refit as a sequence of per-element stages, for any executor
@@ -279,14 +350,11 @@ class Lbvh {
     resize(n);
     Backend& be = *backend_;
     be.reduce(prim_boxes, static_cast<std::size_t>(n), empty_aabb(), lbvh_detail::MergeBoxes{}, scene_.data());
-    be.for_each(n, lbvh_detail::MortonKeys{prim_boxes, scene_.data(), codes_.data(), leaf_prim_.data(),
-                                           chunk_count_.data()});
-    be.sort_pairs(codes_.data(), leaf_prim_.data(), static_cast<std::size_t>(n), 30);
+    be.for_each(n, lbvh_detail::MortonKeys<std::uint32_t>{prim_boxes, scene_.data(), 0u, codes_.data(),
+                                                          leaf_prim_.data(), chunk_count_.data()});
+    be.sort_pairs(codes_.data(), leaf_prim_.data(), static_cast<std::size_t>(n), lbvh_detail::kMortonBits);
     if (n > 1) {
-      be.for_each(n - 1, lbvh_detail::BuildTopology{codes_.data(), n, leaf_prim_.data(), left_.data(), right_.data(),
-                                                    parent_.data(), sibling_.data(), range_end_.data(),
-                                                    chunks_.data(), chunk_count_.data(), nodes_.data()});
-      be.fill(arrivals_.data(), arrivals_.size(), 0u);
+      be.for_each(n - 1, topology());
     } else {
       be.fill(parent_.data(), 1, -1);  // a lone leaf is the root
       be.fill(sibling_.data(), 1, -1);
@@ -363,7 +431,17 @@ class Lbvh {
   const typename Backend::template Buffer<IndexRange>& chunks() const { return chunks_; }
   const typename Backend::template Buffer<int>& chunk_count() const { return chunk_count_; }
 
+  class BatchBuild;
+
  private:
+  lbvh_detail::BuildTopology topology() {
+    return lbvh_detail::BuildTopology{codes_.data(),     n_,
+                                      leaf_prim_.data(), left_.data(),
+                                      right_.data(),     parent_.data(),
+                                      sibling_.data(),   range_end_.data(),
+                                      chunks_.data(),    chunk_count_.data(),
+                                      nodes_.data(),     arrivals_.data()};
+  }
   void resize(int n) {
     const std::size_t nodes = 2 * static_cast<std::size_t>(n) - 1;
     scene_.resize(1);
@@ -404,6 +482,146 @@ class Lbvh {
   typename Backend::template Buffer<unsigned> arrivals_;  // RefitBoxes::arrivals
 };
 
+// Builds many trees at once in a set number of launches, whatever their
+// count: each stage of build() as one launch over every tree's elements
+// (lbvh_detail::EachTree), and one sort for all, of keys that put the
+// tree's index above the Morton code. A batch's rebuild frames otherwise
+// take a dozen launches a tree. Each tree comes out as its own build() would
+// leave it, bit for bit: the sort is stable, so equal codes keep their
+// primitives' order, as in a tree's own sort. It holds the addresses of the
+// trees' buffers and of their primitive boxes: those must outlive it, and
+// the trees must not be built with other primitive counts meanwhile.
+template <class Backend>
+class Lbvh<Backend>::BatchBuild {
+ public:
+  // trees[t] over counts[t] boxes at prim_boxes[t] (backend memory).
+  BatchBuild(Backend& backend, const std::vector<Lbvh*>& trees, const std::vector<const Aabb*>& prim_boxes,
+             const std::vector<int>& counts)
+      : backend_(&backend), trees_(trees) {
+    const std::size_t count = trees.size();
+    if (prim_boxes.size() != count || counts.size() != count)
+      throw InputError("tryon::Lbvh::BatchBuild: " + std::to_string(count) + " trees, " +
+                       std::to_string(prim_boxes.size()) + " box arrays and " + std::to_string(counts.size()) +
+                       " counts");
+    std::int64_t total = 0;
+    for (std::size_t t = 0; t < count; ++t) {
+      if (counts[t] < 0)
+        throw InputError("tryon::Lbvh::BatchBuild: tree " + std::to_string(t) + ": negative primitive count");
+      if (trees[t] == nullptr || trees[t]->backend_ != &backend)
+        throw InputError("tryon::Lbvh::BatchBuild: tree " + std::to_string(t) + " is null or on another backend");
+      total += counts[t];
+    }
+    if (total > INT32_MAX)
+      throw InputError("tryon::Lbvh::BatchBuild: " + std::to_string(total) +
+                       " primitives in all, more than a launch indexes");
+    total_ = static_cast<int>(total);
+    while ((std::size_t{1} << tree_bits_) < count) ++tree_bits_;
+    keys_.resize(static_cast<std::size_t>(total));
+    values_.resize(static_cast<std::size_t>(total));
+    parts_.resize(count * lbvh_detail::kSceneParts);
+
+    std::vector<lbvh_detail::ScenePart> parts;
+    std::vector<lbvh_detail::SceneMerge> merges;
+    std::vector<lbvh_detail::MortonKeys<std::uint64_t>> keys;
+    std::vector<lbvh_detail::SortedCodes> sorted;
+    std::vector<lbvh_detail::BuildTopology> topologies;
+    std::vector<Fill<int>> clear_status;
+    std::vector<lbvh_detail::RefitBoxes> refits;
+    int offset = 0;
+    for (std::size_t t = 0; t < count; ++t) {
+      Lbvh& tree = *trees[t];
+      const int n = counts[t];
+      tree.n_ = n;
+      if (n > 0) tree.resize(n);
+      const bool some = n > 0;
+      Aabb* tree_parts = parts_.data() + t * lbvh_detail::kSceneParts;
+      parts.push_back({prim_boxes[t], n, tree_parts});
+      part_counts_.add(some ? lbvh_detail::kSceneParts : 0);
+      merges.push_back({tree_parts, some ? tree.scene_.data() : nullptr});
+      merge_counts_.add(some ? 1 : 0);
+      keys.push_back({prim_boxes[t], some ? tree.scene_.data() : nullptr,
+                      static_cast<std::uint64_t>(t) << lbvh_detail::kMortonBits, keys_.data() + offset,
+                      values_.data() + offset, some ? tree.chunk_count_.data() : nullptr});
+      sorted.push_back({keys_.data() + offset, values_.data() + offset, tree.codes_.data(), tree.leaf_prim_.data(),
+                        tree.parent_.data(), tree.sibling_.data(), n});
+      prim_counts_.add(n);
+      topologies.push_back(tree.topology());
+      internal_counts_.add(n > 1 ? n - 1 : 0);
+      const Refit refit = some ? tree.refit_program(prim_boxes[t], true) : Refit{};
+      clear_status.push_back(refit.clear_status);
+      status_counts_.add(some ? refit.status_entries : 0);
+      refits.push_back(refit.boxes);
+      offset += n;
+    }
+    for (Counts* c : {&part_counts_, &merge_counts_, &prim_counts_, &internal_counts_, &status_counts_})
+      c->offsets.upload(c->host);
+    parts_stage_.upload(parts, part_counts_);
+    merges_stage_.upload(merges, merge_counts_);
+    keys_stage_.upload(keys, prim_counts_);
+    sorted_stage_.upload(sorted, prim_counts_);
+    topology_stage_.upload(topologies, internal_counts_);
+    status_stage_.upload(clear_status, status_counts_);
+    refit_stage_.upload(refits, prim_counts_);
+  }
+  BatchBuild(const BatchBuild&) = delete;  // its stages point at its counts
+  BatchBuild& operator=(const BatchBuild&) = delete;
+
+  // Enqueues every tree's build (no check: see Lbvh::status).
+  void build() {
+    Backend& be = *backend_;
+    parts_stage_.run(be);
+    merges_stage_.run(be);
+    keys_stage_.run(be);
+    be.sort_pairs(keys_.data(), values_.data(), static_cast<std::size_t>(total_), lbvh_detail::kMortonBits + tree_bits_);
+    sorted_stage_.run(be);
+    topology_stage_.run(be);
+    status_stage_.run(be);
+    refit_stage_.run(be);
+  }
+  int size() const { return static_cast<int>(trees_.size()); }
+
+ private:
+  // Each tree's element count in a stage, as offsets (lbvh_detail::EachTree).
+  struct Counts {
+    std::vector<int> host{0};
+    typename Backend::template Buffer<int> offsets;
+    void add(int elements) { host.push_back(host.back() + elements); }
+    int total() const { return host.back(); }
+  };
+  // One stage of every tree as one launch: a functor a tree.
+  template <class Stage>
+  struct Stages {
+    typename Backend::template Buffer<Stage> stages;
+    const Counts* counts = nullptr;
+    void upload(const std::vector<Stage>& host, const Counts& c) {
+      stages.upload(host);
+      counts = &c;
+    }
+    void run(Backend& be) const {
+      if (counts->total() > 0)
+        be.for_each(static_cast<std::size_t>(counts->total()),
+                    lbvh_detail::EachTree<Stage>{stages.data(), counts->offsets.data(),
+                                                 static_cast<int>(counts->host.size()) - 1});
+    }
+  };
+
+  Backend* backend_;
+  std::vector<Lbvh*> trees_;
+  int tree_bits_ = 0;  // key bits above the Morton code, for the tree's index
+  int total_ = 0;      // primitives of all the trees
+  typename Backend::template Buffer<std::uint64_t> keys_;
+  typename Backend::template Buffer<std::uint32_t> values_;
+  typename Backend::template Buffer<Aabb> parts_;
+  Counts part_counts_, merge_counts_, prim_counts_, internal_counts_, status_counts_;
+  Stages<lbvh_detail::ScenePart> parts_stage_;
+  Stages<lbvh_detail::SceneMerge> merges_stage_;
+  Stages<lbvh_detail::MortonKeys<std::uint64_t>> keys_stage_;
+  Stages<lbvh_detail::SortedCodes> sorted_stage_;
+  Stages<lbvh_detail::BuildTopology> topology_stage_;
+  Stages<Fill<int>> status_stage_;
+  Stages<lbvh_detail::RefitBoxes> refit_stage_;
+};
+
 // The brute-force policy: same interface, every primitive is tested. The
 // oracle for the LBVH in tests, and for the simulator's BVH policy.
 template <class Backend>
@@ -417,6 +635,27 @@ class BruteForce {
     TRYON_HD void run(Exec&) const {}
   };
   explicit BruteForce(Backend& backend) : backend_(&backend) {}
+  // Lbvh::BatchBuild's interface; a build here launches nothing.
+  class BatchBuild {
+   public:
+    BatchBuild(Backend&, const std::vector<BruteForce*>& trees, const std::vector<const Aabb*>& prim_boxes,
+               const std::vector<int>& counts)
+        : trees_(trees), prim_boxes_(prim_boxes), counts_(counts) {
+      if (prim_boxes.size() != trees.size() || counts.size() != trees.size())
+        throw InputError("tryon::BruteForce::BatchBuild: " + std::to_string(trees.size()) + " trees, " +
+                         std::to_string(prim_boxes.size()) + " box arrays and " + std::to_string(counts.size()) +
+                         " counts");
+    }
+    void build() {
+      for (std::size_t t = 0; t < trees_.size(); ++t) trees_[t]->build(prim_boxes_[t], counts_[t]);
+    }
+    int size() const { return static_cast<int>(trees_.size()); }
+
+   private:
+    std::vector<BruteForce*> trees_;
+    std::vector<const Aabb*> prim_boxes_;
+    std::vector<int> counts_;
+  };
   void build(const Aabb* prim_boxes, int n, bool = true) {
     prim_boxes_ = prim_boxes;
     n_ = n;

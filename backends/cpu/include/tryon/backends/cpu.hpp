@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <type_traits>
 #include <vector>
 
 #include "tryon/error.hpp"
@@ -94,13 +95,18 @@ class CpuBackend {
   // Passes of 8 bits; each pass splits the array into one contiguous chunk per
   // thread, counts digits per chunk, and scatters in (digit, chunk) order, which
   // keeps equal keys in input order.
-  void sort_pairs(std::uint32_t* keys, std::uint32_t* values, std::size_t n, int key_bits = 32) {
+  // Keys of 32 or 64 bits.
+  template <class Key>
+  void sort_pairs(Key* keys, std::uint32_t* values, std::size_t n, int key_bits = 8 * static_cast<int>(sizeof(Key))) {
+    static_assert(std::is_same<Key, std::uint32_t>::value || std::is_same<Key, std::uint64_t>::value,
+                  "sort_pairs: 32- or 64-bit unsigned keys");
     if (n < 2) return;
-    scratch_keys_.resize(n);
+    std::vector<Key>& scratch_keys = scratch_keys_of(keys);
+    scratch_keys.resize(n);
     scratch_values_.resize(n);
-    std::uint32_t* src_k = keys;
+    Key* src_k = keys;
     std::uint32_t* src_v = values;
-    std::uint32_t* dst_k = scratch_keys_.data();
+    Key* dst_k = scratch_keys.data();
     std::uint32_t* dst_v = scratch_values_.data();
     const int threads = std::max(1, std::min(omp_get_max_threads(), static_cast<int>(n / 4096) + 1));
     std::vector<std::size_t> counts(static_cast<std::size_t>(threads) * 256);
@@ -207,7 +213,10 @@ class CpuBackend {
   }
 
  private:
+  std::vector<std::uint32_t>& scratch_keys_of(std::uint32_t*) { return scratch_keys_; }
+  std::vector<std::uint64_t>& scratch_keys_of(std::uint64_t*) { return scratch_keys64_; }
   std::vector<std::uint32_t> scratch_keys_, scratch_values_;
+  std::vector<std::uint64_t> scratch_keys64_;
 };
 
 }  // namespace tryon

@@ -17,6 +17,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -601,12 +602,18 @@ class CudaBackend {
     TRYON_CUDA_CHECK(cudaLaunchKernelEx(&config, cuda_detail::cluster_kernel_for<Program>(jacobi), program, phases));
   }
 
-  // Stable radix sort of (key, value) pairs on bits [0, key_bits), in place.
-  void sort_pairs(std::uint32_t* keys, std::uint32_t* values, std::size_t n, int key_bits = 32) {
+  // Stable radix sort of (key, value) pairs on bits [0, key_bits), in place;
+  // keys of 32 or 64 bits.
+  template <class Key>
+  void sort_pairs(Key* keys, std::uint32_t* values, std::size_t n, int key_bits = 8 * static_cast<int>(sizeof(Key))) {
+    static_assert(std::is_same<Key, std::uint32_t>::value || std::is_same<Key, std::uint64_t>::value,
+                  "sort_pairs: 32- or 64-bit unsigned keys");
     if (n < 2) return;
-    grow_scratch(lane_.keys, n);
+    Buffer<Key>& scratch_keys = lane_.keys_of(keys);
+    grow_scratch(scratch_keys, n);
     grow_scratch(lane_.values, n);
-    cub::DoubleBuffer<std::uint32_t> k(keys, lane_.keys.data()), v(values, lane_.values.data());
+    cub::DoubleBuffer<Key> k(keys, scratch_keys.data());
+    cub::DoubleBuffer<std::uint32_t> v(values, lane_.values.data());
     std::size_t bytes = 0;
     TRYON_CUDA_CHECK(
         cub::DeviceRadixSort::SortPairs(nullptr, bytes, k, v, static_cast<int>(n), 0, key_bits, lane_.stream));
@@ -799,7 +806,10 @@ class CudaBackend {
   struct Lane {
     cudaStream_t stream = nullptr;
     Buffer<std::uint32_t> keys, values;
+    Buffer<std::uint64_t> keys64;
     Buffer<unsigned char> temp;
+    Buffer<std::uint32_t>& keys_of(std::uint32_t*) { return keys; }
+    Buffer<std::uint64_t>& keys_of(std::uint64_t*) { return keys64; }
   };
   // Grows a lane's scratch to n; a move to a new allocation starts a new
   // generation of scratch addresses (see replay).
