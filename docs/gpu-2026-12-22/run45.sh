@@ -11,7 +11,10 @@
 # Each report is printed as SASS, as CUDA source lines and as both
 # (whichever this ncu writes), into $LOGS; the summary prints each
 # kernel's time and its 30 source lines with the most stall samples.
-# Run from the repository root with .prebuilt/lineinfo and .deps carried.
+# Then memcheck (graphs on) on two batch cases with main's build
+# (.prebuilt/batch), whose rebuilds are batched since the sweep of run 38.
+# Run from the repository root with .prebuilt/lineinfo, .prebuilt/batch and
+# .deps carried.
 set -u
 N=$(pwd -P)/.prebuilt/lineinfo
 NCU=${NCU:-/opt/nvidia/nsight-compute/2025.3.1/ncu}
@@ -49,5 +52,11 @@ profile batch 'fused_kernel' 30 3 'BM_CesiumBatch/pairs:528/blocks_per_sm:2/jaco
 profile gather 'for_each_kernel<tryon::JacobiSubstep' 40 1 'BM_RumbaFrame/garment:0/fused:0/jacobi:1/threads:0/'
 profile query 'tryon::Chain<tryon::PlaceAttachments' 6 1 'BM_RumbaFrame/garment:0/fused:0/jacobi:1/threads:0/'
 rm -f $LOGS/*.ncu-rep
+A=$(pwd -P)/.prebuilt/batch
+MC=(compute-sanitizer --tool memcheck --error-exitcode 9)
+( export LD_LIBRARY_PATH=$A:$D
+  job mc-batch-gs2 200 "${MC[@]}" $A/test_cuda 'cuda: a batch equals single runs\, Gauss-Seidel\, 2 blocks a multiprocessor' &
+  job mc-batch-skinned 200 "${MC[@]}" $A/test_cuda 'cuda: a batch of skinned bodies equals single runs' &
+  wait )
 echo "(all done at $(( $(date +%s) - start )) s)"
 tar czf $OUT/logs.tgz -C $OUT logs && rm -r $LOGS
