@@ -269,8 +269,9 @@ struct EachTree {
 };
 
 // A batch's scene boxes: each tree's primitive boxes merged in kSceneParts
-// strided parts, then the parts. Minimum and maximum are exact in any
-// order, so the box is the one a tree's own build reduces.
+// strided parts, then the parts. Minimum and maximum of finite values are
+// exact in any order, so the box is the one a tree's own build reduces
+// (with NaN among the boxes, which a build's status counts, it may differ).
 constexpr int kSceneParts = 64;
 struct ScenePart {
   const Aabb* prim_boxes;
@@ -486,9 +487,9 @@ class Lbvh {
 // count: each stage of build() as one launch over every tree's elements
 // (lbvh_detail::EachTree), and one sort for all, of keys that put the
 // tree's index above the Morton code. A batch's rebuild frames otherwise
-// take a dozen launches a tree. Each tree comes out as its own build() would
-// leave it, bit for bit: the sort is stable, so equal codes keep their
-// primitives' order, as in a tree's own sort. It holds the addresses of the
+// take a dozen launches a tree. Over finite boxes each tree comes out as its
+// own build() would leave it, bit for bit: the sort is stable, so equal
+// codes keep their primitives' order, as in a tree's own sort. It holds the addresses of the
 // trees' buffers and of their primitive boxes: those must outlive it, and
 // the trees must not be built with other primitive counts meanwhile.
 template <class Backend>
