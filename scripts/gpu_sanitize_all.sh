@@ -23,6 +23,7 @@
 #   The cases left out are printed as "NOT RACECHECKED/MEMCHECKED".
 #   EXTRA  more processes, one a line: "LOG|TOOL|ENV|CASE" (TOOL memcheck,
 #       racecheck or plain; ENV one VAR=value or empty)
+#   PLAIN  0: leave out the plain run of the whole test_cuda (default 1)
 set -u
 T=${TEST_CUDA:-build-gpu/tests/test_cuda}
 TB=${TEST_CUDA_BACKEND:-build-gpu/tests/test_cuda_backend}
@@ -79,7 +80,7 @@ for i in "${!cases[@]}"; do
   [[ ${cases[$i]} == *"$LONG"* ]] && racechecked "${cases[$i]}" &&
     echo "racecheck-$((i + 1))|racecheck|$LONG_LIMIT||${cases[$i]}" >> "$jobs"
 done
-echo "plain-all|plain|$LIMIT||" >> "$jobs"
+[ "${PLAIN:-1}" = 0 ] || echo "plain-all|plain|$LIMIT||" >> "$jobs"
 # The other racecheck cases, those that match FIRST ahead of the rest.
 for first in 1 0; do
   for i in "${!cases[@]}"; do
