@@ -272,6 +272,49 @@ BENCHMARK(BM_CesiumBatch)->ArgNames({"pairs", "blocks_per_sm", "jacobi"})
     ->Args({528, 2, 0})->Args({1056, 2, 0})->Args({1056, 1, 1})->Args({1056, 2, 1})
     ->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(20);
 
+// The CesiumMan batch (1,056 pairs, 2 blocks a multiprocessor,
+// Gauss-Seidel) with fewer iterations, refreshes or no feature points: the
+// differences of device_mean_ms between rows split a block's frame into
+// the parts a run-time parameter turns off, with no instrumented kernel.
+// One substep: (25 iterations - 13) / 12; the two refreshes: refreshes 2 -
+// 0; the feature points: 1 - 0; what iterations=1 leaves is the body's
+// stages, the first query, one substep and the counts. The cloth's state
+// differs from row to row, so each difference is an estimate.
+static void BM_CesiumBatchParts(benchmark::State& state) {
+  static const bench::RumbaCase c = bench::cesium_skirt(56, 128, 48);
+  const int pairs = 1056;
+  SimParams p = c.params;
+  p.solver = Solver::gauss_seidel;
+  p.iterations = static_cast<int>(state.range(0));
+  p.contact_refreshes = static_cast<int>(state.range(1));
+  p.feature_points = state.range(2) != 0;
+  // One batch at a time (a row's repetitions run one after another): five
+  // of 1,056 pairs need not all fit the device.
+  static long key = -1;
+  static std::unique_ptr<cuda::BatchSimulator<Verlet>> cached_batch;
+  const long row = 1000 * state.range(0) + 10 * state.range(1) + state.range(2);
+  if (key != row) {
+    cached_batch.reset();
+    cached_batch = std::make_unique<cuda::BatchSimulator<Verlet>>(std::vector<Garment>(pairs, c.garment),
+                                                                  std::vector<Body>(pairs, c.body), p);
+    cached_batch->set_blocks_per_sm(2);
+    key = row;
+  }
+  cuda::BatchSimulator<Verlet>& batch = *cached_batch;
+  std::vector<std::vector<std::vector<JointTransform>>> ring;
+  for (std::size_t k = 0; k < c.joints.size(); ++k) {
+    std::vector<std::vector<JointTransform>> v;
+    for (int q = 0; q < pairs; ++q) v.push_back(c.joints[(k + 5 * q) % c.joints.size()]);
+    ring.push_back(v);
+  }
+  time_batch(
+      state, batch, pairs, warm_up_frames(p), [](std::size_t) {},
+      [&](std::size_t frame) { batch.step_skinned(ring[frame % ring.size()]); });
+}
+BENCHMARK(BM_CesiumBatchParts)->ArgNames({"iterations", "refreshes", "feature_points"})
+    ->Args({25, 2, 1})->Args({13, 2, 1})->Args({25, 0, 1})->Args({25, 2, 0})->Args({1, 0, 1})
+    ->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(20);
+
 int main(int argc, char** argv) {
   std::string why;
   if (!cuda::available(&why)) {
