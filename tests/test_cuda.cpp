@@ -417,6 +417,8 @@ void require_batch_equals_singles(Solver solver, int blocks_per_sm, bool face_co
   SimParams p = with_solver(batch_params(), solver);
   p.face_collisions = face_collisions;
   cuda::BatchSimulator<Verlet> batch(garments, bodies, p);
+  // Pairs 4 and 5 wear pair 0's and pair 1's grids: they read those tables.
+  REQUIRE(batch.garment_tables() == 4);
   // The fused kernel has no face collisions: such a batch runs pair by pair.
   REQUIRE(batch.fused() == !face_collisions);
   if (batch.fused()) REQUIRE(batch.set_blocks_per_sm(blocks_per_sm) == blocks_per_sm);

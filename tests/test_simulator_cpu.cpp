@@ -170,10 +170,12 @@ TEST_CASE("cpu: constraints from the topology - stretch shear bend seam", "[sim]
   }
 }
 
-// A batch of N pairs gives bitwise the same frames as N single runs.
+// A batch of N pairs gives bitwise the same frames as N single runs. Pairs
+// 4 and 5 wear pair 0's and pair 1's grids (at other heights: the same
+// tables), so they run on the tables those pairs' simulators made.
 TEST_CASE("cpu: a batch equals single runs", "[sim][batch]") {
   using namespace scenarios;
-  const int pairs = 4, frames = 20;
+  const int pairs = 6, frames = 20;
   const BatchScenes b = batch_scenes(pairs);
   const std::vector<BatchPair>& scenes = b.pairs;
   const std::vector<Garment>& garments = b.garments;
@@ -185,6 +187,7 @@ TEST_CASE("cpu: a batch equals single runs", "[sim][batch]") {
   p.face_collisions = face_collisions;
   BatchSimulator<CpuBackend, Verlet, Lbvh> batch(garments, bodies, p);
   REQUIRE(batch.size() == pairs);
+  REQUIRE(batch.garment_tables() == 4);
   REQUIRE_FALSE(batch.fused());  // no fused path on the CPU
   std::vector<std::unique_ptr<CpuVerlet>> singles;
   for (int k = 0; k < pairs; ++k) singles.emplace_back(new CpuVerlet(garments[k], bodies[k], p));
@@ -204,6 +207,38 @@ TEST_CASE("cpu: a batch equals single runs", "[sim][batch]") {
     const MatrixX3f a = batch[k].positions(), b = singles[k]->positions();
     REQUIRE(std::memcmp(a.data(), b.data(), sizeof(float) * a.size()) == 0);
   }
+}
+
+// Pairs share a garment's tables only where every table is the same: a
+// pin more, another grid or another material makes tables of their own.
+TEST_CASE("cpu: a batch shares equal garment tables only", "[sim][batch]") {
+  using namespace scenarios;
+  using Batch = BatchSimulator<CpuBackend, Verlet, Lbvh>;
+  const BatchPair a = batch_pair(0), b = batch_pair(2);
+  REQUIRE(Batch({a.garment, a.garment, a.garment}, {a.body, a.body, a.body}, SimParams{}).garment_tables() == 1);
+  REQUIRE(Batch({a.garment, b.garment, a.garment}, {a.body, b.body, a.body}, SimParams{}).garment_tables() == 2);
+  Garment pinned = a.garment;
+  pinned.pinned.push_back(0);
+  REQUIRE(Batch({a.garment, pinned}, {a.body, a.body}, SimParams{}).garment_tables() == 2);
+  // One material for the whole batch, but another batch's material gives
+  // other stiffness tables: the pairs of one batch still share theirs.
+  SimParams stiff;
+  stiff.material.stretch_stiffness = 0.5f;
+  REQUIRE(Batch({a.garment, a.garment}, {a.body, a.body}, stiff).garment_tables() == 1);
+  // Shared tables give each pair the frames it gets alone.
+  Batch batch({a.garment, pinned, a.garment}, {a.body, a.body, a.body}, SimParams{});
+  CpuVerlet alone(a.garment, a.body, SimParams{}), alone_pinned(pinned, a.body, SimParams{});
+  for (int f = 1; f <= 5; ++f) {
+    batch.step({a.pose(f), a.pose(f), a.pose(f)});
+    alone.step(a.pose(f));
+    alone_pinned.step(a.pose(f));
+  }
+  const MatrixX3f x0 = batch[0].positions(), x1 = batch[1].positions(), x2 = batch[2].positions();
+  const MatrixX3f y = alone.positions(), y_pinned = alone_pinned.positions();
+  REQUIRE(std::memcmp(x0.data(), y.data(), sizeof(float) * y.size()) == 0);
+  REQUIRE(std::memcmp(x2.data(), y.data(), sizeof(float) * y.size()) == 0);
+  REQUIRE(std::memcmp(x1.data(), y_pinned.data(), sizeof(float) * y.size()) == 0);
+  REQUIRE(std::memcmp(x1.data(), y.data(), sizeof(float) * y.size()) != 0);  // the pin matters
 }
 
 TEST_CASE("cpu: batch input errors", "[sim][batch]") {

@@ -32,6 +32,7 @@
 #include <algorithm>
 #include <cfloat>
 #include <cmath>
+#include <cstring>
 #include <memory>
 #include <string>
 #include <utility>
@@ -161,7 +162,57 @@ class Simulator {
       : Simulator(garment, body, params, &shared) {}
 
  private:
-  Simulator(const Garment& garment, const Body& body, const SimParams& params, Backend* shared)
+  // The garment's tables that no frame writes (the constraints, the masses,
+  // the attachments, the tethers, the Jacobi tables), with the host vectors
+  // they were uploaded from. The pairs of a batch that wear the same garment
+  // with the same parameters share one copy (BatchSimulator): every pair
+  // then reads the same bytes, which a GPU keeps in its L2 cache once
+  // instead of once a pair, and the memory is taken once.
+  struct ClothTables {
+    template <class T>
+    struct Table {
+      std::vector<T> host;
+      Buffer<T> device;
+      const T* data() const { return device.data(); }
+      // Byte for byte: equal bytes are equal values (padding that differs
+      // only keeps two tables apart, which costs memory, not results).
+      bool same_as(const Table& o) const {
+        return host.size() == o.host.size() &&
+               (host.empty() || std::memcmp(host.data(), o.host.data(), host.size() * sizeof(T)) == 0);
+      }
+    };
+    Table<PackedConstraint> constraints, jacobi_constraints;  // in colour order; in the Jacobi pass's order
+    Table<DistanceConstraint> general, jacobi_general;        // those that are not pairs (PackedConstraint)
+    Table<int> colour_offsets, vertex_constraint_offsets;
+    Table<VertexConstraint> vertex_constraints;
+    Table<float> inv_mass, type_stiffness, type_compliance;
+    Table<Attachment> attach;
+    Table<Tether> tethers;
+
+    template <class F>
+    void each(F&& f) {
+      f(constraints), f(jacobi_constraints), f(general), f(jacobi_general), f(colour_offsets);
+      f(vertex_constraint_offsets), f(vertex_constraints), f(inv_mass), f(type_stiffness), f(type_compliance);
+      f(attach), f(tethers);
+    }
+    bool same_as(const ClothTables& o) const {
+      return constraints.same_as(o.constraints) && jacobi_constraints.same_as(o.jacobi_constraints) &&
+             general.same_as(o.general) && jacobi_general.same_as(o.jacobi_general) &&
+             colour_offsets.same_as(o.colour_offsets) &&
+             vertex_constraint_offsets.same_as(o.vertex_constraint_offsets) &&
+             vertex_constraints.same_as(o.vertex_constraints) && inv_mass.same_as(o.inv_mass) &&
+             type_stiffness.same_as(o.type_stiffness) && type_compliance.same_as(o.type_compliance) &&
+             attach.same_as(o.attach) && tethers.same_as(o.tethers);
+    }
+    void upload() {
+      each([](auto& t) { t.device.upload(t.host); });
+    }
+  };
+
+  // known: a batch's garment tables so far (BatchSimulator), or null. The
+  // simulator takes one that equals its own, else adds its own.
+  Simulator(const Garment& garment, const Body& body, const SimParams& params, Backend* shared,
+            std::vector<std::shared_ptr<const ClothTables>>* known = nullptr)
       : params_(params),
         owned_backend_(shared ? nullptr : new Backend()),
         backend_(shared ? shared : owned_backend_.get()),
@@ -219,9 +270,10 @@ class Simulator {
     }
     topology_ = build_cloth_topology(rest, tris, garment.stitches, params_.material.density, fixed);
     const BodyTopology bt = build_body_topology(num_body_vertices_, body_tris);
+    auto tables = std::make_shared<ClothTables>();
     has_tethers_ = params_.long_range_attachments &&
                    std::find(fixed.begin(), fixed.end(), 1) != fixed.end();
-    if (has_tethers_) tethers_.upload(build_tethers(rest, tris, garment.stitches, fixed));
+    if (has_tethers_) tables->tethers.host = build_tethers(rest, tris, garment.stitches, fixed);
 
     x_.upload(start);
     x_prev_.upload(start);
@@ -235,21 +287,21 @@ class Simulator {
     if (params_.solver == Solver::jacobi) {
       // The first pass runs the constraints in jacobi_pass_order; the
       // gather sums them in the order of the topology's.
-      const JacobiTables jt = build_jacobi_tables(topology_.constraints, num_vertices_,
-                                                  jacobi_pass_order(topology_.constraints));
-      jacobi_constraints_.upload(jt.pass.packed);
-      jacobi_general_constraints_.upload(jt.pass.general);
-      vertex_constraint_offsets_.upload(jt.vertices.offsets);
-      vertex_constraints_.upload(jt.vertices.constraints);
+      JacobiTables jt = build_jacobi_tables(topology_.constraints, num_vertices_,
+                                            jacobi_pass_order(topology_.constraints));
+      tables->jacobi_constraints.host = std::move(jt.pass.packed);
+      tables->jacobi_general.host = std::move(jt.pass.general);
+      tables->vertex_constraint_offsets.host = std::move(jt.vertices.offsets);
+      tables->vertex_constraints.host = std::move(jt.vertices.constraints);
       jacobi_steps_.resize(topology_.constraints.size());
       jacobi_predicted_.resize(num_vertices_);
     }
     fixed_target_.upload(start);  // pins stay where they start
-    attach_.upload(attach);
-    inv_mass_.upload(topology_.inv_mass);
-    const PackedConstraints packed = pack_constraints(topology_.constraints);
-    constraints_.upload(packed.packed);
-    general_constraints_.upload(packed.general);
+    tables->attach.host = std::move(attach);
+    tables->inv_mass.host = topology_.inv_mass;
+    PackedConstraints packed = pack_constraints(topology_.constraints);
+    tables->constraints.host = std::move(packed.packed);
+    tables->general.host = std::move(packed.general);
     const Material& m = params_.material;
     // Indexed by ConstraintType.
     std::vector<float> stiffness(kConstraintTypes), compliance(kConstraintTypes);
@@ -261,8 +313,17 @@ class Simulator {
     compliance[kShear] = m.shear_compliance;
     compliance[kBend] = m.bend_compliance;
     compliance[kSeam] = m.seam_compliance;
-    type_stiffness_.upload(stiffness);
-    type_compliance_.upload(compliance);
+    tables->type_stiffness.host = std::move(stiffness);
+    tables->type_compliance.host = std::move(compliance);
+    tables->colour_offsets.host = topology_.colour_offsets;
+    if (known)
+      for (const auto& t : *known)
+        if (t->same_as(*tables)) tables_ = t;
+    if (!tables_) {
+      tables->upload();
+      tables_ = std::move(tables);
+      if (known) known->push_back(tables_);
+    }
     body_tris_.upload(bt.tris);
     edge_neighbor_.upload(bt.edge_neighbor);
     vertex_offsets_.upload(bt.vertex_offsets);
@@ -280,8 +341,6 @@ class Simulator {
     flags_.resize(num_vertices_);
     counters_.resize(4);
     scratch_.resize(std::max<std::size_t>(num_vertices_, topology_.constraints.size()));
-
-    colour_offsets_.upload(topology_.colour_offsets);
 
     backend_->fill(candidate_.data(), candidate_.size(), -1);
     // Both trees exist from here on (the D-BVH over the rest pose, not yet
@@ -489,7 +548,7 @@ class Simulator {
     }
     q.mean_depth = q.inside ? depth_sum / q.inside : 0.0;
     const std::size_t nc = topology_.constraints.size();
-    backend_->for_each(nc, ConstraintStrain{x_.data(), constraints_.data(), scratch_.data()});
+    backend_->for_each(nc, ConstraintStrain{x_.data(), tables_->constraints.data(), scratch_.data()});
     std::vector<float> strain = scratch_.to_host();
     double sum = 0;
     std::vector<float> edges;  // the strained constraints (stretch and shear)
@@ -511,7 +570,7 @@ class Simulator {
       q.strain_p50 = percentile(0.5);
       q.strain_p99 = percentile(0.99);
     }
-    backend_->for_each(nc, ConstraintGap{x_.data(), constraints_.data(), general_constraints_.data(), scratch_.data()});
+    backend_->for_each(nc, ConstraintGap{x_.data(), tables_->constraints.data(), tables_->general.data(), scratch_.data()});
     const std::vector<float> gap = scratch_.to_host();
     for (std::size_t c = 0; c < nc; ++c)
       if (topology_.constraints[c].type == kSeam) q.max_seam_gap = std::max(q.max_seam_gap, static_cast<double>(gap[c]));
@@ -556,30 +615,32 @@ class Simulator {
     const float h = params_.frame_dt / static_cast<float>(params_.iterations);
     const float keep = fmaxf(0.f, 1.f - params_.material.damping * h);
     const int n = params_.iterations, refreshes = std::min(params_.contact_refreshes, n - 1);
-    const Integrate<Integrator> integrate{x_.data(), x_prev_.data(), inv_mass_.data(), fixed_target_.data(),
+    const Integrate<Integrator> integrate{x_.data(), x_prev_.data(), tables_->inv_mass.data(), fixed_target_.data(),
                                           params_.gravity, h, keep};
-    const Collide collide{inv_mass_.data(), attach_.data(), body_view(), candidate_.data(),
+    const Collide collide{tables_->inv_mass.data(), tables_->attach.data(), body_view(), candidate_.data(),
                           params_.thickness, params_.friction_static, params_.friction_kinetic, contact_.data()};
-    const TetherCollide<Integrator> finish{integrate, has_tethers_ ? tethers_.data() : nullptr, collide};
+    const TetherCollide<Integrator> finish{integrate, has_tethers_ ? tables_->tethers.data() : nullptr, collide};
     const bool jacobi = params_.solver == Solver::jacobi;
     const float relaxation = params_.relaxation_in_effect();
     return ClothFrame<Integrator, View>{
-        FeaturePoints<View>{x_.data(), x_prev_.data(), inv_mass_.data(), body_prev_.data(), body_cur_.data(),
+        FeaturePoints<View>{x_.data(), x_prev_.data(), tables_->inv_mass.data(), body_prev_.data(), body_cur_.data(),
                             body_tris_.data(), dbvh_.view(), params_.thickness, hit_.data()},
-        PlaceAttachments{attach_.data(), body_cur_.data(), body_tris_.data(), face_normals_.data(),
+        PlaceAttachments{tables_->attach.data(), body_cur_.data(), body_tris_.data(), face_normals_.data(),
                          fixed_target_.data()},
-        ContactCandidates<View>{x_.data(), x_prev_.data(), inv_mass_.data(), attach_.data(), fixed_target_.data(),
+        ContactCandidates<View>{x_.data(), x_prev_.data(), tables_->inv_mass.data(), tables_->attach.data(), fixed_target_.data(),
                                 body_view(), sbvh_.view(), params_.collision_radius, static_cast<float>(n),
                                 candidate_.data()},
         integrate,
-        ProjectColour<Integrator>{x_.data(), inv_mass_.data(), constraints_.data(), general_constraints_.data(),
-                                  type_stiffness_.data(), type_compliance_.data(), h, relaxation},
+        ProjectColour<Integrator>{x_.data(), tables_->inv_mass.data(), tables_->constraints.data(),
+                                  tables_->general.data(), tables_->type_stiffness.data(),
+                                  tables_->type_compliance.data(), h, relaxation},
         finish,
-        JacobiSubstep<Integrator>{integrate, jacobi_constraints_.data(), jacobi_general_constraints_.data(),
-                                  type_stiffness_.data(),
-                                  type_compliance_.data(), jacobi_predicted_.data(), jacobi_steps_.data(),
-                                  vertex_constraint_offsets_.data(), vertex_constraints_.data(), relaxation, finish},
-        colour_offsets_.data(),
+        JacobiSubstep<Integrator>{integrate, tables_->jacobi_constraints.data(), tables_->jacobi_general.data(),
+                                  tables_->type_stiffness.data(), tables_->type_compliance.data(),
+                                  jacobi_predicted_.data(), jacobi_steps_.data(),
+                                  tables_->vertex_constraint_offsets.data(), tables_->vertex_constraints.data(),
+                                  relaxation, finish},
+        tables_->colour_offsets.data(),
         counters_.data(),
         static_cast<int>(topology_.colour_offsets.size()) - 1,
         num_vertices_,
@@ -589,10 +650,10 @@ class Simulator {
         refreshes > 0 ? (n - 1 + refreshes - 1) / refreshes : 1,
         params_.feature_points,
         jacobi,
-        FaceCollide{x_.data(), jacobi ? jacobi_predicted_.data() : nullptr, inv_mass_.data(), face_samples_.data(),
+        FaceCollide{x_.data(), jacobi ? jacobi_predicted_.data() : nullptr, tables_->inv_mass.data(), face_samples_.data(),
                     candidate_.data(), body_view(), params_.thickness, face_push_.data()},
         FaceGather{x_.data(), jacobi ? nullptr : x_prev_.data(), jacobi ? jacobi_predicted_.data() : nullptr,
-                   inv_mass_.data(), face_offsets_.data(), vertex_face_samples_.data(), face_push_.data()},
+                   tables_->inv_mass.data(), face_offsets_.data(), vertex_face_samples_.data(), face_push_.data()},
         params_.face_collisions ? static_cast<int>(face_samples_.size()) : 0};
   }
 
@@ -658,17 +719,10 @@ class Simulator {
   // Jacobi only: the constraints in the first pass's order, each vertex's
   // prediction, each constraint's step, and the constraints of each vertex
   // (VertexConstraints).
-  Buffer<PackedConstraint> jacobi_constraints_;
-  Buffer<DistanceConstraint> jacobi_general_constraints_;
   Buffer<JacobiPrediction> jacobi_predicted_;
   Buffer<JacobiStep> jacobi_steps_;
-  Buffer<int> vertex_constraint_offsets_;
-  Buffer<VertexConstraint> vertex_constraints_;
-  Buffer<Attachment> attach_;
-  Buffer<float> inv_mass_, type_stiffness_, type_compliance_, scratch_;
-  Buffer<PackedConstraint> constraints_;            // the solvers' form, in colour order
-  Buffer<DistanceConstraint> general_constraints_;  // those that are not pairs (PackedConstraint)
-  Buffer<Tether> tethers_;
+  std::shared_ptr<const ClothTables> tables_;  // this garment's, or an equal one's in a batch
+  Buffer<float> scratch_;
   bool has_tethers_ = false;
   Buffer<Tri> body_tris_;
   int num_joints_ = 0;
@@ -679,7 +733,7 @@ class Simulator {
   Buffer<Vec3> body_prev_, body_cur_, face_normals_, vertex_normals_;
   Buffer<BodyTriangle> body_triangles_;
   Buffer<Aabb> tri_boxes_, swept_boxes_;
-  Buffer<int> hit_, candidate_, contact_, flags_, counters_, colour_offsets_;
+  Buffer<int> hit_, candidate_, contact_, flags_, counters_;
   // Where a frame's stage times are taken (stats()).
   enum FramePoint { kFrameStart, kDbvhDone, kDriveDone, kSbvhStart, kSbvhDone, kTreesDone, kFrameEnd, kFramePoints };
   typename Backend::Event events_[kFramePoints];

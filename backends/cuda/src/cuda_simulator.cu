@@ -103,6 +103,10 @@ int BatchSimulator<I>::size() const {
   return impl_->batch.size();
 }
 template <class I>
+int BatchSimulator<I>::garment_tables() const {
+  return impl_->batch.garment_tables();
+}
+template <class I>
 bool BatchSimulator<I>::fused() const {
   return impl_->batch.fused();
 }

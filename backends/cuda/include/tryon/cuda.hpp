@@ -145,6 +145,8 @@ class BatchSimulator {
   BatchSimulator& operator=(const BatchSimulator&) = delete;
 
   int size() const;
+  // The copies of garment tables the batch holds (tryon::BatchSimulator::garment_tables).
+  int garment_tables() const;
   // Whether a frame of the batch is one launch a stage (else pair by pair).
   bool fused() const;
   // Tuning of the fused kernel (tryon::BatchSimulator::set_blocks_per_sm).
