@@ -37,6 +37,8 @@ int run(Batch& batch, const TriMesh& sphere, int frames, const char* where) {
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf("%s: %d pairs x %d frames in %.2f s (%.0f garment-frames/s, host time, poses made on the host)\n",
               where, pairs, frames, s, pairs * frames / s);
+  // Every pair wears the same garment: one copy of its tables serves them all.
+  std::printf("  garment tables held: %d for %d pairs\n", batch.garment_tables(), pairs);
   int bad = 0;
   for (int k = 0; k < pairs; ++k) {
     const QualityMetrics q = batch.measure(k);
@@ -51,6 +53,7 @@ int run(Batch& batch, const TriMesh& sphere, int frames, const char* where) {
 struct CpuBatch {
   BatchSimulator<CpuBackend, Verlet, Lbvh> batch;
   int size() const { return batch.size(); }
+  int garment_tables() const { return batch.garment_tables(); }
   void step(const std::vector<MatrixX3f>& poses) { batch.step(poses); }
   QualityMetrics measure(int k) { return batch[k].measure(); }
 };
