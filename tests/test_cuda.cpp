@@ -417,8 +417,10 @@ void require_batch_equals_singles(Solver solver, int blocks_per_sm, bool face_co
   SimParams p = with_solver(batch_params(), solver);
   p.face_collisions = face_collisions;
   cuda::BatchSimulator<Verlet> batch(garments, bodies, p);
-  // Pairs 4 and 5 wear pair 0's and pair 1's grids: they read those tables.
+  // Pairs 4 and 5 wear pair 0's and pair 1's grids, pairs 3 to 5 stand on
+  // spheres meshed as pairs 0 to 2's: they read those pairs' tables.
   REQUIRE(batch.garment_tables() == 4);
+  REQUIRE(batch.body_tables() == 3);
   // The fused kernel has no face collisions: such a batch runs pair by pair.
   REQUIRE(batch.fused() == !face_collisions);
   if (batch.fused()) REQUIRE(batch.set_blocks_per_sm(blocks_per_sm) == blocks_per_sm);
@@ -540,6 +542,8 @@ TEST_CASE("cuda: a batch of skinned bodies equals single runs", "[cuda][batch]")
   const std::vector<Body> bodies(pairs, body);
   cuda::BatchSimulator<Verlet> batch(garments, bodies, batch_params());
   REQUIRE(batch.fused());
+  REQUIRE(batch.garment_tables() == pairs);
+  REQUIRE(batch.body_tables() == 1);  // one skin for the three
   std::vector<std::unique_ptr<GpuVerlet>> singles;
   for (int k = 0; k < pairs; ++k)
     singles.emplace_back(new GpuVerlet(garments[k], body, with_path(batch_params(), FramePath::multi_kernel)));

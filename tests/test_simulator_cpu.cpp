@@ -172,7 +172,8 @@ TEST_CASE("cpu: constraints from the topology - stretch shear bend seam", "[sim]
 
 // A batch of N pairs gives bitwise the same frames as N single runs. Pairs
 // 4 and 5 wear pair 0's and pair 1's grids (at other heights: the same
-// tables), so they run on the tables those pairs' simulators made.
+// tables), and pairs 3 to 5 stand on spheres meshed as pairs 0 to 2's, so
+// they run on the tables those pairs' simulators made.
 TEST_CASE("cpu: a batch equals single runs", "[sim][batch]") {
   using namespace scenarios;
   const int pairs = 6, frames = 20;
@@ -188,6 +189,7 @@ TEST_CASE("cpu: a batch equals single runs", "[sim][batch]") {
   BatchSimulator<CpuBackend, Verlet, Lbvh> batch(garments, bodies, p);
   REQUIRE(batch.size() == pairs);
   REQUIRE(batch.garment_tables() == 4);
+  REQUIRE(batch.body_tables() == 3);
   REQUIRE_FALSE(batch.fused());  // no fused path on the CPU
   std::vector<std::unique_ptr<CpuVerlet>> singles;
   for (int k = 0; k < pairs; ++k) singles.emplace_back(new CpuVerlet(garments[k], bodies[k], p));
@@ -209,14 +211,16 @@ TEST_CASE("cpu: a batch equals single runs", "[sim][batch]") {
   }
 }
 
-// Pairs share a garment's tables only where every table is the same: a
-// pin more, another grid or another material makes tables of their own.
-TEST_CASE("cpu: a batch shares equal garment tables only", "[sim][batch]") {
+// Pairs share a garment's (a body's) tables only where every table is the
+// same: a pin more or another grid (another mesh) makes tables of their own.
+TEST_CASE("cpu: a batch shares equal garment and body tables only", "[sim][batch]") {
   using namespace scenarios;
   using Batch = BatchSimulator<CpuBackend, Verlet, Lbvh>;
   const BatchPair a = batch_pair(0), b = batch_pair(2);
   REQUIRE(Batch({a.garment, a.garment, a.garment}, {a.body, a.body, a.body}, SimParams{}).garment_tables() == 1);
-  REQUIRE(Batch({a.garment, b.garment, a.garment}, {a.body, b.body, a.body}, SimParams{}).garment_tables() == 2);
+  const Batch two({a.garment, b.garment, a.garment}, {a.body, b.body, a.body}, SimParams{});
+  REQUIRE(two.garment_tables() == 2);
+  REQUIRE(two.body_tables() == 2);
   Garment pinned = a.garment;
   pinned.pinned.push_back(0);
   REQUIRE(Batch({a.garment, pinned}, {a.body, a.body}, SimParams{}).garment_tables() == 2);
@@ -239,6 +243,27 @@ TEST_CASE("cpu: a batch shares equal garment tables only", "[sim][batch]") {
   REQUIRE(std::memcmp(x2.data(), y.data(), sizeof(float) * y.size()) == 0);
   REQUIRE(std::memcmp(x1.data(), y_pinned.data(), sizeof(float) * y.size()) == 0);
   REQUIRE(std::memcmp(x1.data(), y.data(), sizeof(float) * y.size()) != 0);  // the pin matters
+
+  // Skinned bodies of one model share its skin; each pair moves its own way.
+  const Body box = skinned_box(8);
+  const Garment small = garment_of(make_grid(12, 12, 0.3f, 0.3f, 0.21f)),
+                large = garment_of(make_grid(16, 16, 0.3f, 0.3f, 0.21f));
+  Batch skinned({small, large, small}, {box, box, box}, batch_params());
+  REQUIRE(skinned.garment_tables() == 2);
+  REQUIRE(skinned.body_tables() == 1);
+  std::vector<std::unique_ptr<CpuVerlet>> singles;
+  for (const Garment* g : {&small, &large, &small}) singles.emplace_back(new CpuVerlet(*g, box, batch_params()));
+  for (int f = 1; f <= 6; ++f) {
+    const std::vector<std::vector<JointTransform>> joints{box_pose(f), box_pose(2 * f), box_pose(3 * f)};
+    skinned.step_skinned(joints);
+    for (int k = 0; k < 3; ++k) singles[static_cast<std::size_t>(k)]->step_skinned(joints[static_cast<std::size_t>(k)]);
+  }
+  for (int k = 0; k < 3; ++k) {
+    const MatrixX3f p = skinned[k].positions(), q = singles[static_cast<std::size_t>(k)]->positions();
+    REQUIRE(std::memcmp(p.data(), q.data(), sizeof(float) * q.size()) == 0);
+  }
+  const MatrixX3f p0 = skinned[0].positions(), p2 = skinned[2].positions();
+  REQUIRE(std::memcmp(p0.data(), p2.data(), sizeof(float) * p0.size()) != 0);  // other poses
 }
 
 TEST_CASE("cpu: batch input errors", "[sim][batch]") {

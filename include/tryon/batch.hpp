@@ -37,7 +37,7 @@ class BatchSimulator {
     instances_.reserve(garments.size());
     for (std::size_t i = 0; i < garments.size(); ++i) {
       try {
-        instances_.emplace_back(new Instance(garments[i], bodies[i], params, &backend_, &garment_tables_));
+        instances_.emplace_back(new Instance(garments[i], bodies[i], params, &backend_, &tables_));
       } catch (const InputError& e) {
         throw InputError("BatchSimulator: pair " + std::to_string(i) + ": " + e.what());
       }
@@ -56,11 +56,13 @@ class BatchSimulator {
   }
 
   int size() const { return static_cast<int>(instances_.size()); }
-  // The copies of garment tables (constraints, masses, attachments; see
-  // Simulator::ClothTables) the batch holds: pairs whose garments and
-  // parameters give the same tables share one, so a batch of one garment
-  // holds 1.
-  int garment_tables() const { return static_cast<int>(garment_tables_.size()); }
+  // The copies of garment tables (constraints, masses, attachments, tethers;
+  // Simulator::ClothTables) and of body tables (triangles, their
+  // neighbours, the skin; Simulator::BodyTables) the batch holds: pairs
+  // whose garments (bodies) give the same tables share one copy, so a batch
+  // of one garment on one body model holds 1 of each.
+  int garment_tables() const { return static_cast<int>(tables_.cloth.size()); }
+  int body_tables() const { return static_cast<int>(tables_.body.size()); }
   Instance& operator[](int i) { return *instances_.at(static_cast<std::size_t>(i)); }
   const Instance& operator[](int i) const { return *instances_.at(static_cast<std::size_t>(i)); }
   // Whether the batch runs as one launch a stage (else pair by pair).
@@ -243,7 +245,7 @@ class BatchSimulator {
   using Tree = typename Instance::BvhType;
 
   Backend backend_;  // shared by the pairs: declared first, destroyed last
-  std::vector<std::shared_ptr<const typename Instance::ClothTables>> garment_tables_;  // distinct, shared by the pairs
+  typename Instance::KnownTables tables_;  // the distinct tables, shared by the pairs
   std::vector<std::unique_ptr<Instance>> instances_;
   std::unique_ptr<typename Tree::BatchBuild> dbvh_builds_, sbvh_builds_;  // the fused path's rebuilds
   std::vector<int> input_offsets_, joint_offsets_;  // pair i's body vertices and joints in the packed inputs

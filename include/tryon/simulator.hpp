@@ -35,6 +35,7 @@
 #include <cstring>
 #include <memory>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -162,25 +163,35 @@ class Simulator {
       : Simulator(garment, body, params, &shared) {}
 
  private:
-  // The garment's tables that no frame writes (the constraints, the masses,
-  // the attachments, the tethers, the Jacobi tables), with the host vectors
-  // they were uploaded from. The pairs of a batch that wear the same garment
-  // with the same parameters share one copy (BatchSimulator): every pair
-  // then reads the same bytes, which a GPU keeps in its L2 cache once
-  // instead of once a pair, and the memory is taken once.
+  // Tables that no frame writes, with the host vectors they were uploaded
+  // from. The pairs of a batch whose tables are the same share one copy
+  // (BatchSimulator): every pair then reads the same bytes, which a GPU
+  // keeps in its L2 cache once instead of once a pair, and the memory is
+  // taken once.
+  template <class T>
+  struct Table {
+    std::vector<T> host;
+    Buffer<T> device;
+    const T* data() const { return device.data(); }
+    // Byte for byte: equal bytes are equal values (padding that differs
+    // only keeps two tables apart, which costs memory, not results).
+    bool same_as(const Table& o) const {
+      return host.size() == o.host.size() &&
+             (host.empty() || std::memcmp(host.data(), o.host.data(), host.size() * sizeof(T)) == 0);
+    }
+    void upload() { device.upload(host); }
+  };
+  // Whether every table of a equals b's. Tables: a struct of Table members
+  // with all(t) tying t's.
+  template <class Tables>
+  static bool same_tables(const Tables& a, const Tables& b) {
+    return std::apply([&](const auto&... x) {
+      return std::apply([&](const auto&... y) { return (x.same_as(y) && ...); }, Tables::all(b));
+    }, Tables::all(a));
+  }
+  // The garment's: the constraints, the masses, the attachments, the
+  // tethers, the Jacobi tables, the materials' stiffness.
   struct ClothTables {
-    template <class T>
-    struct Table {
-      std::vector<T> host;
-      Buffer<T> device;
-      const T* data() const { return device.data(); }
-      // Byte for byte: equal bytes are equal values (padding that differs
-      // only keeps two tables apart, which costs memory, not results).
-      bool same_as(const Table& o) const {
-        return host.size() == o.host.size() &&
-               (host.empty() || std::memcmp(host.data(), o.host.data(), host.size() * sizeof(T)) == 0);
-      }
-    };
     Table<PackedConstraint> constraints, jacobi_constraints;  // in colour order; in the Jacobi pass's order
     Table<DistanceConstraint> general, jacobi_general;        // those that are not pairs (PackedConstraint)
     Table<int> colour_offsets, vertex_constraint_offsets;
@@ -188,31 +199,46 @@ class Simulator {
     Table<float> inv_mass, type_stiffness, type_compliance;
     Table<Attachment> attach;
     Table<Tether> tethers;
-
-    template <class F>
-    void each(F&& f) {
-      f(constraints), f(jacobi_constraints), f(general), f(jacobi_general), f(colour_offsets);
-      f(vertex_constraint_offsets), f(vertex_constraints), f(inv_mass), f(type_stiffness), f(type_compliance);
-      f(attach), f(tethers);
-    }
-    bool same_as(const ClothTables& o) const {
-      return constraints.same_as(o.constraints) && jacobi_constraints.same_as(o.jacobi_constraints) &&
-             general.same_as(o.general) && jacobi_general.same_as(o.jacobi_general) &&
-             colour_offsets.same_as(o.colour_offsets) &&
-             vertex_constraint_offsets.same_as(o.vertex_constraint_offsets) &&
-             vertex_constraints.same_as(o.vertex_constraints) && inv_mass.same_as(o.inv_mass) &&
-             type_stiffness.same_as(o.type_stiffness) && type_compliance.same_as(o.type_compliance) &&
-             attach.same_as(o.attach) && tethers.same_as(o.tethers);
-    }
-    void upload() {
-      each([](auto& t) { t.device.upload(t.host); });
+    template <class Self>
+    static auto all(Self& t) {
+      return std::tie(t.constraints, t.jacobi_constraints, t.general, t.jacobi_general, t.colour_offsets,
+                      t.vertex_constraint_offsets, t.vertex_constraints, t.inv_mass, t.type_stiffness,
+                      t.type_compliance, t.attach, t.tethers);
     }
   };
+  // The body's: its triangles, their neighbours across each edge, each
+  // vertex's triangles (the normals' gather), the skin.
+  struct BodyTables {
+    Table<Tri> tris;
+    Table<int> edge_neighbor, vertex_offsets, vertex_corners;
+    Table<Vec3> skin_bind;
+    Table<SkinInfluence> skin_influences;
+    template <class Self>
+    static auto all(Self& t) {
+      return std::tie(t.tris, t.edge_neighbor, t.vertex_offsets, t.vertex_corners, t.skin_bind, t.skin_influences);
+    }
+  };
+  // A batch's tables so far.
+  struct KnownTables {
+    std::vector<std::shared_ptr<const ClothTables>> cloth;
+    std::vector<std::shared_ptr<const BodyTables>> body;
+  };
+  // An equal one of `known` (null: none), else `mine` uploaded and added.
+  template <class Tables>
+  static std::shared_ptr<const Tables> share(std::shared_ptr<Tables> mine,
+                                             std::vector<std::shared_ptr<const Tables>>* known) {
+    if (known)
+      for (const auto& t : *known)
+        if (same_tables(*t, *mine)) return t;
+    std::apply([](auto&... t) { (t.upload(), ...); }, Tables::all(*mine));
+    if (known) known->push_back(mine);
+    return mine;
+  }
 
-  // known: a batch's garment tables so far (BatchSimulator), or null. The
-  // simulator takes one that equals its own, else adds its own.
+  // known: a batch's tables so far (BatchSimulator), or null. The
+  // simulator takes those that equal its own, else adds its own.
   Simulator(const Garment& garment, const Body& body, const SimParams& params, Backend* shared,
-            std::vector<std::shared_ptr<const ClothTables>>* known = nullptr)
+            KnownTables* known = nullptr)
       : params_(params),
         owned_backend_(shared ? nullptr : new Backend()),
         backend_(shared ? shared : owned_backend_.get()),
@@ -241,14 +267,15 @@ class Simulator {
     num_vertices_ = static_cast<int>(start.size());
     num_body_vertices_ = static_cast<int>(body_vertices_host_.size());
     num_body_tris_ = static_cast<int>(body_tris.size());
+    auto body_tables = std::make_shared<BodyTables>();
     if (!body.skin.empty()) {
       validate_skin(body.skin, "body");
       if (static_cast<int>(body.skin.bind_vertices.size()) != num_body_vertices_)
         throw InputError("body: the skin has " + std::to_string(body.skin.bind_vertices.size()) +
                          " bind vertices, the body " + std::to_string(num_body_vertices_));
       num_joints_ = body.skin.num_joints;
-      skin_bind_.upload(body.skin.bind_vertices);
-      skin_influences_.upload(body.skin.influences);
+      body_tables->skin_bind.host = body.skin.bind_vertices;
+      body_tables->skin_influences.host = body.skin.influences;
       joints_.resize(num_joints_);
     }
 
@@ -316,18 +343,12 @@ class Simulator {
     tables->type_stiffness.host = std::move(stiffness);
     tables->type_compliance.host = std::move(compliance);
     tables->colour_offsets.host = topology_.colour_offsets;
-    if (known)
-      for (const auto& t : *known)
-        if (t->same_as(*tables)) tables_ = t;
-    if (!tables_) {
-      tables->upload();
-      tables_ = std::move(tables);
-      if (known) known->push_back(tables_);
-    }
-    body_tris_.upload(bt.tris);
-    edge_neighbor_.upload(bt.edge_neighbor);
-    vertex_offsets_.upload(bt.vertex_offsets);
-    vertex_corners_.upload(bt.vertex_corners);
+    tables_ = share(std::move(tables), known ? &known->cloth : nullptr);
+    body_tables->tris.host = bt.tris;
+    body_tables->edge_neighbor.host = bt.edge_neighbor;
+    body_tables->vertex_offsets.host = bt.vertex_offsets;
+    body_tables->vertex_corners.host = bt.vertex_corners;
+    body_tables_ = share(std::move(body_tables), known ? &known->body : nullptr);
     body_prev_.upload(body_vertices_host_);
     body_cur_.upload(body_vertices_host_);
     face_normals_.resize(num_body_tris_);
@@ -368,7 +389,7 @@ class Simulator {
     backend_->upload_async(joints_.data(), joints.data(), joints.size());
     backend_->copy(body_prev_.data(), body_cur_.data(), body_cur_.size());
     backend_->for_each(num_body_vertices_,
-                       SkinVertices{skin_bind_.data(), skin_influences_.data(), joints_.data(), body_cur_.data()});
+                       SkinVertices{body_tables_->skin_bind.data(), body_tables_->skin_influences.data(), joints_.data(), body_cur_.data()});
     advance();
   }
 
@@ -600,12 +621,12 @@ class Simulator {
 
   BodyPoseFrame body_pose_frame() {
     return BodyPoseFrame{
-        SweptBoxes{body_prev_.data(), body_cur_.data(), body_tris_.data(), params_.thickness, swept_boxes_.data()},
-        FaceNormals{body_cur_.data(), body_tris_.data(), face_normals_.data()},
-        VertexNormals{body_cur_.data(), body_tris_.data(), face_normals_.data(), vertex_offsets_.data(),
-                      vertex_corners_.data(), vertex_normals_.data()},
-        BodyTriangles{body_cur_.data(), body_tris_.data(), face_normals_.data(), vertex_normals_.data(),
-                      edge_neighbor_.data(), body_triangles_.data(), tri_boxes_.data()},
+        SweptBoxes{body_prev_.data(), body_cur_.data(), body_tables_->tris.data(), params_.thickness, swept_boxes_.data()},
+        FaceNormals{body_cur_.data(), body_tables_->tris.data(), face_normals_.data()},
+        VertexNormals{body_cur_.data(), body_tables_->tris.data(), face_normals_.data(), body_tables_->vertex_offsets.data(),
+                      body_tables_->vertex_corners.data(), vertex_normals_.data()},
+        BodyTriangles{body_cur_.data(), body_tables_->tris.data(), face_normals_.data(), vertex_normals_.data(),
+                      body_tables_->edge_neighbor.data(), body_triangles_.data(), tri_boxes_.data()},
         num_body_tris_,
         num_body_vertices_,
         params_.feature_points};
@@ -624,8 +645,8 @@ class Simulator {
     const float relaxation = params_.relaxation_in_effect();
     return ClothFrame<Integrator, View>{
         FeaturePoints<View>{x_.data(), x_prev_.data(), tables_->inv_mass.data(), body_prev_.data(), body_cur_.data(),
-                            body_tris_.data(), dbvh_.view(), params_.thickness, hit_.data()},
-        PlaceAttachments{tables_->attach.data(), body_cur_.data(), body_tris_.data(), face_normals_.data(),
+                            body_tables_->tris.data(), dbvh_.view(), params_.thickness, hit_.data()},
+        PlaceAttachments{tables_->attach.data(), body_cur_.data(), body_tables_->tris.data(), face_normals_.data(),
                          fixed_target_.data()},
         ContactCandidates<View>{x_.data(), x_prev_.data(), tables_->inv_mass.data(), tables_->attach.data(), fixed_target_.data(),
                                 body_view(), sbvh_.view(), params_.collision_radius, static_cast<float>(n),
@@ -661,7 +682,7 @@ class Simulator {
   // `joints`: where a batch puts this body's next pose, or its joints.
   FusedProgram fused_program(const Vec3* input, const JointTransform* joints) {
     return FusedProgram{NextPose{input, body_prev_.data(), body_cur_.data()},
-                        SkinNextPose{SkinVertices{skin_bind_.data(), skin_influences_.data(), joints, body_cur_.data()},
+                        SkinNextPose{SkinVertices{body_tables_->skin_bind.data(), body_tables_->skin_influences.data(), joints, body_cur_.data()},
                                      body_prev_.data()},
                         body_pose_frame(),
                         dbvh_.refit_program(swept_boxes_.data()), sbvh_.refit_program(tri_boxes_.data()),
@@ -724,12 +745,9 @@ class Simulator {
   std::shared_ptr<const ClothTables> tables_;  // this garment's, or an equal one's in a batch
   Buffer<float> scratch_;
   bool has_tethers_ = false;
-  Buffer<Tri> body_tris_;
   int num_joints_ = 0;
-  Buffer<Vec3> skin_bind_;
-  Buffer<SkinInfluence> skin_influences_;
   Buffer<JointTransform> joints_;
-  Buffer<int> edge_neighbor_, vertex_offsets_, vertex_corners_;
+  std::shared_ptr<const BodyTables> body_tables_;  // this body's, or an equal one's in a batch
   Buffer<Vec3> body_prev_, body_cur_, face_normals_, vertex_normals_;
   Buffer<BodyTriangle> body_triangles_;
   Buffer<Aabb> tri_boxes_, swept_boxes_;

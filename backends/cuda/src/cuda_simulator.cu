@@ -107,6 +107,10 @@ int BatchSimulator<I>::garment_tables() const {
   return impl_->batch.garment_tables();
 }
 template <class I>
+int BatchSimulator<I>::body_tables() const {
+  return impl_->batch.body_tables();
+}
+template <class I>
 bool BatchSimulator<I>::fused() const {
   return impl_->batch.fused();
 }

@@ -145,8 +145,10 @@ class BatchSimulator {
   BatchSimulator& operator=(const BatchSimulator&) = delete;
 
   int size() const;
-  // The copies of garment tables the batch holds (tryon::BatchSimulator::garment_tables).
+  // The copies of garment and of body tables the batch holds
+  // (tryon::BatchSimulator::garment_tables, body_tables).
   int garment_tables() const;
+  int body_tables() const;
   // Whether a frame of the batch is one launch a stage (else pair by pair).
   bool fused() const;
   // Tuning of the fused kernel (tryon::BatchSimulator::set_blocks_per_sm).
