@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
 # Run 50, one call (about 420 s; not run yet): the batch's shared garment
-# tables (46c2aca) against the code before them, and the batch split into
+# and body tables (8a59c5f) against the code before them, and the batch split into
 # parts.
 #  1. BM_CesiumBatch (1,056 CesiumMan walks, 2 blocks a multiprocessor, both
 #     solvers), medians of 3, in four processes taken in turn: the code
 #     before (.prebuilt/parts/bench_cuda on .prebuilt/batch's library,
-#     fe201df's) and after (.prebuilt/shared, 46c2aca's build), twice each.
+#     fe201df's) and after (.prebuilt/shared, 8a59c5f's build), twice each.
 #  2. BM_CesiumBatchParts with the new build.
 #  3. The new build's whole test_cuda plainly (its batch tests check that
 #     pairs 4 and 5 share pairs 0 and 1's tables), beside memcheck of two
