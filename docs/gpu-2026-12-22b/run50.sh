@@ -4,15 +4,15 @@
 # parts.
 #  1. BM_CesiumBatch (1,056 CesiumMan walks, 2 blocks a multiprocessor, both
 #     solvers), medians of 3, in four processes taken in turn: the code
-#     before (.prebuilt/parts/bench_cuda on .prebuilt/batch's library,
-#     fe201df's) and after (.prebuilt/shared, 8a59c5f's build), twice each.
+#     before (.prebuilt/batch, fe201df's build) and after (.prebuilt/shared,
+#     8a59c5f's build), twice each.
 #  2. BM_CesiumBatchParts with the new build.
 #  3. The new build's whole test_cuda plainly (its batch tests check that
 #     pairs 4 and 5 share pairs 0 and 1's tables), beside memcheck of two
 #     batch cases.
-# Run from the repository root with .prebuilt/batch, .prebuilt/parts,
-# .prebuilt/shared and .deps carried (make_prebuilt50.sh makes parts;
-# shared is build/'s library, test_cuda, test_cuda_backend and bench_cuda).
+# Run from the repository root with .prebuilt/batch, .prebuilt/shared and
+# .deps carried (shared is build/'s library, test_cuda, test_cuda_backend
+# and bench_cuda at 8a59c5f).
 # Logs in $OUT.
 set -u
 R=$(pwd -P) M=/work/main
@@ -31,7 +31,7 @@ bench() {  # LABEL LIBDIR BINARY FILTER
 }
 BATCH='BM_CesiumBatch/pairs:1056/blocks_per_sm:2/'
 for round in 1 2; do
-  bench old$round $OLD $R/.prebuilt/parts/bench_cuda "$BATCH"
+  bench old$round $OLD $OLD/bench_cuda "$BATCH"
   bench new$round $NEW $NEW/bench_cuda "$BATCH"
 done
 bench parts $NEW $NEW/bench_cuda 'BM_CesiumBatchParts'
