@@ -127,6 +127,24 @@ TEST_CASE("cpu: the LBVH and brute-force policies give the same simulation", "[s
   REQUIRE(std::memcmp(xa.data(), xb.data(), sizeof(float) * xa.size()) == 0);
 }
 
+// A fan of 100 triangles around one vertex: its 100 spokes must take 100
+// colours, more than one word of the colouring's bits a vertex holds.
+TEST_CASE("cpu: a vertex with more than 64 constraints gets one colour for each", "[sim]") {
+  std::vector<Vec3> v{{0.f, 0.f, 0.f}};
+  std::vector<Tri> t;
+  for (int i = 0; i < 100; ++i) v.push_back({std::cos(0.0628f * i), std::sin(0.0628f * i), 0.f});
+  for (int i = 0; i < 100; ++i) t.push_back({0, 1 + i, 1 + (i + 1) % 100});
+  const ClothTopology topo = build_cloth_topology(v, t, {}, 1.f, {});
+  REQUIRE(topo.colour_offsets.size() == 101);  // the greedy colouring's lower bound: the centre's 100 spokes
+  for (std::size_t c = 0; c + 1 < topo.colour_offsets.size(); ++c) {
+    std::vector<int> used(v.size(), 0);
+    for (int k = topo.colour_offsets[c]; k < topo.colour_offsets[c + 1]; ++k)
+      for (int u : topo.constraints[static_cast<std::size_t>(k)].v)
+        if (u >= 0) REQUIRE(used[static_cast<std::size_t>(u)]++ == 0);
+  }
+  REQUIRE(topo.colour_offsets.back() == static_cast<int>(topo.constraints.size()));
+}
+
 TEST_CASE("cpu: constraints from the topology - stretch shear bend seam", "[sim]") {
   // A 2 x 1 quad strip, each quad split along a diagonal: 7 quad sides
   // (stretch) and 2 diagonals (shear); 3 interior edges give 3 bends.

@@ -98,34 +98,46 @@ struct ClothTopology {
 // the lowest colour that none of its vertices has yet. Then a stable sort by
 // colour. The same input always gives the same colouring.
 inline void colour_constraints(ClothTopology& topo, int num_vertices) {
-  std::vector<std::vector<char>> used(num_vertices);  // used[v][c]: colour c touches v
+  // Bit c % 64 of used[v * words + c / 64]: colour c touches vertex v. One
+  // word a vertex holds 64 colours; a constraint that needs more adds one.
+  int words = 1;
+  std::vector<std::uint64_t> used(static_cast<std::size_t>(num_vertices), 0);
   std::vector<int> colour(topo.constraints.size());
   int colours = 0;
   for (std::size_t ci = 0; ci < topo.constraints.size(); ++ci) {
     const DistanceConstraint& k = topo.constraints[ci];
-    int c = 0;
-    for (;; ++c) {
-      bool free = true;
-      for (int s = 0; s < 4 && free; ++s)
-        if (k.v[s] >= 0 && static_cast<int>(used[k.v[s]].size()) > c && used[k.v[s]][c]) free = false;
-      if (free) break;
+    int c = -1;
+    for (int w = 0; w < words && c < 0; ++w) {
+      std::uint64_t taken = 0;
+      for (int s = 0; s < 4; ++s)
+        if (k.v[s] >= 0) taken |= used[static_cast<std::size_t>(k.v[s]) * words + w];
+      if (~taken != 0) {
+        c = 64 * w;
+        while ((taken >> (c % 64)) & 1) ++c;
+      }
+    }
+    if (c < 0) {  // every colour so far touches one of its vertices
+      c = 64 * words;
+      std::vector<std::uint64_t> wider(static_cast<std::size_t>(num_vertices) * (words + 1), 0);
+      for (int v = 0; v < num_vertices; ++v)
+        std::copy_n(used.begin() + static_cast<std::ptrdiff_t>(v) * words, words,
+                    wider.begin() + static_cast<std::ptrdiff_t>(v) * (words + 1));
+      used.swap(wider);
+      ++words;
     }
     for (int s = 0; s < 4; ++s)
-      if (k.v[s] >= 0) {
-        if (static_cast<int>(used[k.v[s]].size()) <= c) used[k.v[s]].resize(c + 1, 0);
-        used[k.v[s]][c] = 1;
-      }
+      if (k.v[s] >= 0) used[static_cast<std::size_t>(k.v[s]) * words + c / 64] |= std::uint64_t{1} << (c % 64);
     colour[ci] = c;
     colours = std::max(colours, c + 1);
   }
-  std::vector<DistanceConstraint> sorted;
-  sorted.reserve(topo.constraints.size());
-  topo.colour_offsets.assign(1, 0);
-  for (int c = 0; c < colours; ++c) {
-    for (std::size_t ci = 0; ci < topo.constraints.size(); ++ci)
-      if (colour[ci] == c) sorted.push_back(topo.constraints[ci]);
-    topo.colour_offsets.push_back(static_cast<int>(sorted.size()));
-  }
+  // A stable counting sort by colour.
+  topo.colour_offsets.assign(static_cast<std::size_t>(colours) + 1, 0);
+  for (int c : colour) ++topo.colour_offsets[static_cast<std::size_t>(c) + 1];
+  for (int c = 0; c < colours; ++c) topo.colour_offsets[c + 1] += topo.colour_offsets[c];
+  std::vector<int> next(topo.colour_offsets.begin(), topo.colour_offsets.end() - 1);
+  std::vector<DistanceConstraint> sorted(topo.constraints.size());
+  for (std::size_t ci = 0; ci < topo.constraints.size(); ++ci)
+    sorted[static_cast<std::size_t>(next[colour[ci]]++)] = topo.constraints[ci];
   topo.constraints.swap(sorted);
 }
 
