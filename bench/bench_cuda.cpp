@@ -241,6 +241,20 @@ static void BM_RumbaBatch(benchmark::State& state) {
 BENCHMARK(BM_RumbaBatch)->ArgNames({"pairs", "jacobi"})->Args({132, 0})->Args({132, 1})
     ->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(20);
 
+// Times a batch of CesiumMan walks: pair p walks 5 p frames ahead of pair 0.
+static void time_cesium_walks(benchmark::State& state, cuda::BatchSimulator<Verlet>& batch,
+                              const bench::RumbaCase& c, int pairs, int warm_up) {
+  std::vector<std::vector<std::vector<JointTransform>>> ring;
+  for (std::size_t k = 0; k < c.joints.size(); ++k) {
+    std::vector<std::vector<JointTransform>> v;
+    for (int p = 0; p < pairs; ++p) v.push_back(c.joints[(k + 5 * p) % c.joints.size()]);
+    ring.push_back(v);
+  }
+  time_batch(
+      state, batch, pairs, warm_up, [](std::size_t) {},
+      [&](std::size_t frame) { batch.step_skinned(ring[frame % ring.size()]); });
+}
+
 // range(0) pairs of CesiumMan (skinned glTF, 3,273 vertices) wearing a 7K
 // skirt (56 x 128 vertices): only the joint transforms go to the GPU each
 // frame (BatchSimulator::step_skinned), every body is skinned in its block.
@@ -256,15 +270,7 @@ static void BM_CesiumBatch(benchmark::State& state) {
     b->set_blocks_per_sm(blocks_per_sm);
     return b;
   });
-  std::vector<std::vector<std::vector<JointTransform>>> ring;
-  for (std::size_t k = 0; k < c.joints.size(); ++k) {
-    std::vector<std::vector<JointTransform>> v;
-    for (int p = 0; p < pairs; ++p) v.push_back(c.joints[(k + 5 * p) % c.joints.size()]);
-    ring.push_back(v);
-  }
-  time_batch(
-      state, batch, pairs, warm_up_frames(c.params), [](std::size_t) {},
-      [&](std::size_t frame) { batch.step_skinned(ring[frame % ring.size()]); });
+  time_cesium_walks(state, batch, c, pairs, warm_up_frames(c.params));
 }
 // Both solvers keep one position a vertex in shared memory (86 KB for the
 // 7K skirt): two blocks fit a multiprocessor.
@@ -301,15 +307,7 @@ static void BM_CesiumBatchParts(benchmark::State& state) {
     key = row;
   }
   cuda::BatchSimulator<Verlet>& batch = *cached_batch;
-  std::vector<std::vector<std::vector<JointTransform>>> ring;
-  for (std::size_t k = 0; k < c.joints.size(); ++k) {
-    std::vector<std::vector<JointTransform>> v;
-    for (int q = 0; q < pairs; ++q) v.push_back(c.joints[(k + 5 * q) % c.joints.size()]);
-    ring.push_back(v);
-  }
-  time_batch(
-      state, batch, pairs, warm_up_frames(p), [](std::size_t) {},
-      [&](std::size_t frame) { batch.step_skinned(ring[frame % ring.size()]); });
+  time_cesium_walks(state, batch, c, pairs, warm_up_frames(p));
 }
 BENCHMARK(BM_CesiumBatchParts)->ArgNames({"iterations", "refreshes", "feature_points"})
     ->Args({25, 2, 1})->Args({13, 2, 1})->Args({25, 0, 1})->Args({25, 2, 0})->Args({1, 0, 1})

@@ -42,6 +42,7 @@ class BatchSimulator {
         throw InputError("BatchSimulator: pair " + std::to_string(i) + ": " + e.what());
       }
     }
+    tables_.release_host();  // no pair compares them any more
     input_offsets_.push_back(0);
     joint_offsets_.push_back(0);
     for (const auto& s : instances_) {

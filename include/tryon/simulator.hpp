@@ -180,6 +180,7 @@ class Simulator {
              (host.empty() || std::memcmp(host.data(), o.host.data(), host.size() * sizeof(T)) == 0);
     }
     void upload() { device.upload(host); }
+    void release_host() { std::vector<T>().swap(host); }
   };
   // Whether every table of a equals b's. Tables: a struct of Table members
   // with all(t) tying t's.
@@ -218,20 +219,33 @@ class Simulator {
       return std::tie(t.tris, t.edge_neighbor, t.vertex_offsets, t.vertex_corners, t.skin_bind, t.skin_influences);
     }
   };
-  // A batch's tables so far.
+  // Frees the host copies, which only the comparisons read.
+  template <class Tables>
+  static void release_host(Tables& t) {
+    std::apply([](auto&... x) { (x.release_host(), ...); }, Tables::all(t));
+  }
+  // A batch's tables so far; release_host() once every pair is made.
   struct KnownTables {
-    std::vector<std::shared_ptr<const ClothTables>> cloth;
-    std::vector<std::shared_ptr<const BodyTables>> body;
+    std::vector<std::shared_ptr<ClothTables>> cloth;
+    std::vector<std::shared_ptr<BodyTables>> body;
+    void release_host() {
+      for (auto& t : cloth) Simulator::release_host(*t);
+      for (auto& t : body) Simulator::release_host(*t);
+    }
   };
-  // An equal one of `known` (null: none), else `mine` uploaded and added.
+  // An equal one of `known` (null: none), else `mine` uploaded and added
+  // (without `known`, nothing compares it: its host copies go at once).
   template <class Tables>
   static std::shared_ptr<const Tables> share(std::shared_ptr<Tables> mine,
-                                             std::vector<std::shared_ptr<const Tables>>* known) {
+                                             std::vector<std::shared_ptr<Tables>>* known) {
     if (known)
       for (const auto& t : *known)
         if (same_tables(*t, *mine)) return t;
     std::apply([](auto&... t) { (t.upload(), ...); }, Tables::all(*mine));
-    if (known) known->push_back(mine);
+    if (known)
+      known->push_back(mine);
+    else
+      release_host(*mine);
     return mine;
   }
 
