@@ -1,18 +1,18 @@
 #!/usr/bin/env bash
 # Run 50, one call (about 420 s; not run yet): the batch's shared garment
-# and body tables (8a59c5f) against the code before them, and the batch split into
+# and body tables (5ce8c87) against the code before them, and the batch split into
 # parts.
 #  1. BM_CesiumBatch (1,056 CesiumMan walks, 2 blocks a multiprocessor, both
 #     solvers), medians of 3, in four processes taken in turn: the code
 #     before (.prebuilt/batch, fe201df's build) and after (.prebuilt/shared,
-#     8a59c5f's build), twice each.
+#     5ce8c87's build), twice each.
 #  2. BM_CesiumBatchParts with the new build.
 #  3. The new build's whole test_cuda plainly (its batch tests check that
 #     pairs 4 and 5 share pairs 0 and 1's tables), beside memcheck of two
 #     batch cases.
 # Run from the repository root with .prebuilt/batch, .prebuilt/shared and
 # .deps carried (shared is build/'s library, test_cuda, test_cuda_backend
-# and bench_cuda at 8a59c5f).
+# and bench_cuda at 5ce8c87).
 # Logs in $OUT.
 set -u
 R=$(pwd -P) M=/work/main
