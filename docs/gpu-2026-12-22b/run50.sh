@@ -18,6 +18,9 @@ set -u
 R=$(pwd -P) M=/work/main
 [ -e $M ] || { mkdir -p /work && ln -s "$R" $M; }
 [ "$(cd $M && pwd -P)" = "$R" ] || { echo "run50: $M is not this tree"; exit 1; }
+# .prebuilt/batch may be built in a worktree at /tmp/old (fe201df), whose
+# binaries name /tmp/old/build/data and /tmp/old/examples/scenes.
+[ -e /tmp/old ] || ln -s $M /tmp/old
 mkdir -p /tmp/deps; for f in .deps/*.deb; do dpkg -x "$f" /tmp/deps; done
 [ -f $M/build/data/rumba/shell0.obj ] || cmake -DSRC=$M/data/cipc -DDEST=$M/build/data -P $M/cmake/unpack_scene.cmake > /dev/null || exit 1
 D=/tmp/deps/usr/lib/x86_64-linux-gnu OLD=$R/.prebuilt/batch NEW=$R/.prebuilt/shared
