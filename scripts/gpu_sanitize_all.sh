@@ -8,9 +8,10 @@
 #   TEST_CUDA, TEST_CUDA_BACKEND  the test binaries (default build-gpu/tests/;
 #       a build from elsewhere needs its libtryon_cuda.so on LD_LIBRARY_PATH)
 #   RACECHECK_KERNELS  substrings of the kernel names racecheck instruments
-#       (default "fused_kernel cub": the only kernels with shared memory, the
-#       one kind of memory racecheck checks; the shared_kernels step of
-#       scripts/gpu_fast.sh lists them)
+#       (default "fused_kernel cub for_each_chunks": the kernels with shared
+#       memory, the one kind of memory racecheck checks; the shared_kernels
+#       step of scripts/gpu_fast.sh lists them. The cluster kernel has none,
+#       and instrumented it runs a cluster-path case past any call's limit)
 #   JOBS (default 15), LIMIT (seconds a process, default 300), LONG_LIMIT
 #       (default 540) for the racecheck cases that match LONG (default the
 #       Gauss-Seidel batches, whose block kernel racecheck instruments);
@@ -32,7 +33,7 @@ LIMIT=${LIMIT:-300}
 LONG_LIMIT=${LONG_LIMIT:-540}
 TOTAL=${TOTAL:-560}
 LONG=${LONG:-batch equals single runs, Gauss-Seidel}
-RACECHECK_KERNELS=${RACECHECK_KERNELS:-fused_kernel cub}
+RACECHECK_KERNELS=${RACECHECK_KERNELS:-fused_kernel cub for_each_chunks}
 RACECHECK_MATCH=${RACECHECK_MATCH:-.}
 MEMCHECK_MATCH=${MEMCHECK_MATCH:-.}
 FIRST=${FIRST:-^$}

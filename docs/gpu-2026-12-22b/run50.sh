@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Run 50, one call (about 420 s; not run yet): the batch's shared garment
+# Run 50, one call (462 s on an H200 in run 50): the batch's shared garment
 # and body tables (5ce8c87) against the code before them, and the batch split into
 # parts.
 #  1. BM_CesiumBatch (1,056 CesiumMan walks, 2 blocks a multiprocessor, both

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Run 51, one call (about 560 s; not run yet): racecheck of the two
+# Run 51, one call (541 s on an H200; both cases stopped at 540 s): racecheck of the two
 # cluster-path cases that runs 48 and 49 stopped at their limits ("the fused
 # and multi-kernel paths agree", "a garment too large for a block"), alone,
 # on the new build (.prebuilt/shared), with the kernels that have shared
