@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# Makes what run53.sh (and run52.sh) carry, in /work/main at main (without
+# colour-weights.patch applied): .deps; .prebuilt/shared (main's library,
+# test_cuda, test_cuda_backend and bench_cuda, Release, sm_90, from build/);
+# .prebuilt/weights (the same with colour-weights.patch, built in a worktree
+# at /tmp/weights, whose binaries name /tmp/weights/build/data and
+# /tmp/weights/examples/scenes: run53.sh links /tmp/weights to the tree).
+# About 4 minutes on this 2-core machine.
+set -euo pipefail
+cd "$(git rev-parse --show-toplevel)"
+[ "$(pwd -P)" = /work/main ] || { echo "make_prebuilt53: run it in /work/main, not $(pwd -P)"; exit 1; }
+grep -qx /.prebuilt/ .git/info/exclude 2>/dev/null || echo /.prebuilt/ >> .git/info/exclude
+bash scripts/setup.sh
+bash scripts/fetch_gpu_deps.sh > /dev/null
+copy() {  # copy BUILD_DIR DEST
+  rm -rf "$2" && mkdir -p "$2"
+  cp "$1"/tests/test_cuda "$1"/tests/test_cuda_backend "$1"/bench/bench_cuda "$1"/backends/cuda/libtryon_cuda.so "$2"/
+}
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release > /dev/null
+cmake --build build -j2 --target test_cuda test_cuda_backend bench_cuda
+copy build .prebuilt/shared
+git worktree remove --force /tmp/weights 2>/dev/null || rm -rf /tmp/weights
+git worktree add --detach /tmp/weights HEAD
+git -C /tmp/weights apply "$(pwd)/docs/gpu-2026-12-24/colour-weights.patch"
+cmake -S /tmp/weights -B /tmp/weights/build -DCMAKE_BUILD_TYPE=Release > /dev/null
+cmake --build /tmp/weights/build -j2 --target test_cuda test_cuda_backend bench_cuda
+copy /tmp/weights/build .prebuilt/weights
+du -sh .prebuilt/shared .prebuilt/weights .deps
