@@ -12,6 +12,8 @@
 #  3. the patched build's whole test_cuda, and memcheck on its two
 #     Gauss-Seidel batch cases.
 # Merge the patch if its tests pass and no row is slower.
+# QUICK=1 (about 100 s): only the CesiumMan batch, one process a build, and
+# the patched build's test_cuda.
 # Run from the repository root, carrying .prebuilt/shared, .prebuilt/weights
 # and .deps (make_prebuilt53.sh makes them). Logs in $OUT (few files: the
 # device tool brings back a limited count).
@@ -34,6 +36,17 @@ bench() {  # LABEL LIBDIR FILTER LIMIT
 }
 BATCH='BM_CesiumBatch/pairs:1056/blocks_per_sm:2/jacobi:0|BM_RumbaBatch/pairs:132/jacobi:0'
 ROWS='BM_RumbaFrame/garment:[012]/fused:0/jacobi:0/threads:0/|BM_RumbaFrame/garment:0/fused:0/jacobi:1/threads:0/'
+export LD_LIBRARY_PATH=$NEW:$D
+if [ "${QUICK:-0}" = 1 ]; then
+  BATCH='BM_CesiumBatch/pairs:1056/blocks_per_sm:2/jacobi:0'
+  bench batch-main1 $MAIN "$BATCH" 60
+  bench batch-new1 $NEW "$BATCH" 60
+  timeout 60 $NEW/test_cuda > $L/test_cuda.log 2>&1
+  echo "test_cuda (weights): exit $?: $(tail -2 $L/test_cuda.log | tr '\n' ' ')"
+  echo "(all done at $(( $(date +%s) - start )) s)"
+  tar czf $OUT/logs.tgz -C $L .
+  exit 0
+fi
 bench batch-main1 $MAIN "$BATCH" 100
 bench batch-new1 $NEW "$BATCH" 100
 bench batch-new2 $NEW "$BATCH" 100
@@ -42,7 +55,6 @@ bench rows-main1 $MAIN "$ROWS" 60
 bench rows-new1 $NEW "$ROWS" 60
 bench rows-new2 $NEW "$ROWS" 60
 bench rows-main2 $MAIN "$ROWS" 60
-export LD_LIBRARY_PATH=$NEW:$D
 ( timeout 150 $NEW/test_cuda > $L/test_cuda.log 2>&1
   echo "test_cuda (weights): exit $?: $(tail -2 $L/test_cuda.log | tr '\n' ' ')" ) &
 for c in 'cuda: a batch equals single runs, Gauss-Seidel, 2 blocks a multiprocessor' \
