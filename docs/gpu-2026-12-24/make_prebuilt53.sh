@@ -5,7 +5,11 @@
 # .prebuilt/weights (the same with colour-weights.patch, built in a worktree
 # at /tmp/weights, whose binaries name /tmp/weights/build/data and
 # /tmp/weights/examples/scenes: run53.sh links /tmp/weights to the tree).
-# About 4 minutes on this 2-core machine.
+# With OLD=1 also .prebuilt/batch (fe201df, the code before the shared
+# tables, in a worktree at /tmp/old), which docs/gpu-2026-12-22b/run50.sh
+# compares with .prebuilt/shared. 2 min 40 s on this 2-core machine
+# without OLD. Each call carries only what it runs: the three builds and
+# .deps together are about 45 MB, with the tree over the 64 MiB limit.
 set -euo pipefail
 cd "$(git rev-parse --show-toplevel)"
 [ "$(pwd -P)" = /work/main ] || { echo "make_prebuilt53: run it in /work/main, not $(pwd -P)"; exit 1; }
@@ -25,4 +29,11 @@ git -C /tmp/weights apply "$(pwd)/docs/gpu-2026-12-24/colour-weights.patch"
 cmake -S /tmp/weights -B /tmp/weights/build -DCMAKE_BUILD_TYPE=Release > /dev/null
 cmake --build /tmp/weights/build -j2 --target test_cuda test_cuda_backend bench_cuda
 copy /tmp/weights/build .prebuilt/weights
-du -sh .prebuilt/shared .prebuilt/weights .deps
+if [ "${OLD:-0}" = 1 ]; then
+  git worktree remove --force /tmp/old 2>/dev/null || rm -rf /tmp/old
+  git worktree add --detach /tmp/old fe201df
+  cmake -S /tmp/old -B /tmp/old/build -DCMAKE_BUILD_TYPE=Release > /dev/null
+  cmake --build /tmp/old/build -j2 --target test_cuda test_cuda_backend bench_cuda
+  copy /tmp/old/build .prebuilt/batch
+fi
+du -sh .prebuilt/* .deps
