@@ -5,6 +5,8 @@
 # .prebuilt/weights (the same with colour-weights.patch, built in a worktree
 # at /tmp/weights, whose binaries name /tmp/weights/build/data and
 # /tmp/weights/examples/scenes: run53.sh links /tmp/weights to the tree).
+# With CLOCKS=1 also .prebuilt/clocks (stage-clocks.patch's library and
+# stage_clocks, for run54.sh; about 1 minute more).
 # With OLD=1 also .prebuilt/batch (fe201df, the code before the shared
 # tables, in a worktree at /tmp/old), which docs/gpu-2026-12-22b/run50.sh
 # compares with .prebuilt/shared. 2 min 40 s on this 2-core machine
@@ -29,6 +31,22 @@ git -C /tmp/weights apply "$(pwd)/docs/gpu-2026-12-24/colour-weights.patch"
 cmake -S /tmp/weights -B /tmp/weights/build -DCMAKE_BUILD_TYPE=Release > /dev/null
 cmake --build /tmp/weights/build -j2 --target test_cuda test_cuda_backend bench_cuda
 copy /tmp/weights/build .prebuilt/weights
+if [ "${CLOCKS:-0}" = 1 ]; then
+  # .prebuilt/clocks for run54.sh: the library with stage-clocks.patch and
+  # TRYON_CUDA_STAGE_CLOCKS, and stage_clocks.cpp linked against it.
+  git worktree remove --force /tmp/clocks 2>/dev/null || rm -rf /tmp/clocks
+  git worktree add --detach /tmp/clocks HEAD
+  git -C /tmp/clocks apply "$(pwd)/docs/gpu-2026-12-24/stage-clocks.patch"
+  cmake -S /tmp/clocks -B /tmp/clocks/build -DCMAKE_BUILD_TYPE=Release -DCMAKE_CUDA_FLAGS=-DTRYON_CUDA_STAGE_CLOCKS \
+    -DTRYON_BUILD_TESTS=OFF -DTRYON_BUILD_BENCH=OFF -DTRYON_BUILD_EXAMPLES=OFF > /dev/null
+  cmake --build /tmp/clocks/build -j2 --target tryon_cuda
+  rm -rf .prebuilt/clocks && mkdir -p .prebuilt/clocks
+  cp /tmp/clocks/build/backends/cuda/libtryon_cuda.so .prebuilt/clocks/
+  c++ -O2 -DNDEBUG -std=c++17 -fopenmp -DTRYON_CUDA_STAGE_CLOCKS -DTRYON_BENCH_DATA=\"/work/main/build/data\" \
+    -DTRYON_BENCH_SCENES=\"/work/main/examples/scenes\" -Ibench -I/tmp/clocks/backends/cuda/include -Iinclude \
+    -Ibackends/cpu/include -isystem /usr/include/eigen3 docs/gpu-2026-12-24/stage_clocks.cpp \
+    -o .prebuilt/clocks/stage_clocks .prebuilt/clocks/libtryon_cuda.so -ltinyobjloader -ltinygltf -lgomp -lpthread
+fi
 if [ "${OLD:-0}" = 1 ]; then
   git worktree remove --force /tmp/old 2>/dev/null || rm -rf /tmp/old
   git worktree add --detach /tmp/old fe201df
