@@ -10,8 +10,9 @@
 # With OLD=1 also .prebuilt/batch (fe201df, the code before the shared
 # tables, in a worktree at /tmp/old), which docs/gpu-2026-12-22b/run50.sh
 # compares with .prebuilt/shared. 2 min 40 s on this 2-core machine
-# without OLD. Each call carries only what it runs: the three builds and
-# .deps together are about 45 MB, with the tree over the 64 MiB limit.
+# without OLD. Each call carries only what it runs: every build and .deps
+# together (about 56 MB) with the tree (about 22 MB) are over the 64 MiB
+# a call may carry.
 set -euo pipefail
 cd "$(git rev-parse --show-toplevel)"
 [ "$(pwd -P)" = /work/main ] || { echo "make_prebuilt53: run it in /work/main, not $(pwd -P)"; exit 1; }
