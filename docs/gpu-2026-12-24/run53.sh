@@ -13,7 +13,8 @@
 #     Gauss-Seidel batch cases.
 # Merge the patch if its tests pass and no row is slower.
 # QUICK=1 (about 100 s): only the CesiumMan batch, one process a build, and
-# the patched build's test_cuda.
+# the patched build's test_cuda. ROUNDS=1: steps 1 and 2 with one process a
+# build (main, weights), about 300 s in all.
 # Run from the repository root, carrying .prebuilt/shared, .prebuilt/weights
 # and .deps (make_prebuilt53.sh makes them). Logs in $OUT (few files: the
 # device tool brings back a limited count).
@@ -49,12 +50,10 @@ if [ "${QUICK:-0}" = 1 ]; then
 fi
 bench batch-main1 $MAIN "$BATCH" 100
 bench batch-new1 $NEW "$BATCH" 100
-bench batch-new2 $NEW "$BATCH" 100
-bench batch-main2 $MAIN "$BATCH" 100
+[ "${ROUNDS:-2}" = 1 ] || { bench batch-new2 $NEW "$BATCH" 100; bench batch-main2 $MAIN "$BATCH" 100; }
 bench rows-main1 $MAIN "$ROWS" 60
 bench rows-new1 $NEW "$ROWS" 60
-bench rows-new2 $NEW "$ROWS" 60
-bench rows-main2 $MAIN "$ROWS" 60
+[ "${ROUNDS:-2}" = 1 ] || { bench rows-new2 $NEW "$ROWS" 60; bench rows-main2 $MAIN "$ROWS" 60; }
 ( timeout 150 $NEW/test_cuda > $L/test_cuda.log 2>&1
   echo "test_cuda (weights): exit $?: $(tail -2 $L/test_cuda.log | tr '\n' ' ')" ) &
 for c in 'cuda: a batch equals single runs, Gauss-Seidel, 2 blocks a multiprocessor' \
