@@ -99,6 +99,15 @@ static T& cached(std::map<long, std::unique_ptr<T>>& cache, long key, Make make)
   return *p;
 }
 
+// make() timed on the host, in seconds, into *seconds.
+template <class Make>
+static auto timed(double* seconds, Make make) {
+  const auto t0 = std::chrono::steady_clock::now();
+  auto* made = make();
+  *seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return made;
+}
+
 // Frames enough that each kind of frame (which trees it rebuilds) has run
 // twice, so that every graph is captured before the timing.
 static int warm_up_frames(const SimParams& p) { return 2 * std::max(p.dbvh_rebuild_interval, p.sbvh_rebuild_interval) + 2; }
@@ -225,9 +234,14 @@ static void BM_RumbaBatch(benchmark::State& state) {
   SimParams p = c.params;
   p.solver = state.range(1) ? Solver::jacobi : Solver::gauss_seidel;
   static std::map<long, std::unique_ptr<cuda::BatchSimulator<Verlet>>> batches;
-  auto& batch = cached(batches, 2 * pairs + state.range(1), [&] {
-    return new cuda::BatchSimulator<Verlet>(std::vector<Garment>(pairs, c.garment), std::vector<Body>(pairs, c.body), p);
+  static std::map<long, double> build_s;
+  const long key = 2 * pairs + state.range(1);
+  auto& batch = cached(batches, key, [&] {
+    return timed(&build_s[key], [&] {
+      return new cuda::BatchSimulator<Verlet>(std::vector<Garment>(pairs, c.garment), std::vector<Body>(pairs, c.body), p);
+    });
   });
+  state.counters["build_s"] = build_s[key];  // the batch's construction, on the host
   // Each pair dances its own part of the sequence; the poses of a frame are
   // gathered before its timing starts.
   std::vector<MatrixX3f> poses(pairs);
@@ -264,12 +278,16 @@ static void BM_CesiumBatch(benchmark::State& state) {
   SimParams p = c.params;
   p.solver = state.range(2) ? Solver::jacobi : Solver::gauss_seidel;
   static std::map<long, std::unique_ptr<cuda::BatchSimulator<Verlet>>> batches;
-  auto& batch = cached(batches, 8 * pairs + 2 * blocks_per_sm + state.range(2), [&] {
-    auto* b = new cuda::BatchSimulator<Verlet>(std::vector<Garment>(pairs, c.garment),
-                                               std::vector<Body>(pairs, c.body), p);
+  static std::map<long, double> build_s;
+  const long key = 8 * pairs + 2 * blocks_per_sm + state.range(2);
+  auto& batch = cached(batches, key, [&] {
+    auto* b = timed(&build_s[key], [&] {
+      return new cuda::BatchSimulator<Verlet>(std::vector<Garment>(pairs, c.garment), std::vector<Body>(pairs, c.body), p);
+    });
     b->set_blocks_per_sm(blocks_per_sm);
     return b;
   });
+  state.counters["build_s"] = build_s[key];  // the batch's construction, on the host
   time_cesium_walks(state, batch, c, pairs, warm_up_frames(c.params));
 }
 // Both solvers keep one position a vertex in shared memory (86 KB for the

@@ -239,6 +239,25 @@ TEST_CASE("cpu: a batch shares equal garment and body tables only", "[sim][batch
   const Batch two({a.garment, b.garment, a.garment}, {a.body, b.body, a.body}, SimParams{});
   REQUIRE(two.garment_tables() == 2);
   REQUIRE(two.body_tables() == 2);
+  // An equal garment is built once: its pairs share one topology.
+  REQUIRE(&two[0].topology() == &two[2].topology());
+  REQUIRE(&two[0].topology() != &two[1].topology());
+  REQUIRE(two[2].garment_report().non_manifold_edges == two[0].garment_report().non_manifold_edges);
+  // An equal garment is still checked against each pair's body: an
+  // attachment to a triangle that only the first pair's body has.
+  Garment attached = a.garment;
+  attached.attachments.push_back(Attachment{0, static_cast<int>(a.body.triangles.rows()), 1.f, 0.f, 0.f, 0.f});
+  REQUIRE(b.body.triangles.rows() > a.body.triangles.rows());
+  REQUIRE_THROWS_WITH(Batch({attached, attached}, {b.body, a.body}, SimParams{}),
+                      Catch::Contains("pair 1") && Catch::Contains("out of range"));
+  // Another start shape over the same rest shape: another garment, but the
+  // same tables.
+  Garment moved = a.garment;
+  moved.rest_positions = a.garment.positions;
+  moved.positions.col(2).array() += 0.001f;
+  const Batch same_tables({a.garment, moved}, {a.body, a.body}, SimParams{});
+  REQUIRE(same_tables.garment_tables() == 1);
+  REQUIRE(&same_tables[0].topology() != &same_tables[1].topology());
   Garment pinned = a.garment;
   pinned.pinned.push_back(0);
   REQUIRE(Batch({a.garment, pinned}, {a.body, a.body}, SimParams{}).garment_tables() == 2);

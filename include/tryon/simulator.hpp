@@ -122,6 +122,28 @@ inline std::vector<Tri> to_tris(const MatrixX3i& m) {
 }
 
 namespace sim_detail {
+// Byte for byte: equal bytes are equal values (padding that differs only
+// keeps two inputs or tables apart, which costs time or memory, not results).
+template <class T>
+bool same_bytes(const std::vector<T>& a, const std::vector<T>& b) {
+  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
+}
+template <class Scalar>
+bool same_bytes(const Eigen::Matrix<Scalar, Eigen::Dynamic, 3>& a, const Eigen::Matrix<Scalar, Eigen::Dynamic, 3>& b) {
+  return a.rows() == b.rows() &&
+         (a.size() == 0 || std::memcmp(a.data(), b.data(), static_cast<std::size_t>(a.size()) * sizeof(Scalar)) == 0);
+}
+inline bool same_input(const Garment& a, const Garment& b) {
+  return same_bytes(a.positions, b.positions) && same_bytes(a.triangles, b.triangles) &&
+         same_bytes(a.rest_positions, b.rest_positions) && same_bytes(a.stitches, b.stitches) &&
+         same_bytes(a.pinned, b.pinned) && same_bytes(a.attachments, b.attachments);
+}
+inline bool same_input(const Body& a, const Body& b) {
+  return same_bytes(a.rest_vertices, b.rest_vertices) && same_bytes(a.triangles, b.triangles) &&
+         same_bytes(a.skin.bind_vertices, b.skin.bind_vertices) && same_bytes(a.skin.influences, b.skin.influences) &&
+         a.skin.num_joints == b.skin.num_joints;
+}
+
 // Pushes vertices that start inside the body out to the thickness.
 template <class View>
 struct ResolveInside {
@@ -173,12 +195,7 @@ class Simulator {
     std::vector<T> host;
     Buffer<T> device;
     const T* data() const { return device.data(); }
-    // Byte for byte: equal bytes are equal values (padding that differs
-    // only keeps two tables apart, which costs memory, not results).
-    bool same_as(const Table& o) const {
-      return host.size() == o.host.size() &&
-             (host.empty() || std::memcmp(host.data(), o.host.data(), host.size() * sizeof(T)) == 0);
-    }
+    bool same_as(const Table& o) const { return sim_detail::same_bytes(host, o.host); }
     void upload() { device.upload(host); }
     void release_host() { std::vector<T>().swap(host); }
   };
@@ -224,13 +241,35 @@ class Simulator {
   static void release_host(Tables& t) {
     std::apply([](auto&... x) { (x.release_host(), ...); }, Tables::all(t));
   }
-  // A batch's tables so far; release_host() once every pair is made.
+  // What a pair's garment (body) made, for the later pairs given an equal one.
+  struct BuiltGarment {
+    Garment input;
+    MeshReport report;
+    std::shared_ptr<const ClothTopology> topology;
+    std::shared_ptr<const ClothTables> tables;
+  };
+  struct BuiltBody {
+    Body input;
+    MeshReport report;
+    std::shared_ptr<const BodyTables> tables;
+  };
+  // A batch's tables and inputs so far; release_host() once every pair is made.
   struct KnownTables {
     std::vector<std::shared_ptr<ClothTables>> cloth;
     std::vector<std::shared_ptr<BodyTables>> body;
+    std::vector<BuiltGarment> garments;
+    std::vector<BuiltBody> bodies;
+    template <class Built, class Input>
+    static const Built* find(const std::vector<Built>& built, const Input& input) {
+      for (const Built& b : built)
+        if (sim_detail::same_input(b.input, input)) return &b;
+      return nullptr;
+    }
     void release_host() {
       for (auto& t : cloth) Simulator::release_host(*t);
       for (auto& t : body) Simulator::release_host(*t);
+      garments.clear();
+      bodies.clear();
     }
   };
   // An equal one of `known` (null: none), else `mine` uploaded and added
@@ -249,6 +288,57 @@ class Simulator {
     return mine;
   }
 
+  // The garment's tables, from topology_ (built already) and the inputs it
+  // was built from.
+  std::shared_ptr<ClothTables> build_cloth_tables(const std::vector<Vec3>& rest, const std::vector<Tri>& tris,
+                                                  const std::vector<Stitch>& stitches, const std::vector<char>& fixed,
+                                                  std::vector<Attachment> attach) const {
+    auto tables = std::make_shared<ClothTables>();
+    if (has_tethers_) tables->tethers.host = build_tethers(rest, tris, stitches, fixed);
+    if (params_.solver == Solver::jacobi) {
+      // The first pass runs the constraints in jacobi_pass_order; the
+      // gather sums them in the order of the topology's.
+      JacobiTables jt = build_jacobi_tables(topology_->constraints, num_vertices_,
+                                            jacobi_pass_order(topology_->constraints));
+      tables->jacobi_constraints.host = std::move(jt.pass.packed);
+      tables->jacobi_general.host = std::move(jt.pass.general);
+      tables->vertex_constraint_offsets.host = std::move(jt.vertices.offsets);
+      tables->vertex_constraints.host = std::move(jt.vertices.constraints);
+    }
+    tables->attach.host = std::move(attach);
+    tables->inv_mass.host = topology_->inv_mass;
+    PackedConstraints packed = pack_constraints(topology_->constraints);
+    tables->constraints.host = std::move(packed.packed);
+    tables->general.host = std::move(packed.general);
+    const Material& m = params_.material;
+    // Indexed by ConstraintType.
+    std::vector<float> stiffness(kConstraintTypes), compliance(kConstraintTypes);
+    stiffness[kStretch] = m.stretch_stiffness;
+    stiffness[kShear] = m.shear_stiffness;
+    stiffness[kBend] = m.bend_stiffness;
+    stiffness[kSeam] = m.seam_stiffness;
+    compliance[kStretch] = m.stretch_compliance;
+    compliance[kShear] = m.shear_compliance;
+    compliance[kBend] = m.bend_compliance;
+    compliance[kSeam] = m.seam_compliance;
+    tables->type_stiffness.host = std::move(stiffness);
+    tables->type_compliance.host = std::move(compliance);
+    tables->colour_offsets.host = topology_->colour_offsets;
+    return tables;
+  }
+  // The body's tables: its topology and its skin.
+  std::shared_ptr<BodyTables> build_body_tables(const Body& body) const {
+    auto tables = std::make_shared<BodyTables>();
+    BodyTopology bt = build_body_topology(num_body_vertices_, to_tris(body.triangles));
+    tables->tris.host = std::move(bt.tris);
+    tables->edge_neighbor.host = std::move(bt.edge_neighbor);
+    tables->vertex_offsets.host = std::move(bt.vertex_offsets);
+    tables->vertex_corners.host = std::move(bt.vertex_corners);
+    tables->skin_bind.host = body.skin.bind_vertices;
+    tables->skin_influences.host = body.skin.influences;
+    return tables;
+  }
+
   // known: a batch's tables so far (BatchSimulator), or null. The
   // simulator takes those that equal its own, else adds its own.
   Simulator(const Garment& garment, const Body& body, const SimParams& params, Backend* shared,
@@ -264,34 +354,41 @@ class Simulator {
                        " backend runs a launch per stage (use automatic)");
     const std::vector<Vec3> start = to_vec3(garment.positions);
     const std::vector<Tri> tris = to_tris(garment.triangles);
-    garment_report_ = validate_mesh(start, tris, "garment");
-    std::vector<Vec3> rest = start;
-    if (garment.rest_positions.rows() > 0) {
-      if (garment.rest_positions.rows() != garment.positions.rows())
-        throw InputError("garment: the rest shape has " + std::to_string(garment.rest_positions.rows()) +
-                         " vertices, the start shape " + std::to_string(garment.positions.rows()));
-      rest = to_vec3(garment.rest_positions);
-      validate_mesh(rest, tris, "garment rest shape");
+    // A garment (body) equal to one an earlier pair of the batch was given
+    // makes the same reports, topology and tables: they are taken, not
+    // built again.
+    const BuiltGarment* same_garment = known ? known->find(known->garments, garment) : nullptr;
+    const BuiltBody* same_body = known ? known->find(known->bodies, body) : nullptr;
+    if (same_garment) {
+      garment_report_ = same_garment->report;
+    } else {
+      garment_report_ = validate_mesh(start, tris, "garment");
+      if (garment.rest_positions.rows() > 0) {
+        if (garment.rest_positions.rows() != garment.positions.rows())
+          throw InputError("garment: the rest shape has " + std::to_string(garment.rest_positions.rows()) +
+                           " vertices, the start shape " + std::to_string(garment.positions.rows()));
+        validate_mesh(to_vec3(garment.rest_positions), tris, "garment rest shape");
+      }
     }
     body_vertices_host_ = to_vec3(body.rest_vertices);
-    const std::vector<Tri> body_tris = to_tris(body.triangles);
-    // An empty body (no vertices, no triangles) is allowed: the cloth then only falls.
-    if (!body_vertices_host_.empty() || !body_tris.empty())
-      body_report_ = validate_mesh(body_vertices_host_, body_tris, "body");
     num_vertices_ = static_cast<int>(start.size());
     num_body_vertices_ = static_cast<int>(body_vertices_host_.size());
-    num_body_tris_ = static_cast<int>(body_tris.size());
-    auto body_tables = std::make_shared<BodyTables>();
-    if (!body.skin.empty()) {
-      validate_skin(body.skin, "body");
-      if (static_cast<int>(body.skin.bind_vertices.size()) != num_body_vertices_)
-        throw InputError("body: the skin has " + std::to_string(body.skin.bind_vertices.size()) +
-                         " bind vertices, the body " + std::to_string(num_body_vertices_));
-      num_joints_ = body.skin.num_joints;
-      body_tables->skin_bind.host = body.skin.bind_vertices;
-      body_tables->skin_influences.host = body.skin.influences;
-      joints_.resize(num_joints_);
+    num_body_tris_ = static_cast<int>(body.triangles.rows());
+    if (same_body) {
+      body_report_ = same_body->report;
+    } else {
+      // An empty body (no vertices, no triangles) is allowed: the cloth then only falls.
+      if (num_body_vertices_ > 0 || num_body_tris_ > 0)
+        body_report_ = validate_mesh(body_vertices_host_, to_tris(body.triangles), "body");
+      if (!body.skin.empty()) {
+        validate_skin(body.skin, "body");
+        if (static_cast<int>(body.skin.bind_vertices.size()) != num_body_vertices_)
+          throw InputError("body: the skin has " + std::to_string(body.skin.bind_vertices.size()) +
+                           " bind vertices, the body " + std::to_string(num_body_vertices_));
+      }
     }
+    num_joints_ = body.skin.empty() ? 0 : body.skin.num_joints;
+    if (num_joints_ > 0) joints_.resize(num_joints_);
 
     // Fixed vertices: pins keep their start position, attachments follow the body.
     std::vector<char> fixed(num_vertices_, 0);
@@ -309,15 +406,28 @@ class Simulator {
       fixed[a.vertex] = 1;
       attach[a.vertex] = a;
     }
-    topology_ = build_cloth_topology(rest, tris, garment.stitches, params_.material.density, fixed);
-    const BodyTopology bt = build_body_topology(num_body_vertices_, body_tris);
-    auto tables = std::make_shared<ClothTables>();
     has_tethers_ = params_.long_range_attachments &&
                    std::find(fixed.begin(), fixed.end(), 1) != fixed.end();
-    if (has_tethers_) tables->tethers.host = build_tethers(rest, tris, garment.stitches, fixed);
-
+    if (same_garment) {
+      topology_ = same_garment->topology;
+      tables_ = same_garment->tables;
+    } else {
+      const std::vector<Vec3> rest = garment.rest_positions.rows() > 0 ? to_vec3(garment.rest_positions) : start;
+      topology_ = std::make_shared<const ClothTopology>(
+          build_cloth_topology(rest, tris, garment.stitches, params_.material.density, fixed));
+      tables_ = share(build_cloth_tables(rest, tris, garment.stitches, fixed, std::move(attach)),
+                      known ? &known->cloth : nullptr);
+      if (known) known->garments.push_back({garment, garment_report_, topology_, tables_});
+    }
+    if (same_body) {
+      body_tables_ = same_body->tables;
+    } else {
+      body_tables_ = share(build_body_tables(body), known ? &known->body : nullptr);
+      if (known) known->bodies.push_back({body, body_report_, body_tables_});
+    }
     x_.upload(start);
     x_prev_.upload(start);
+    fixed_target_.upload(start);  // pins stay where they start
     if (params_.face_collisions) {
       const FaceSamples fs = build_face_samples(tris, num_vertices_);
       face_samples_.upload(fs.samples);
@@ -326,43 +436,9 @@ class Simulator {
       face_push_.resize(fs.samples.size());
     }
     if (params_.solver == Solver::jacobi) {
-      // The first pass runs the constraints in jacobi_pass_order; the
-      // gather sums them in the order of the topology's.
-      JacobiTables jt = build_jacobi_tables(topology_.constraints, num_vertices_,
-                                            jacobi_pass_order(topology_.constraints));
-      tables->jacobi_constraints.host = std::move(jt.pass.packed);
-      tables->jacobi_general.host = std::move(jt.pass.general);
-      tables->vertex_constraint_offsets.host = std::move(jt.vertices.offsets);
-      tables->vertex_constraints.host = std::move(jt.vertices.constraints);
-      jacobi_steps_.resize(topology_.constraints.size());
+      jacobi_steps_.resize(topology_->constraints.size());
       jacobi_predicted_.resize(num_vertices_);
     }
-    fixed_target_.upload(start);  // pins stay where they start
-    tables->attach.host = std::move(attach);
-    tables->inv_mass.host = topology_.inv_mass;
-    PackedConstraints packed = pack_constraints(topology_.constraints);
-    tables->constraints.host = std::move(packed.packed);
-    tables->general.host = std::move(packed.general);
-    const Material& m = params_.material;
-    // Indexed by ConstraintType.
-    std::vector<float> stiffness(kConstraintTypes), compliance(kConstraintTypes);
-    stiffness[kStretch] = m.stretch_stiffness;
-    stiffness[kShear] = m.shear_stiffness;
-    stiffness[kBend] = m.bend_stiffness;
-    stiffness[kSeam] = m.seam_stiffness;
-    compliance[kStretch] = m.stretch_compliance;
-    compliance[kShear] = m.shear_compliance;
-    compliance[kBend] = m.bend_compliance;
-    compliance[kSeam] = m.seam_compliance;
-    tables->type_stiffness.host = std::move(stiffness);
-    tables->type_compliance.host = std::move(compliance);
-    tables->colour_offsets.host = topology_.colour_offsets;
-    tables_ = share(std::move(tables), known ? &known->cloth : nullptr);
-    body_tables->tris.host = bt.tris;
-    body_tables->edge_neighbor.host = bt.edge_neighbor;
-    body_tables->vertex_offsets.host = bt.vertex_offsets;
-    body_tables->vertex_corners.host = bt.vertex_corners;
-    body_tables_ = share(std::move(body_tables), known ? &known->body : nullptr);
     body_prev_.upload(body_vertices_host_);
     body_cur_.upload(body_vertices_host_);
     face_normals_.resize(num_body_tris_);
@@ -375,7 +451,7 @@ class Simulator {
     candidate_.resize(num_vertices_);
     flags_.resize(num_vertices_);
     counters_.resize(4);
-    scratch_.resize(std::max<std::size_t>(num_vertices_, topology_.constraints.size()));
+    scratch_.resize(std::max<std::size_t>(num_vertices_, topology_->constraints.size()));
 
     backend_->fill(candidate_.data(), candidate_.size(), -1);
     // Both trees exist from here on (the D-BVH over the rest pose, not yet
@@ -467,7 +543,7 @@ class Simulator {
             if (params_.feature_points) update_tree(dbvh_, r.dbvh, swept_boxes_.data());
             backend_->record(events_[kDbvhDone]);
             if (!fused_) {  // else the fused kernel drives the cloth itself
-              LaunchExec<Backend> ex{*backend_, topology_.colour_offsets, flags_.data()};
+              LaunchExec<Backend> ex{*backend_, topology_->colour_offsets, flags_.data()};
               cloth_frame().drive(ex);
             }
             backend_->record(events_[kDriveDone]);
@@ -501,7 +577,7 @@ class Simulator {
         return;
       }
     }
-    LaunchExec<Backend> ex{*backend_, topology_.colour_offsets, flags_.data()};
+    LaunchExec<Backend> ex{*backend_, topology_->colour_offsets, flags_.data()};
     cloth_frame().solve(ex);
   }
 
@@ -545,7 +621,7 @@ class Simulator {
   const float* positions_view() const { return reinterpret_cast<const float*>(x_.data()); }
   int num_vertices() const { return num_vertices_; }
   int frame() const { return frame_; }
-  const ClothTopology& topology() const { return topology_; }
+  const ClothTopology& topology() const { return *topology_; }
   // What the input checks allowed but found (zero-area triangles, non-manifold edges).
   const MeshReport& garment_report() const { return garment_report_; }
   const MeshReport& body_report() const { return body_report_; }
@@ -582,7 +658,7 @@ class Simulator {
       }
     }
     q.mean_depth = q.inside ? depth_sum / q.inside : 0.0;
-    const std::size_t nc = topology_.constraints.size();
+    const std::size_t nc = topology_->constraints.size();
     backend_->for_each(nc, ConstraintStrain{x_.data(), tables_->constraints.data(), scratch_.data()});
     std::vector<float> strain = scratch_.to_host();
     double sum = 0;
@@ -608,14 +684,14 @@ class Simulator {
     backend_->for_each(nc, ConstraintGap{x_.data(), tables_->constraints.data(), tables_->general.data(), scratch_.data()});
     const std::vector<float> gap = scratch_.to_host();
     for (std::size_t c = 0; c < nc; ++c)
-      if (topology_.constraints[c].type == kSeam) q.max_seam_gap = std::max(q.max_seam_gap, static_cast<double>(gap[c]));
+      if (topology_->constraints[c].type == kSeam) q.max_seam_gap = std::max(q.max_seam_gap, static_cast<double>(gap[c]));
     const std::vector<Vec3> x = x_.to_host(), xp = x_prev_.to_host();
     const double h = params_.frame_dt / params_.iterations;
     for (int i = 0; i < num_vertices_; ++i) {
       if (!is_finite(x[i])) q.finite = false;
-      if (topology_.inv_mass[i] > 0.f) {
+      if (topology_->inv_mass[i] > 0.f) {
         const double v2 = length_squared(x[i] - xp[i]) / (h * h);
-        q.kinetic_energy += 0.5 * v2 / topology_.inv_mass[i];
+        q.kinetic_energy += 0.5 * v2 / topology_->inv_mass[i];
         q.max_speed = std::max(q.max_speed, std::sqrt(v2));
       }
     }
@@ -677,9 +753,9 @@ class Simulator {
                                   relaxation, finish},
         tables_->colour_offsets.data(),
         counters_.data(),
-        static_cast<int>(topology_.colour_offsets.size()) - 1,
+        static_cast<int>(topology_->colour_offsets.size()) - 1,
         num_vertices_,
-        static_cast<int>(topology_.constraints.size()),
+        static_cast<int>(topology_->constraints.size()),
         n,
         refreshes,
         refreshes > 0 ? (n - 1 + refreshes - 1) / refreshes : 1,
@@ -727,7 +803,7 @@ class Simulator {
     const std::vector<float> d = signed_distances();
     int inside = 0, first = -1;
     for (int i = 0; i < num_vertices_; ++i)
-      if (d[i] < 0.f && topology_.inv_mass[i] > 0.f) {
+      if (d[i] < 0.f && topology_->inv_mass[i] > 0.f) {
         if (first < 0) first = i;
         ++inside;
       }
@@ -743,7 +819,7 @@ class Simulator {
   BvhType dbvh_, sbvh_;
   int num_vertices_ = 0, num_body_vertices_ = 0, num_body_tris_ = 0;
   int frame_ = 0;
-  ClothTopology topology_;
+  std::shared_ptr<const ClothTopology> topology_;  // this garment's, or an equal one's in a batch
   MeshReport garment_report_, body_report_;
   std::vector<Vec3> body_vertices_host_;
   Buffer<Vec3> x_, x_prev_, fixed_target_;
