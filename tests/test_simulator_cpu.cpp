@@ -248,7 +248,10 @@ TEST_CASE("cpu: a batch shares equal garment and body tables only", "[sim][batch
   Garment attached = a.garment;
   attached.attachments.push_back(Attachment{0, static_cast<int>(a.body.triangles.rows()), 1.f, 0.f, 0.f, 0.f});
   REQUIRE(b.body.triangles.rows() > a.body.triangles.rows());
-  REQUIRE_THROWS_WITH(Batch({attached, attached}, {b.body, a.body}, SimParams{}),
+  SimParams pushed_out;  // the larger sphere takes in a's grid at the start
+  pushed_out.resolve_initial_penetration = true;
+  REQUIRE_NOTHROW(Batch({attached}, {b.body}, pushed_out));
+  REQUIRE_THROWS_WITH(Batch({attached, attached}, {b.body, a.body}, pushed_out),
                       Catch::Contains("pair 1") && Catch::Contains("out of range"));
   // Another start shape over the same rest shape: another garment, but the
   // same tables.
