@@ -4,9 +4,12 @@
 // 10: the default, refit in between).
 #include <benchmark/benchmark.h>
 
+#include <chrono>
+
 #include "bench_common.hpp"
 #include "bench_rumba.hpp"
 #include "tryon/backends/cpu.hpp"
+#include "tryon/batch.hpp"
 
 using namespace tryon;
 
@@ -38,6 +41,37 @@ static void BM_CpuRumbaFrame(benchmark::State& state) {
   state.counters["vertices"] = sim.num_vertices();
 }
 BENCHMARK(BM_CpuRumbaFrame)->ArgNames({"garment", "jacobi"})->Args({0, 0})->Args({0, 1})->Args({1, 0})->Args({1, 1})
+    ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+
+// Making a BatchSimulator of range(0) CesiumMan walks with the 7K skirt on
+// the CPU backend. range(1) = 0: every pair is given the same garment, which
+// is checked and built once; 1: each pair's start shape is moved by its own
+// few micrometres over the same rest shape, so that every pair builds its
+// garment's topology and tables (which then equal the first pair's, and
+// are shared): the ratio of the rows is what the reuse of equal inputs saves.
+static void BM_CpuBatchBuild(benchmark::State& state) {
+  static const bench::RumbaCase c = bench::cesium_skirt(56, 128, 2);
+  const int pairs = static_cast<int>(state.range(0));
+  std::vector<Garment> garments(static_cast<std::size_t>(pairs), c.garment);
+  if (state.range(1))
+    for (int k = 0; k < pairs; ++k) {
+      Garment& g = garments[static_cast<std::size_t>(k)];
+      g.rest_positions = c.garment.positions;
+      g.positions.col(1).array() += 1e-6f * static_cast<float>(k);
+    }
+  const std::vector<Body> bodies(static_cast<std::size_t>(pairs), c.body);
+  int tables = 0;
+  double ms = 0.0;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    BatchSimulator<CpuBackend, Verlet> batch(garments, bodies, c.params);
+    ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    tables = batch.garment_tables();
+  }
+  state.counters["garment_tables"] = tables;
+  state.counters["ms_per_pair"] = ms / (static_cast<double>(state.iterations()) * pairs);  // the constructor alone
+}
+BENCHMARK(BM_CpuBatchBuild)->ArgNames({"pairs", "distinct"})->Args({64, 0})->Args({64, 1})
     ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 
 BENCHMARK_MAIN();
