@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Run 57 (about 30 s): the whole test_cuda of main with a garment (body)
-# equal to an earlier pair's built once (321830a), from .prebuilt/head
+# Run 57 (about 30 s): the whole test_cuda of main since 321830a, where a
+# garment (body) equal to an earlier pair's is built once and a batch's
+# distinct garments are built on the host's threads. From .prebuilt/head
 # (build/'s test_cuda and libtryon_cuda.so). Carry .prebuilt/head and .deps.
 set -u
 R=$(pwd -P) M=/work/main

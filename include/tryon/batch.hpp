@@ -12,6 +12,7 @@
 // garment too large for a block) each pair runs its own frame in turn.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <exception>
 #include <memory>
@@ -34,6 +35,7 @@ class BatchSimulator {
       throw InputError("BatchSimulator: " + std::to_string(garments.size()) + " garments for " +
                        std::to_string(bodies.size()) + " bodies (one body a garment)");
     if (garments.empty()) throw InputError("BatchSimulator: an empty batch");
+    build_distinct_garments(garments, params);
     instances_.reserve(garments.size());
     for (std::size_t i = 0; i < garments.size(); ++i) {
       try {
@@ -187,6 +189,38 @@ class BatchSimulator {
     if (instances_.front()->params_.feature_points)
       dbvh_builds_.reset(new typename Tree::BatchBuild(backend_, dbvh, swept, counts));
     sbvh_builds_.reset(new typename Tree::BatchBuild(backend_, sbvh, tris, counts));
+  }
+
+  // Each distinct garment's host work (its checks, topology and tables), on
+  // the host's threads, before the pairs are made one by one; a garment that
+  // fails a check is left to its first pair, which throws the error with the
+  // pair's index.
+  void build_distinct_garments(const std::vector<Garment>& garments, const SimParams& params) {
+    try {
+      params.validate();
+    } catch (const InputError&) {
+      return;  // the first pair says so
+    }
+    std::vector<const Garment*> distinct;
+    for (const Garment& g : garments)
+      if (std::none_of(distinct.begin(), distinct.end(), [&](const Garment* d) { return sim_detail::same_input(*d, g); }))
+        distinct.push_back(&g);
+    if (distinct.size() < 2) return;  // one garment: its first pair builds it
+    using Built = typename Instance::BuiltGarment;
+    std::vector<Built> built(distinct.size());
+    std::vector<char> ok(distinct.size(), 0);
+    const std::int64_t n = static_cast<std::int64_t>(distinct.size());
+#pragma omp parallel for schedule(dynamic, 1)
+    for (std::int64_t i = 0; i < n; ++i) {
+      try {
+        built[i] = Instance::build_garment(*distinct[i], params);
+        built[i].input = *distinct[i];
+        ok[i] = 1;
+      } catch (...) {  // the pair builds it again and throws
+      }
+    }
+    for (std::size_t i = 0; i < built.size(); ++i)
+      if (ok[i]) tables_.garments.push_back(std::move(built[i]));
   }
 
   // f(i) for every pair, on the host's threads; the error of the lowest

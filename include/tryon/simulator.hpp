@@ -241,12 +241,16 @@ class Simulator {
   static void release_host(Tables& t) {
     std::apply([](auto&... x) { (x.release_host(), ...); }, Tables::all(t));
   }
-  // What a pair's garment (body) made, for the later pairs given an equal one.
+  // What a garment makes whatever the body it is worn on: its report,
+  // topology and tables (build_garment). In a batch, kept for the later
+  // pairs given an equal garment (`input`).
   struct BuiltGarment {
     Garment input;
     MeshReport report;
+    bool has_tethers = false;
     std::shared_ptr<const ClothTopology> topology;
-    std::shared_ptr<const ClothTables> tables;
+    std::shared_ptr<ClothTables> unshared;      // built on the host, not yet shared or uploaded
+    std::shared_ptr<const ClothTables> tables;  // once a pair has shared (or uploaded) them
   };
   struct BuiltBody {
     Body input;
@@ -260,8 +264,8 @@ class Simulator {
     std::vector<BuiltGarment> garments;
     std::vector<BuiltBody> bodies;
     template <class Built, class Input>
-    static const Built* find(const std::vector<Built>& built, const Input& input) {
-      for (const Built& b : built)
+    static Built* find(std::vector<Built>& built, const Input& input) {
+      for (Built& b : built)
         if (sim_detail::same_input(b.input, input)) return &b;
       return nullptr;
     }
@@ -288,29 +292,57 @@ class Simulator {
     return mine;
   }
 
-  // The garment's tables, from topology_ (built already) and the inputs it
-  // was built from.
-  std::shared_ptr<ClothTables> build_cloth_tables(const std::vector<Vec3>& rest, const std::vector<Tri>& tris,
-                                                  const std::vector<Stitch>& stitches, const std::vector<char>& fixed,
-                                                  std::vector<Attachment> attach) const {
+  // The checks of a garment that need no body, and what it builds: its
+  // report, topology and tables (not uploaded). Host work only, so a batch
+  // runs it for its distinct garments at once (BatchSimulator).
+  static BuiltGarment build_garment(const Garment& garment, const SimParams& params) {
+    BuiltGarment b;
+    const std::vector<Vec3> start = to_vec3(garment.positions);
+    const std::vector<Tri> tris = to_tris(garment.triangles);
+    b.report = validate_mesh(start, tris, "garment");
+    std::vector<Vec3> rest = start;
+    if (garment.rest_positions.rows() > 0) {
+      if (garment.rest_positions.rows() != garment.positions.rows())
+        throw InputError("garment: the rest shape has " + std::to_string(garment.rest_positions.rows()) +
+                         " vertices, the start shape " + std::to_string(garment.positions.rows()));
+      rest = to_vec3(garment.rest_positions);
+      validate_mesh(rest, tris, "garment rest shape");
+    }
+    const int n = static_cast<int>(start.size());
+    // Fixed vertices: pins keep their start position, attachments follow the
+    // body (whose triangles the simulator checks the attachments against).
+    std::vector<char> fixed(n, 0);
+    std::vector<Attachment> attach(n, Attachment{-1, -1, 0.f, 0.f, 0.f, 0.f});
+    for (int v : garment.pinned) {
+      if (v < 0 || v >= n) throw InputError("garment: pinned vertex " + std::to_string(v) + " out of range");
+      fixed[v] = 1;
+    }
+    for (const Attachment& a : garment.attachments) {
+      if (a.vertex < 0 || a.vertex >= n)
+        throw InputError("garment: attached vertex " + std::to_string(a.vertex) + " out of range");
+      fixed[a.vertex] = 1;
+      attach[a.vertex] = a;
+    }
+    b.has_tethers = params.long_range_attachments && std::find(fixed.begin(), fixed.end(), 1) != fixed.end();
+    auto topology = std::make_shared<ClothTopology>(
+        build_cloth_topology(rest, tris, garment.stitches, params.material.density, fixed));
     auto tables = std::make_shared<ClothTables>();
-    if (has_tethers_) tables->tethers.host = build_tethers(rest, tris, stitches, fixed);
-    if (params_.solver == Solver::jacobi) {
+    if (b.has_tethers) tables->tethers.host = build_tethers(rest, tris, garment.stitches, fixed);
+    if (params.solver == Solver::jacobi) {
       // The first pass runs the constraints in jacobi_pass_order; the
       // gather sums them in the order of the topology's.
-      JacobiTables jt = build_jacobi_tables(topology_->constraints, num_vertices_,
-                                            jacobi_pass_order(topology_->constraints));
+      JacobiTables jt = build_jacobi_tables(topology->constraints, n, jacobi_pass_order(topology->constraints));
       tables->jacobi_constraints.host = std::move(jt.pass.packed);
       tables->jacobi_general.host = std::move(jt.pass.general);
       tables->vertex_constraint_offsets.host = std::move(jt.vertices.offsets);
       tables->vertex_constraints.host = std::move(jt.vertices.constraints);
     }
     tables->attach.host = std::move(attach);
-    tables->inv_mass.host = topology_->inv_mass;
-    PackedConstraints packed = pack_constraints(topology_->constraints);
+    tables->inv_mass.host = topology->inv_mass;
+    PackedConstraints packed = pack_constraints(topology->constraints);
     tables->constraints.host = std::move(packed.packed);
     tables->general.host = std::move(packed.general);
-    const Material& m = params_.material;
+    const Material& m = params.material;
     // Indexed by ConstraintType.
     std::vector<float> stiffness(kConstraintTypes), compliance(kConstraintTypes);
     stiffness[kStretch] = m.stretch_stiffness;
@@ -323,8 +355,10 @@ class Simulator {
     compliance[kSeam] = m.seam_compliance;
     tables->type_stiffness.host = std::move(stiffness);
     tables->type_compliance.host = std::move(compliance);
-    tables->colour_offsets.host = topology_->colour_offsets;
-    return tables;
+    tables->colour_offsets.host = topology->colour_offsets;
+    b.topology = std::move(topology);
+    b.unshared = std::move(tables);
+    return b;
   }
   // The body's tables: its topology and its skin.
   std::shared_ptr<BodyTables> build_body_tables(const Body& body) const {
@@ -354,22 +388,17 @@ class Simulator {
                        " backend runs a launch per stage (use automatic)");
     const std::vector<Vec3> start = to_vec3(garment.positions);
     const std::vector<Tri> tris = to_tris(garment.triangles);
-    // A garment (body) equal to one an earlier pair of the batch was given
-    // makes the same reports, topology and tables: they are taken, not
-    // built again.
-    const BuiltGarment* same_garment = known ? known->find(known->garments, garment) : nullptr;
-    const BuiltBody* same_body = known ? known->find(known->bodies, body) : nullptr;
-    if (same_garment) {
-      garment_report_ = same_garment->report;
-    } else {
-      garment_report_ = validate_mesh(start, tris, "garment");
-      if (garment.rest_positions.rows() > 0) {
-        if (garment.rest_positions.rows() != garment.positions.rows())
-          throw InputError("garment: the rest shape has " + std::to_string(garment.rest_positions.rows()) +
-                           " vertices, the start shape " + std::to_string(garment.positions.rows()));
-        validate_mesh(to_vec3(garment.rest_positions), tris, "garment rest shape");
-      }
+    // A garment (body) equal to one an earlier pair of the batch was given,
+    // or that the batch built ahead, makes the same reports, topology and
+    // tables: they are taken, not built again.
+    BuiltGarment* built = known ? known->find(known->garments, garment) : nullptr;
+    BuiltGarment mine;
+    if (!built) {
+      mine = build_garment(garment, params_);
+      built = &mine;
     }
+    const BuiltBody* same_body = known ? known->find(known->bodies, body) : nullptr;
+    garment_report_ = built->report;
     body_vertices_host_ = to_vec3(body.rest_vertices);
     num_vertices_ = static_cast<int>(start.size());
     num_body_vertices_ = static_cast<int>(body_vertices_host_.size());
@@ -389,35 +418,17 @@ class Simulator {
     }
     num_joints_ = body.skin.empty() ? 0 : body.skin.num_joints;
     if (num_joints_ > 0) joints_.resize(num_joints_);
-
-    // Fixed vertices: pins keep their start position, attachments follow the body.
-    std::vector<char> fixed(num_vertices_, 0);
-    std::vector<Attachment> attach(num_vertices_, Attachment{-1, -1, 0.f, 0.f, 0.f, 0.f});
-    for (int v : garment.pinned) {
-      if (v < 0 || v >= num_vertices_) throw InputError("garment: pinned vertex " + std::to_string(v) + " out of range");
-      fixed[v] = 1;
-    }
-    for (const Attachment& a : garment.attachments) {
-      if (a.vertex < 0 || a.vertex >= num_vertices_)
-        throw InputError("garment: attached vertex " + std::to_string(a.vertex) + " out of range");
+    for (const Attachment& a : garment.attachments)
       if (a.triangle < 0 || a.triangle >= num_body_tris_)
         throw InputError("garment: attachment of vertex " + std::to_string(a.vertex) + " names body triangle " +
                          std::to_string(a.triangle) + " out of range");
-      fixed[a.vertex] = 1;
-      attach[a.vertex] = a;
-    }
-    has_tethers_ = params_.long_range_attachments &&
-                   std::find(fixed.begin(), fixed.end(), 1) != fixed.end();
-    if (same_garment) {
-      topology_ = same_garment->topology;
-      tables_ = same_garment->tables;
-    } else {
-      const std::vector<Vec3> rest = garment.rest_positions.rows() > 0 ? to_vec3(garment.rest_positions) : start;
-      topology_ = std::make_shared<const ClothTopology>(
-          build_cloth_topology(rest, tris, garment.stitches, params_.material.density, fixed));
-      tables_ = share(build_cloth_tables(rest, tris, garment.stitches, fixed, std::move(attach)),
-                      known ? &known->cloth : nullptr);
-      if (known) known->garments.push_back({garment, garment_report_, topology_, tables_});
+    has_tethers_ = built->has_tethers;
+    topology_ = built->topology;
+    if (!built->tables) built->tables = share(std::move(built->unshared), known ? &known->cloth : nullptr);
+    tables_ = built->tables;
+    if (known && built == &mine) {
+      mine.input = garment;
+      known->garments.push_back(std::move(mine));
     }
     if (same_body) {
       body_tables_ = same_body->tables;
