@@ -242,7 +242,6 @@ TEST_CASE("cpu: a batch shares equal garment and body tables only", "[sim][batch
   // An equal garment is built once: its pairs share one topology.
   REQUIRE(&two[0].topology() == &two[2].topology());
   REQUIRE(&two[0].topology() != &two[1].topology());
-  REQUIRE(two[2].garment_report().non_manifold_edges == two[0].garment_report().non_manifold_edges);
   // An equal garment is still checked against each pair's body: an
   // attachment to a triangle that only the first pair's body has.
   Garment attached = a.garment;

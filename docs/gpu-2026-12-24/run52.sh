@@ -10,12 +10,9 @@
 # (build/'s library, test_cuda and test_cuda_backend) and .deps first; carry
 # both.
 set -u
-R=$(pwd -P) N=$(pwd -P)/.prebuilt/shared M=/work/main
-[ -e $M ] || { mkdir -p /work && ln -s "$R" $M; }
-[ "$(cd $M && pwd -P)" = "$R" ] || { echo "run52: $M is not this tree"; exit 1; }
-mkdir -p /tmp/deps; for f in .deps/*.deb; do dpkg -x "$f" /tmp/deps; done
-[ -f $M/build/data/rumba/shell0.obj ] || cmake -DSRC=$M/data/cipc -DDEST=$M/build/data -P $M/cmake/unpack_scene.cmake > /dev/null || exit 1
-export LD_LIBRARY_PATH=$N:/tmp/deps/usr/lib/x86_64-linux-gnu
+source docs/gpu-2026-12-22/device_setup.sh  # R, M, D, start; /work/main, .deps, the scene
+N=$R/.prebuilt/shared
+export LD_LIBRARY_PATH=$N:$D
 export TEST_CUDA=$N/test_cuda TEST_CUDA_BACKEND=$N/test_cuda_backend PLAIN=0 MEMCHECK_MATCH='^$'
 export RACECHECK_KERNELS='fused_kernel cub for_each_chunks'
 export RACECHECK_MATCH='fused and multi-kernel paths agree|too large for a block'

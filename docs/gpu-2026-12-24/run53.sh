@@ -19,16 +19,10 @@
 # and .deps (make_prebuilt53.sh makes them). Logs in $OUT (few files: the
 # device tool brings back a limited count).
 set -u
-R=$(pwd -P) M=/work/main
-[ -e $M ] || { mkdir -p /work && ln -s "$R" $M; }
-[ "$(cd $M && pwd -P)" = "$R" ] || { echo "run53: $M is not this tree"; exit 1; }
+source docs/gpu-2026-12-22/device_setup.sh  # R, M, D, start; /work/main, .deps, the scene
 [ -e /tmp/weights ] || ln -s $M /tmp/weights
-mkdir -p /tmp/deps; for f in .deps/*.deb; do dpkg -x "$f" /tmp/deps; done
-[ -f $M/build/data/rumba/shell0.obj ] || cmake -DSRC=$M/data/cipc -DDEST=$M/build/data -P $M/cmake/unpack_scene.cmake > /dev/null || exit 1
-D=/tmp/deps/usr/lib/x86_64-linux-gnu MAIN=$R/.prebuilt/shared NEW=$R/.prebuilt/weights
+MAIN=$R/.prebuilt/shared NEW=$R/.prebuilt/weights
 L=/tmp/run53-logs; mkdir -p $L
-nvidia-smi --query-gpu=name,driver_version --format=csv,noheader
-start=$(date +%s)
 bench() {  # LABEL LIBDIR FILTER LIMIT
   LD_LIBRARY_PATH=$2:$D timeout $4 "$2/bench_cuda" --benchmark_filter="$3" --benchmark_repetitions=3 \
     --benchmark_report_aggregates_only=true > $L/$1.txt 2>&1

@@ -8,14 +8,10 @@
 # gives the mean cycles a block of each of its barriers' stages, in
 # frame.hpp's order. Carry .prebuilt/clocks and .deps. Logs in $OUT.
 set -u
-R=$(pwd -P) M=/work/main
-[ -e $M ] || { mkdir -p /work && ln -s "$R" $M; }
-[ "$(cd $M && pwd -P)" = "$R" ] || { echo "run54: $M is not this tree"; exit 1; }
-mkdir -p /tmp/deps; for f in .deps/*.deb; do dpkg -x "$f" /tmp/deps; done
-[ -f $M/build/data/rumba/shell0.obj ] || cmake -DSRC=$M/data/cipc -DDEST=$M/build/data -P $M/cmake/unpack_scene.cmake > /dev/null || exit 1
+source docs/gpu-2026-12-22/device_setup.sh  # R, M, D, start; /work/main, .deps, the scene
 C=$R/.prebuilt/clocks
-export LD_LIBRARY_PATH=$C:/tmp/deps/usr/lib/x86_64-linux-gnu
-nvidia-smi --query-gpu=name,driver_version,clocks.max.sm --format=csv,noheader
+export LD_LIBRARY_PATH=$C:$D
+nvidia-smi --query-gpu=clocks.max.sm --format=csv,noheader
 for run in "264 0" "264 1" "1056 0" "1056 1"; do
   set -- $run
   log=$OUT/clocks-$1-$2.txt
