@@ -36,8 +36,7 @@ if [ "${QUICK:-0}" = 1 ]; then
   BATCH='BM_CesiumBatch/pairs:1056/blocks_per_sm:2/jacobi:0'
   bench batch-main1 $MAIN "$BATCH" 60
   bench batch-new1 $NEW "$BATCH" 60
-  timeout 60 $NEW/test_cuda > $L/test_cuda.log 2>&1
-  echo "test_cuda (weights): exit $?: $(tail -2 $L/test_cuda.log | tr '\n' ' ')"
+  job test_cuda-weights 60 $NEW/test_cuda
   echo "(all done at $(( $(date +%s) - start )) s)"
   tar czf $OUT/logs.tgz -C $L .
   exit 0
@@ -48,14 +47,11 @@ bench batch-new1 $NEW "$BATCH" 100
 bench rows-main1 $MAIN "$ROWS" 60
 bench rows-new1 $NEW "$ROWS" 60
 [ "${ROUNDS:-2}" = 1 ] || { bench rows-new2 $NEW "$ROWS" 60; bench rows-main2 $MAIN "$ROWS" 60; }
-( timeout 150 $NEW/test_cuda > $L/test_cuda.log 2>&1
-  echo "test_cuda (weights): exit $?: $(tail -2 $L/test_cuda.log | tr '\n' ' ')" ) &
-for c in 'cuda: a batch equals single runs, Gauss-Seidel, 2 blocks a multiprocessor' \
-         'cuda: a batch equals single runs, Gauss-Seidel, 1 block a multiprocessor'; do
-  ( log=$L/memcheck-$(echo "$c" | tr -c 'a-zA-Z0-9' _ | cut -c1-60).log
-    timeout 150 compute-sanitizer --tool memcheck --error-exitcode 9 $NEW/test_cuda "${c//,/\\,}" > $log 2>&1
-    echo "memcheck ($c): exit $?: $(grep -E 'ERROR SUMMARY' $log | tr '\n' ' ') $(grep -E '^(All tests passed|test cases:)' $log | tail -1)" ) &
-done
+MC=(compute-sanitizer --tool memcheck --error-exitcode 9)
+job test_cuda-weights 150 $NEW/test_cuda &
+# Catch2 reads a comma in a name as "or": escaped.
+job memcheck-gs2 150 "${MC[@]}" $NEW/test_cuda 'cuda: a batch equals single runs\, Gauss-Seidel\, 2 blocks a multiprocessor' &
+job memcheck-gs1 150 "${MC[@]}" $NEW/test_cuda 'cuda: a batch equals single runs\, Gauss-Seidel\, 1 block a multiprocessor' &
 wait
 echo "(all done at $(( $(date +%s) - start )) s)"
 tar czf $OUT/logs.tgz -C $L .
