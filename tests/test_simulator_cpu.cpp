@@ -186,6 +186,19 @@ TEST_CASE("cpu: constraints from the topology - stretch shear bend seam", "[sim]
       REQUIRE(p.b == k.v[2]);
     }
   }
+  // Gauss-Seidel's weights beside each record: a pair's inverse masses
+  // (none for the stitch, whose masses are read at its slots), its type's
+  // stiffness and compliance.
+  const std::vector<float> stiffness{0.9f, 0.1f, 1.f, 0.7f}, compliance{1e-7f, 1e-5f, 0.f, 1e-6f};
+  const std::vector<ColourWeights> weights = colour_weights(packed.packed, t.inv_mass, stiffness, compliance);
+  REQUIRE(weights.size() == packed.packed.size());
+  for (std::size_t c = 0; c < weights.size(); ++c) {
+    const PackedConstraint& p = packed.packed[c];
+    REQUIRE(weights[c].stiffness == stiffness[p.type]);
+    REQUIRE(weights[c].compliance == compliance[p.type]);
+    REQUIRE(weights[c].wa == (p.is_pair() ? t.inv_mass[p.a] : 0.f));
+    REQUIRE(weights[c].wb == (p.is_pair() ? t.inv_mass[p.b] : 0.f));
+  }
 }
 
 // A batch of N pairs gives bitwise the same frames as N single runs. Pairs

@@ -211,6 +211,7 @@ class Simulator {
   // tethers, the Jacobi tables, the materials' stiffness.
   struct ClothTables {
     Table<PackedConstraint> constraints, jacobi_constraints;  // in colour order; in the Jacobi pass's order
+    Table<ColourWeights> colour_weights;                      // Gauss-Seidel's, beside constraints
     Table<DistanceConstraint> general, jacobi_general;        // those that are not pairs (PackedConstraint)
     Table<int> colour_offsets, vertex_constraint_offsets;
     Table<VertexConstraint> vertex_constraints;
@@ -219,7 +220,7 @@ class Simulator {
     Table<Tether> tethers;
     template <class Self>
     static auto all(Self& t) {
-      return std::tie(t.constraints, t.jacobi_constraints, t.general, t.jacobi_general, t.colour_offsets,
+      return std::tie(t.constraints, t.jacobi_constraints, t.colour_weights, t.general, t.jacobi_general, t.colour_offsets,
                       t.vertex_constraint_offsets, t.vertex_constraints, t.inv_mass, t.type_stiffness,
                       t.type_compliance, t.attach, t.tethers);
     }
@@ -353,6 +354,8 @@ class Simulator {
     compliance[kShear] = m.shear_compliance;
     compliance[kBend] = m.bend_compliance;
     compliance[kSeam] = m.seam_compliance;
+    if (params.solver == Solver::gauss_seidel)
+      tables->colour_weights.host = colour_weights(tables->constraints.host, topology->inv_mass, stiffness, compliance);
     tables->type_stiffness.host = std::move(stiffness);
     tables->type_compliance.host = std::move(compliance);
     tables->colour_offsets.host = topology->colour_offsets;
@@ -754,8 +757,7 @@ class Simulator {
                                 candidate_.data()},
         integrate,
         ProjectColour<Integrator>{x_.data(), tables_->inv_mass.data(), tables_->constraints.data(),
-                                  tables_->general.data(), tables_->type_stiffness.data(),
-                                  tables_->type_compliance.data(), h, relaxation},
+                                  tables_->colour_weights.data(), tables_->general.data(), h, relaxation},
         finish,
         JacobiSubstep<Integrator>{integrate, tables_->jacobi_constraints.data(), tables_->jacobi_general.data(),
                                   tables_->type_stiffness.data(), tables_->type_compliance.data(),

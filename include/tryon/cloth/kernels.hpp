@@ -333,19 +333,19 @@ struct ConstraintStep {
 template <class Integrator>
 struct ProjectColour {
   Vec3* x;
-  const float* inv_mass;
+  const float* inv_mass;  // a general constraint's vertices'
   const PackedConstraint* constraints;
+  const ColourWeights* weights;       // per constraint, beside constraints
   const DistanceConstraint* general;  // PackedConstraint::general_index
-  const float* type_stiffness;   // per type
-  const float* type_compliance;  // per type
   float h;
   float relaxation;
   TRYON_HOT TRYON_HD void operator()(int i) const {
     const PackedConstraint k = constraints[i];
-    const float stiffness = type_stiffness[k.type], compliance = type_compliance[k.type];
+    const ColourWeights kw = weights[i];
+    const float stiffness = kw.stiffness, compliance = kw.compliance;
     if (k.is_pair()) {
       // The general path below gives the same numbers, with more loads.
-      const float wa = inv_mass[k.a], wb = inv_mass[k.b];
+      const float wa = kw.wa, wb = kw.wb;
       const Vec3 pa = x[k.a], pb = x[k.b];
       const ConstraintStep step =
           ConstraintStep::between<Integrator>(pa, pb, wa + wb, k.rest, stiffness, compliance, h, relaxation);

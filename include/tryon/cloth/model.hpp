@@ -46,6 +46,35 @@ struct alignas(16) PackedConstraint {  // aligned: one 16-byte load
 
 static_assert(sizeof(PackedConstraint) == 16, "PackedConstraint: one 16-byte load");
 
+// What a Gauss-Seidel projection of constraint c reads besides its record
+// and the positions, kept at c: a pair's inverse masses (zero for a general
+// constraint, whose vertices' masses are read at its slots) and its type's
+// stiffness and compliance. Read at c beside the record, they wait on no
+// other load, where read at the record's vertices and type they wait on
+// the record: a colour's projection waits on one level of loads, not two.
+struct alignas(16) ColourWeights {
+  float wa, wb;  // inverse masses of PackedConstraint::a and ::b
+  float stiffness, compliance;
+};
+static_assert(sizeof(ColourWeights) == 16, "ColourWeights: one 16-byte load");
+
+// packed[c]'s ColourWeights, from the garment's inverse masses and the
+// stiffness and compliance of each ConstraintType.
+inline std::vector<ColourWeights> colour_weights(const std::vector<PackedConstraint>& packed,
+                                                 const std::vector<float>& inv_mass,
+                                                 const std::vector<float>& type_stiffness,
+                                                 const std::vector<float>& type_compliance) {
+  std::vector<ColourWeights> out;
+  out.reserve(packed.size());
+  for (const PackedConstraint& k : packed) {
+    const std::size_t type = static_cast<std::size_t>(k.type);
+    out.push_back(ColourWeights{k.is_pair() ? inv_mass.at(static_cast<std::size_t>(k.a)) : 0.f,
+                                k.is_pair() ? inv_mass.at(static_cast<std::size_t>(k.b)) : 0.f,
+                                type_stiffness.at(type), type_compliance.at(type)});
+  }
+  return out;
+}
+
 struct PackedConstraints {
   std::vector<PackedConstraint> packed;      // in the order of the input
   std::vector<DistanceConstraint> general;   // the ones that are not pairs
