@@ -293,7 +293,7 @@ static void BM_CesiumBatch(benchmark::State& state) {
 // Both solvers keep one position a vertex in shared memory (86 KB for the
 // 7K skirt): two blocks fit a multiprocessor.
 BENCHMARK(BM_CesiumBatch)->ArgNames({"pairs", "blocks_per_sm", "jacobi"})
-    ->Args({528, 2, 0})->Args({1056, 2, 0})->Args({1056, 1, 1})->Args({1056, 2, 1})
+    ->Args({528, 2, 0})->Args({1056, 1, 0})->Args({1056, 2, 0})->Args({1056, 1, 1})->Args({1056, 2, 1})
     ->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(20);
 
 // The CesiumMan batch (1,056 pairs, 2 blocks a multiprocessor,
