@@ -5,9 +5,10 @@
 # TetherCollide and JacobiSubstep and the chains that start with them)
 # against main at 33230fa (the colour weights merged):
 #  1. BM_CesiumBatch at 1,056 pairs, 1 and 2 blocks a multiprocessor, both
-#     solvers, and BM_RumbaBatch, 132 pairs, Gauss-Seidel: main, pipe,
-#     pipe, main, one process each;
-#  2. pipe's whole test_cuda, and memcheck on its four batch cases.
+#     solvers, and BM_RumbaBatch, 132 pairs, Gauss-Seidel: main, then pipe,
+#     one process each;
+#  2. pipe's whole test_cuda, and memcheck on its four batch cases;
+#  3. step 1 again, pipe then main.
 # ptxas (scripts/kernel_registers.sh, here): at 2 blocks a multiprocessor
 # (64 registers) the pipe's batch kernels spill more than twice the bytes
 # main's do; at 1 block they do not spill.
@@ -28,8 +29,6 @@ bench() {  # LABEL LIBDIR FILTER LIMIT
 BATCH='BM_CesiumBatch/pairs:1056/|BM_RumbaBatch/pairs:132/jacobi:0'
 bench batch-main1 $MAIN "$BATCH" 100
 bench batch-pipe1 $NEW "$BATCH" 100
-bench batch-pipe2 $NEW "$BATCH" 100
-bench batch-main2 $MAIN "$BATCH" 100
 export LD_LIBRARY_PATH=$NEW:$D
 MC=(compute-sanitizer --tool memcheck --error-exitcode 9)
 job test_cuda-pipe 150 $NEW/test_cuda &
@@ -38,4 +37,7 @@ for s in 'Gauss-Seidel\, 1' 'Gauss-Seidel\, 2' 'Jacobi\, 1' 'Jacobi\, 2'; do
   job "memcheck-${s%%\\*}-${s##* }" 150 "${MC[@]}" $NEW/test_cuda "cuda: a batch equals single runs\, $s block*" &
 done
 wait
+# The second round after the checks, so that a short call still has them.
+bench batch-pipe2 $NEW "$BATCH" 100
+bench batch-main2 $MAIN "$BATCH" 100
 echo "(all done at $(( $(date +%s) - start )) s)"
