@@ -9,6 +9,7 @@
 #     one process each;
 #  2. pipe's whole test_cuda, and memcheck on its four batch cases;
 #  3. step 1 again, pipe then main.
+# QUICK=1: see below.
 # ptxas (scripts/kernel_registers.sh, here): at 2 blocks a multiprocessor
 # (64 registers) the pipe's batch kernels spill more than twice the bytes
 # main's do; at 1 block they do not spill.
@@ -27,6 +28,13 @@ bench() {  # LABEL LIBDIR FILTER LIMIT
   grep -E '_median|rror' $L/$1.txt | sed -E 's/iterations:20.manual_time_//; s/ +/ /g' | cut -c1-240
 }
 BATCH='BM_CesiumBatch/pairs:1056/|BM_RumbaBatch/pairs:132/jacobi:0'
+if [ "${QUICK:-0}" = 1 ]; then  # about 80 s: the Gauss-Seidel CesiumMan rows, then pipe's test_cuda
+  BATCH='BM_CesiumBatch/pairs:1056/blocks_per_sm:[12]/jacobi:0'
+  bench batch-main1 $MAIN "$BATCH" 60
+  bench batch-pipe1 $NEW "$BATCH" 60
+  LD_LIBRARY_PATH=$NEW:$D job test_cuda-pipe 60 $NEW/test_cuda
+  exit 0
+fi
 bench batch-main1 $MAIN "$BATCH" 100
 bench batch-pipe1 $NEW "$BATCH" 100
 export LD_LIBRARY_PATH=$NEW:$D
