@@ -3,7 +3,7 @@
 # fused batch kernel (BlockExec::for_each issues the next vertex's
 # ahead() loads before this vertex's run(), for the stages that split so:
 # TetherCollide and JacobiSubstep and the chains that start with them)
-# against main at 33230fa (the colour weights merged):
+# against main (the colour weights merged at 33230fa):
 #  1. BM_CesiumBatch at 1,056 pairs, 1 and 2 blocks a multiprocessor, both
 #     solvers, and BM_RumbaBatch, 132 pairs, Gauss-Seidel: main, then pipe,
 #     one process each;
@@ -13,12 +13,13 @@
 # ptxas (scripts/kernel_registers.sh, here): at 2 blocks a multiprocessor
 # (64 registers) the pipe's batch kernels spill more than twice the bytes
 # main's do; at 1 block they do not spill.
-# Carry .prebuilt/main (/tmp/main's build: a worktree at 33230fa, its
-# binaries name /tmp/main/build/data, linked to the tree here),
-# .prebuilt/pipe (build/ of the checkout with the change) and .deps.
+# The change is pipelined-loop.patch. Carry .prebuilt/main (build/ of the
+# checkout), .prebuilt/pipe (the patch's build in a worktree at /tmp/pipe,
+# whose binaries name /tmp/pipe/build/data, linked to the tree here) and
+# .deps; make_prebuilt59.sh makes them.
 set -u
 source docs/gpu-2026-12-22/device_setup.sh  # R, M, D, start, job; /work/main, .deps, the scene
-[ -e /tmp/main ] || ln -s $M /tmp/main
+[ -e /tmp/pipe ] || ln -s $M /tmp/pipe
 MAIN=$R/.prebuilt/main NEW=$R/.prebuilt/pipe
 L=$LOGS
 bench() {  # LABEL LIBDIR FILTER LIMIT

@@ -12,8 +12,6 @@
 // and count(n, per_vertex, out).
 #pragma once
 
-#include <type_traits>
-#include <utility>
 #include <vector>
 
 #include "tryon/cloth/kernels.hpp"
@@ -86,21 +84,6 @@ struct BodyPoseFrame {
 // needs fewer registers than one that can run either (ClothFrame::run).
 enum class SolverStages { either, gauss_seidel, jacobi };
 
-// Whether a per-element function splits into f.ahead(i), the loads that do
-// not depend on what the stage writes (Collide::Ahead), and f.run(i, a), the
-// rest: f(i) is f.run(i, f.ahead(i)). An executor whose thread runs several
-// elements in turn (BlockExec) issues the next element's ahead() before this
-// element's run(), so that two chains of loads are in flight, not one; the
-// results are the same, since ahead() reads nothing that another element's
-// run() writes.
-template <class F, class = void>
-struct SplitsAhead : std::false_type {};
-template <class F>
-struct SplitsAhead<F, std::void_t<decltype(std::declval<const F&>().run(0, std::declval<const F&>().ahead(0)))>>
-    : std::true_type {};
-template <class F>
-constexpr bool splits_ahead_v = SplitsAhead<F>::value;
-
 // Two per-element functions over the same elements, run as one stage: for
 // each element i, first(i) then then(i). Only for parts that read and write
 // nothing of another element that the other part writes, so the results are
@@ -115,16 +98,6 @@ struct Chain {
   static constexpr bool uses_lanes = uses_lanes_v<First> || uses_lanes_v<Then>;
   TRYON_HOT TRYON_HD void operator()(int i) const {
     first(i);
-    then(i);
-  }
-  // Split as First is (SplitsAhead): then's loads wait for first's writes.
-  template <class F = First, class = std::enable_if_t<splits_ahead_v<F>>>
-  TRYON_HD auto ahead(int i) const {
-    return first.ahead(i);
-  }
-  template <class Ahead>
-  TRYON_HOT TRYON_HD void run(int i, const Ahead& a) const {
-    first.run(i, a);
     then(i);
   }
   template <class Lanes>

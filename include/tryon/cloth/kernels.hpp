@@ -582,9 +582,9 @@ struct TetherCollide {
     }
     return collide.resolve(i, p, p_prev, a.collide) || moved;
   }
-  // Gauss-Seidel's stage, after the constraint colours (SplitsAhead).
-  TRYON_HOT TRYON_HD void operator()(int i) const { run(i, ahead(i)); }
-  TRYON_HOT TRYON_HD void run(int i, const Ahead& a) const {
+  // Gauss-Seidel's stage, after the constraint colours.
+  TRYON_HOT TRYON_HD void operator()(int i) const {
+    const Ahead a = ahead(i);
     Vec3 p = integrate.x[i], p_prev = integrate.x_prev[i];
     if (resolve(i, p, p_prev, a)) {
       integrate.x[i] = p;
@@ -700,12 +700,10 @@ struct JacobiSubstep {
                                              type_compliance, integrate.h, steps};
   }
 
-  // The collision's loads come before the steps', so that they overlap
-  // (Collide::Ahead; SplitsAhead).
-  TRYON_HD typename TetherCollide<Integrator>::Ahead ahead(int i) const { return finish.ahead(i); }
-  TRYON_HOT TRYON_HD void operator()(int i) const { run(i, ahead(i)); }
-  TRYON_HOT TRYON_HD void run(int i, const typename TetherCollide<Integrator>::Ahead& a) const {
+  TRYON_HOT TRYON_HD void operator()(int i) const {
     const JacobiPrediction own = predicted[i];
+    // Loaded before the steps, so that their loads overlap (Collide::Ahead).
+    const typename TetherCollide<Integrator>::Ahead ahead = finish.ahead(i);
     const Vec3 x_before = integrate.x[i];
     const float wi = own.inv_mass;
     Vec3 p = own.x;
@@ -735,7 +733,7 @@ struct JacobiSubstep {
       p += sum * (relaxation / max_f(strength, 1.f));
     }
     Vec3 p_prev = wi == 0.f ? p : x_before;
-    finish.resolve(i, p, p_prev, a);  // fixed vertices have no tether
+    finish.resolve(i, p, p_prev, ahead);  // fixed vertices have no tether
     integrate.x[i] = p;
     integrate.x_prev[i] = p_prev;
     // What Integrate::predicted gives at the next substep from the x and

@@ -223,24 +223,7 @@ constexpr int kFusedThreads = 512;
 struct BlockExec {
   template <class F>
   __device__ void for_each(int n, const F& f) {
-    if constexpr (splits_ahead_v<F>) {
-      // A thread runs several elements here (a 7K garment: 14 a thread), and
-      // each one waits on its loads: the next one's ahead() is issued before
-      // this one's run(), so that their waits overlap.
-      int i = threadIdx.x;
-      if (i < n) {
-        auto a = f.ahead(i);
-        for (int next = i + blockDim.x; next < n; next += blockDim.x) {
-          const auto a_next = f.ahead(next);
-          f.run(i, a);
-          i = next;
-          a = a_next;
-        }
-        f.run(i, a);
-      }
-    } else {
-      for (int i = threadIdx.x; i < n; i += blockDim.x) f(i);
-    }
+    for (int i = threadIdx.x; i < n; i += blockDim.x) f(i);
     __syncthreads();
   }
   template <class F>
