@@ -87,6 +87,21 @@ if(TRYON_BUILD_TESTS)
               --no-frames --out ${CMAKE_CURRENT_BINARY_DIR}/gpu-out-jacobi
               --check-inside 0 --check-depth 0.002 --check-seam-gap 0.008 --check-mean-strain 0.05)
     set_tests_properties(drape_rumba_gpu_jacobi PROPERTIES LABELS cuda PASS_REGULAR_EXPRESSION "jacobi solver.*checks: passed")
+    # With every GPU hidden (CUDA_VISIBLE_DEVICES=-1), on any machine: asking
+    # for the GPU is a clear error (exit status 2), and auto runs on the CPU.
+    add_test(NAME drape_no_device_cuda
+      COMMAND ${CMAKE_COMMAND} -E env CUDA_VISIBLE_DEVICES=-1 $<TARGET_FILE:tryon-drape> --scene ${scenes}/rumba_dress.json
+              --backend cuda --frames 2 --no-frames --out ${CMAKE_CURRENT_BINARY_DIR}/no-device-cuda)
+    set_tests_properties(drape_no_device_cuda PROPERTIES LABELS cpu WILL_FAIL TRUE)
+    add_test(NAME drape_no_device_cuda_message
+      COMMAND ${CMAKE_COMMAND} -E env CUDA_VISIBLE_DEVICES=-1 $<TARGET_FILE:tryon-drape> --scene ${scenes}/rumba_dress.json
+              --backend cuda --frames 2 --no-frames --out ${CMAKE_CURRENT_BINARY_DIR}/no-device-cuda)
+    set_tests_properties(drape_no_device_cuda_message PROPERTIES LABELS cpu
+                         PASS_REGULAR_EXPRESSION "tryon-drape: error: tryon: no usable CUDA device")
+    add_test(NAME drape_no_device_auto
+      COMMAND ${CMAKE_COMMAND} -E env CUDA_VISIBLE_DEVICES=-1 $<TARGET_FILE:tryon-drape> --scene ${scenes}/rumba_dress.json
+              --backend auto --frames 2 --no-frames --out ${CMAKE_CURRENT_BINARY_DIR}/no-device-auto)
+    set_tests_properties(drape_no_device_auto PROPERTIES LABELS cpu PASS_REGULAR_EXPRESSION "backend cpu.*checks: passed")
   endif()
   # The same scene given by flags instead of the scene file, written as PLY.
   add_test(NAME drape_rumba_flags

@@ -33,6 +33,12 @@ if(TRYON_HAVE_CUDA)
   target_link_libraries(test_cuda_backend PRIVATE tryon::tryon Catch2::Catch2 CUDA::cudart_static)
   target_compile_options(test_cuda_backend PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr -Xcompiler=-Wall>)
   catch_discover_tests(test_cuda_backend PROPERTIES LABELS cuda)
+  # The no-device path on every machine: CUDA_VISIBLE_DEVICES=-1 hides the
+  # GPUs from the CUDA runtime, so this runs (label cpu) with or without one.
+  add_executable(test_cuda_no_device test_cuda_no_device.cpp $<TARGET_OBJECTS:tryon_test_main>)
+  target_link_libraries(test_cuda_no_device PRIVATE tryon::tryon tryon::cuda Catch2::Catch2)
+  target_compile_options(test_cuda_no_device PRIVATE -Wall -Wextra)
+  catch_discover_tests(test_cuda_no_device PROPERTIES LABELS cpu ENVIRONMENT CUDA_VISIBLE_DEVICES=-1)
 endif()
 
 # A downstream project finds the installed package and builds with g++ alone.
