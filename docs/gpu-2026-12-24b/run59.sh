@@ -10,7 +10,8 @@
 #  2. pipe's whole test_cuda, and memcheck on its four batch cases;
 #  3. step 1 again, pipe then main;
 #  4. main's single-garment target rows (7K skirt, dress, 100K and 1M
-#     skirts, both solvers) and the LBVH build of 1M triangles.
+#     skirts, both solvers, multi-kernel and, where the bench has them,
+#     cluster rows) and the LBVH build of 1M triangles.
 # QUICK=1: see below.
 # ptxas (scripts/kernel_registers.sh, here): at 2 blocks a multiprocessor
 # (64 registers) the pipe's batch kernels spill more than twice the bytes
@@ -51,7 +52,8 @@ wait
 # The second round after the checks, so that a short call still has them.
 bench batch-pipe2 $NEW "$BATCH" 100
 bench batch-main2 $MAIN "$BATCH" 100
-# The issue's single-garment target rows and the LBVH build, main only (the
+# The issue's single-garment target rows on both paths (multi-kernel, the
+# baseline, and the cluster) and the LBVH build, main only (the
 # patch does not touch them): the targets' table on this card.
-bench targets-main $MAIN 'BM_RumbaFrame/garment:[0-3]/fused:0/jacobi:[01]/threads:0/|BM_CudaLbvhBuild/1000000' 200
+bench targets-main $MAIN 'BM_RumbaFrame/garment:[0-3]/fused:[01]/jacobi:[01]/threads:0/|BM_CudaLbvhBuild/1000000' 240
 echo "(all done at $(( $(date +%s) - start )) s)"
