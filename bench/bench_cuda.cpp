@@ -296,7 +296,7 @@ BENCHMARK(BM_CesiumBatch)->ArgNames({"pairs", "blocks_per_sm", "jacobi"})
     ->Args({528, 2, 0})->Args({1056, 1, 0})->Args({1056, 2, 0})->Args({1056, 1, 1})->Args({1056, 2, 1})
     ->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(20);
 
-// The CesiumMan batch (1,056 pairs, 2 blocks a multiprocessor,
+// The CesiumMan batch (1,056 pairs, the default blocks a multiprocessor,
 // Gauss-Seidel) with fewer iterations, refreshes or no feature points: the
 // differences of device_mean_ms between rows split a block's frame into
 // the parts a run-time parameter turns off, with no instrumented kernel.
@@ -321,7 +321,6 @@ static void BM_CesiumBatchParts(benchmark::State& state) {
     cached_batch.reset();
     cached_batch = std::make_unique<cuda::BatchSimulator<Verlet>>(std::vector<Garment>(pairs, c.garment),
                                                                   std::vector<Body>(pairs, c.body), p);
-    cached_batch->set_blocks_per_sm(2);
     key = row;
   }
   cuda::BatchSimulator<Verlet>& batch = *cached_batch;

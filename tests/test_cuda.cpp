@@ -423,7 +423,10 @@ void require_batch_equals_singles(Solver solver, int blocks_per_sm, bool face_co
   REQUIRE(batch.body_tables() == 3);
   // The fused kernel has no face collisions: such a batch runs pair by pair.
   REQUIRE(batch.fused() == !face_collisions);
-  if (batch.fused()) REQUIRE(batch.set_blocks_per_sm(blocks_per_sm) == blocks_per_sm);
+  if (batch.fused()) {
+    REQUIRE(batch.set_blocks_per_sm(0) == 1);  // the default: one block of 1,024 threads a pair
+    REQUIRE(batch.set_blocks_per_sm(blocks_per_sm) == blocks_per_sm);
+  }
   std::vector<std::unique_ptr<GpuVerlet>> singles;
   for (int k = 0; k < pairs; ++k)
     singles.emplace_back(new GpuVerlet(garments[k], bodies[k], with_path(p, FramePath::multi_kernel)));

@@ -71,17 +71,18 @@ class BatchSimulator {
   // Whether the batch runs as one launch a stage (else pair by pair).
   bool fused() const { return fused_; }
 
-  // Tuning of the fused kernel: blocks a multiprocessor holds, 1 (128
-  // registers a thread) or 2 (64 registers, twice the warps to hide memory
-  // latency; needs two blocks' shared memory on one multiprocessor); 0
-  // (the default): 2 where it fits. Returns the setting in effect.
+  // Tuning of the fused kernel: blocks a multiprocessor holds, 1 (a block
+  // of 1,024 threads a pair) or 2 (two blocks of 512 threads; needs two
+  // blocks' shared memory on one multiprocessor, else 1 is used); 0, the
+  // default: 1, measured the faster for both solvers
+  // (docs/gpu-fast-path.md). Returns the setting in effect.
   int set_blocks_per_sm(int blocks) {
     if (blocks < 0 || blocks > 2) throw InputError("BatchSimulator::set_blocks_per_sm: 0, 1 or 2, not " + std::to_string(blocks));
     // The frames' graphs hold the kernel they were captured with.
     if (frame() > 0) throw InputError("BatchSimulator::set_blocks_per_sm: call it before the first step");
     if constexpr (Backend::has_fused_path) {
       const bool two_fit = 2 * (shared_bytes_ + 1024) <= backend_.fused_shared_limit();
-      blocks_per_sm_ = blocks == 1 || !two_fit ? 1 : 2;
+      blocks_per_sm_ = blocks == 2 && two_fit ? 2 : 1;
     }
     return blocks_per_sm_;
   }

@@ -219,6 +219,12 @@ __global__ void __launch_bounds__(kGroupRunThreads) for_each_group_run_kernel(Gr
 //    cluster's hardware barrier, the positions in global memory (the
 //    barrier's acquire and release order them across the cluster's blocks).
 constexpr int kFusedThreads = 512;
+// The batch kernel's block: 1,024 threads at one block a multiprocessor,
+// 512 at two. Either way a multiprocessor runs 1,024 threads at 64
+// registers each; one block leaves to L1 the shared memory that a second
+// garment's positions would take, and measured faster (run 60 in
+// docs/gpu-fast-path.md).
+constexpr int fused_block_threads(int blocks_per_sm) { return blocks_per_sm == 1 ? 1024 : kFusedThreads; }
 
 struct BlockExec {
   template <class F>
@@ -280,11 +286,12 @@ struct ClusterExec {
 
 // Block b runs programs[b]; the cloth phase keeps the positions in dynamic
 // shared memory (num_vertices() of them). MinBlocks: blocks a multiprocessor
-// must hold (2 halves the registers a thread may use, and doubles the warps
-// that hide memory latency). S: the solver the programs use; a kernel a
-// solver spills fewer registers than one for both.
+// must hold, 1 or 2, each of fused_block_threads(MinBlocks) threads. S: the
+// solver the programs use; a kernel a solver spills fewer registers than
+// one for both.
 template <class Program, int MinBlocks, SolverStages S>
-__global__ void __launch_bounds__(kFusedThreads, MinBlocks) fused_kernel(const Program* programs, int phases) {
+__global__ void __launch_bounds__(fused_block_threads(MinBlocks), MinBlocks)
+    fused_kernel(const Program* programs, int phases) {
   extern __shared__ float fused_shared[];
   Vec3* x_fast = reinterpret_cast<Vec3*>(fused_shared);
   const Program& p = programs[blockIdx.x];
@@ -555,7 +562,8 @@ class CudaBackend {
     if (count == 0) return;
     const auto kernel = blocks_per_sm == 2 ? cuda_detail::fused_kernel_for<Program, 2>(jacobi)
                                            : cuda_detail::fused_kernel_for<Program, 1>(jacobi);
-    kernel<<<count, cuda_detail::kFusedThreads, shared_bytes, lane_.stream>>>(programs, phases);
+    kernel<<<count, cuda_detail::fused_block_threads(blocks_per_sm == 2 ? 2 : 1), shared_bytes, lane_.stream>>>(
+        programs, phases);
     TRYON_CUDA_CHECK(cudaGetLastError());
   }
 
