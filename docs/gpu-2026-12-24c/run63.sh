@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# Run 63, one short call (about 90 s) for an H100: the batch rows of main
+# (one block of 1,024 threads a pair, .prebuilt/main) and of the main
+# before it (.prebuilt/base, two blocks of 512 where they fit), the
+# CesiumMan batch at each build's default (BM_CesiumBatchParts' whole
+# frame, Gauss-Seidel) and the Rumba batch (both solvers), base, main, main,
+# base. Carry .prebuilt/main, .prebuilt/base and .deps.
+set -u
+source docs/gpu-2026-12-22/device_setup.sh  # R, M, D, start, job; /work/main, .deps, the scene
+LOGS=/tmp/run63-logs; mkdir -p $LOGS
+save() { tar czf $OUT/logs.tgz -C $LOGS .; }
+bench() {  # LABEL LIBDIR FILTER LIMIT
+  LD_LIBRARY_PATH=$2:$D timeout $4 "$2/bench_cuda" --benchmark_filter="$3" --benchmark_repetitions=3 \
+    --benchmark_report_aggregates_only=true > $LOGS/$1.txt 2>&1
+  echo "$1: exit $? at $(( $(date +%s) - start )) s"
+  grep -E '_median|rror' $LOGS/$1.txt | sed -E 's/iterations:20.manual_time_//; s/ +/ /g' |
+    grep -oE '^[^ ]+|device_ms=[0-9.]+|device_pairs_per_s=[0-9.]+k?|device_mean_pairs_per_s=[0-9.]+k?|rror.*' | paste -sd' ' |
+    sed -E 's/ (BM_)/\n\1/g'
+  save
+}
+ROWS='BM_RumbaBatch/pairs:132/|BM_CesiumBatchParts/iterations:25/refreshes:2/feature_points:1/'
+bench rows-base1 $R/.prebuilt/base "$ROWS" 60
+bench rows-main1 $R/.prebuilt/main "$ROWS" 60
+bench rows-main2 $R/.prebuilt/main "$ROWS" 60
+bench rows-base2 $R/.prebuilt/base "$ROWS" 60
+echo "(all done at $(( $(date +%s) - start )) s)"
