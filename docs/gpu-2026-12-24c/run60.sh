@@ -20,16 +20,7 @@ source docs/gpu-2026-12-22/device_setup.sh  # R, M, D, start, job; /work/main, .
 [ -e /tmp/t1024 ] || ln -s $M /tmp/t1024
 MAIN=$R/.prebuilt/main NEW=$R/.prebuilt/t1024
 LOGS=/tmp/run60-logs; mkdir -p $LOGS
-save() { tar czf $OUT/logs.tgz -C $LOGS .; }  # after each step: a call cut short keeps the steps before
-bench() {  # LABEL LIBDIR FILTER LIMIT
-  LD_LIBRARY_PATH=$2:$D timeout $4 "$2/bench_cuda" --benchmark_filter="$3" --benchmark_repetitions=3 \
-    --benchmark_report_aggregates_only=true > $LOGS/$1.txt 2>&1
-  echo "$1: exit $? at $(( $(date +%s) - start )) s"
-  grep -E '_median|rror' $LOGS/$1.txt | sed -E 's/iterations:20.manual_time_//; s/ +/ /g' |
-    grep -oE '^[^ ]+|device_ms=[0-9.]+|device_pairs_per_s=[0-9.]+k?|device_mean_pairs_per_s=[0-9.]+k?|rror.*' | paste -sd' ' |
-    sed -E 's/ (BM_)/\n\1/g'
-  save
-}
+source docs/gpu-2026-12-24c/bench_rows.sh  # save, bench
 BATCH='BM_CesiumBatch/pairs:1056/|BM_RumbaBatch/pairs:132/jacobi:0'
 bench batch-main1 $MAIN "$BATCH" 100
 bench batch-t10241 $NEW "$BATCH" 100

@@ -10,16 +10,7 @@ set -u
 source docs/gpu-2026-12-22/device_setup.sh  # R, M, D, start, job; /work/main, .deps, the scene
 NEW=$R/.prebuilt/main BASE=$R/.prebuilt/base
 LOGS=/tmp/run61-logs; mkdir -p $LOGS
-save() { tar czf $OUT/logs.tgz -C $LOGS .; }  # after each step: a call cut short keeps the steps before
-bench() {  # LABEL LIBDIR FILTER LIMIT
-  LD_LIBRARY_PATH=$2:$D timeout $4 "$2/bench_cuda" --benchmark_filter="$3" --benchmark_repetitions=3 \
-    --benchmark_report_aggregates_only=true > $LOGS/$1.txt 2>&1
-  echo "$1: exit $? at $(( $(date +%s) - start )) s"
-  grep -E '_median|rror' $LOGS/$1.txt | sed -E 's/iterations:20.manual_time_//; s/ +/ /g' |
-    grep -oE '^[^ ]+|device_ms=[0-9.]+|device_pairs_per_s=[0-9.]+k?|device_mean_pairs_per_s=[0-9.]+k?|rror.*' | paste -sd' ' |
-    sed -E 's/ (BM_)/\n\1/g'
-  save
-}
+source docs/gpu-2026-12-24c/bench_rows.sh  # save, bench
 ROWS='BM_RumbaBatch/pairs:132/|BM_CesiumBatchParts/iterations:25/refreshes:2/feature_points:1/'
 bench rows-base1 $BASE "$ROWS" 100
 bench rows-new1 $NEW "$ROWS" 100

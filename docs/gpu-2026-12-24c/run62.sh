@@ -13,16 +13,7 @@ set -u
 source docs/gpu-2026-12-22/device_setup.sh  # R, M, D, start, job; /work/main, .deps, the scene
 for t in t768 t896; do [ -e /tmp/$t ] || ln -s $M /tmp/$t; done
 LOGS=/tmp/run62-logs; mkdir -p $LOGS
-save() { tar czf $OUT/logs.tgz -C $LOGS .; }  # after each step: a call cut short keeps the steps before
-bench() {  # LABEL LIBDIR FILTER LIMIT
-  LD_LIBRARY_PATH=$2:$D timeout $4 "$2/bench_cuda" --benchmark_filter="$3" --benchmark_repetitions=3 \
-    --benchmark_report_aggregates_only=true > $LOGS/$1.txt 2>&1
-  echo "$1: exit $? at $(( $(date +%s) - start )) s"
-  grep -E '_median|rror' $LOGS/$1.txt | sed -E 's/iterations:20.manual_time_//; s/ +/ /g' |
-    grep -oE '^[^ ]+|device_ms=[0-9.]+|device_pairs_per_s=[0-9.]+k?|device_mean_pairs_per_s=[0-9.]+k?|rror.*' | paste -sd' ' |
-    sed -E 's/ (BM_)/\n\1/g'
-  save
-}
+source docs/gpu-2026-12-24c/bench_rows.sh  # save, bench
 ROWS='BM_CesiumBatch/pairs:1056/blocks_per_sm:1/|BM_RumbaBatch/pairs:132/'
 for b in main t768 t896; do bench rows-${b}1 $R/.prebuilt/$b "$ROWS" 100; done
 for b in t768 t896; do LD_LIBRARY_PATH=$R/.prebuilt/$b:$D job test_cuda-$b 150 $R/.prebuilt/$b/test_cuda & done
