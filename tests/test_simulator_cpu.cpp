@@ -222,6 +222,11 @@ TEST_CASE("cpu: a batch equals single runs", "[sim][batch]") {
   REQUIRE(batch.garment_tables() == 4);
   REQUIRE(batch.body_tables() == 3);
   REQUIRE_FALSE(batch.fused());  // no fused path on the CPU
+  // The fused kernel's tuning is checked on every backend; without a fused
+  // path it stays at one block.
+  REQUIRE_THROWS_WITH(batch.set_blocks_per_sm(3), Catch::Contains("0, 1 or 2, not 3"));
+  REQUIRE_THROWS_WITH(batch.set_blocks_per_sm(-1), Catch::Contains("0, 1 or 2, not -1"));
+  REQUIRE(batch.set_blocks_per_sm(2) == 1);
   std::vector<std::unique_ptr<CpuVerlet>> singles;
   for (int k = 0; k < pairs; ++k) singles.emplace_back(new CpuVerlet(garments[k], bodies[k], p));
   int feature_points = 0;
@@ -236,6 +241,7 @@ TEST_CASE("cpu: a batch equals single runs", "[sim][batch]") {
     }
   }
   REQUIRE(feature_points > 0);
+  REQUIRE_THROWS_WITH(batch.set_blocks_per_sm(1), Catch::Contains("before the first step"));
   for (int k = 0; k < pairs; ++k) {
     const MatrixX3f a = batch[k].positions(), b = singles[k]->positions();
     REQUIRE(std::memcmp(a.data(), b.data(), sizeof(float) * a.size()) == 0);
