@@ -1,4 +1,4 @@
-# Sourced by run60.sh to run63.sh after device_setup.sh, with LOGS set:
+# Sourced by run60.sh to run64.sh after device_setup.sh, with LOGS set:
 # save (the logs into $OUT/logs.tgz, after each step, so that a call cut
 # short keeps the steps before) and bench LABEL LIBDIR FILTER LIMIT (one
 # bench_cuda process, medians of 3, and its rows' device figures in one
@@ -12,4 +12,16 @@ bench() {
     grep -oE '^[^ ]+|device_ms=[0-9.]+|device_pairs_per_s=[0-9.]+k?|device_mean_pairs_per_s=[0-9.]+k?|rror.*' | paste -sd' ' |
     sed -E 's/ (BM_)/\n\1/g'
   save
+}
+# batch_checks LIBDIR NAME CASE...: in the background, LIBDIR's whole
+# test_cuda (log test_cuda-NAME) and memcheck on each batch-against-single-
+# runs CASE, such as 'Gauss-Seidel\, 1' (Catch2 reads a comma in a name as
+# "or": escaped). The caller waits.
+batch_checks() {
+  local dir=$1 name=$2 s; shift 2
+  LD_LIBRARY_PATH=$dir:$D job test_cuda-$name 150 $dir/test_cuda &
+  for s in "$@"; do
+    LD_LIBRARY_PATH=$dir:$D job "memcheck-${s%%\\*}" 200 compute-sanitizer --tool memcheck --error-exitcode 9 \
+      $dir/test_cuda "cuda: a batch equals single runs\, $s block*" &
+  done
 }

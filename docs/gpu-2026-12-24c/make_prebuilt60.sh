@@ -4,7 +4,8 @@
 # build/) and .prebuilt/t1024 (the same with batch-1024-threads.patch, built
 # in a worktree at /tmp/t1024, whose binaries name /tmp/t1024/build/data:
 # run60.sh links it to the tree on the device). About 4 minutes on this
-# 2-core machine with the packages in place.
+# 2-core machine with the packages in place. Run it in a checkout of
+# 36fe7c1: the patch is merged since a484481, so it no longer applies.
 set -euo pipefail
 cd "$(git rev-parse --show-toplevel)"
 [ "$(pwd -P)" = /work/main ] || { echo "make_prebuilt60: run it in /work/main, not $(pwd -P)"; exit 1; }
@@ -18,13 +19,5 @@ copy() {  # copy BUILD_DIR DEST
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release > /dev/null
 cmake --build build -j2 --target test_cuda bench_cuda
 copy build .prebuilt/main
-patched() {  # patched NAME PATCH: the patch's build in a worktree at /tmp/NAME, into .prebuilt/NAME
-  git worktree remove --force "/tmp/$1" 2>/dev/null || rm -rf "/tmp/$1"
-  git worktree add --detach "/tmp/$1" HEAD
-  git -C "/tmp/$1" apply "$(pwd)/docs/gpu-2026-12-24c/$2"
-  cmake -S "/tmp/$1" -B "/tmp/$1/build" -DCMAKE_BUILD_TYPE=Release > /dev/null
-  cmake --build "/tmp/$1/build" -j2 --target test_cuda bench_cuda
-  copy "/tmp/$1/build" ".prebuilt/$1"
-}
-patched t1024 batch-1024-threads.patch
+bash docs/gpu-2026-12-24c/make_prebuilt_patch.sh t1024 docs/gpu-2026-12-24c/batch-1024-threads.patch
 du -sh .prebuilt/main .prebuilt/t1024 .deps

@@ -20,22 +20,15 @@ source docs/gpu-2026-12-22/device_setup.sh  # R, M, D, start, job; /work/main, .
 [ -e /tmp/t1024 ] || ln -s $M /tmp/t1024
 MAIN=$R/.prebuilt/main NEW=$R/.prebuilt/t1024
 LOGS=/tmp/run60-logs; mkdir -p $LOGS
-source docs/gpu-2026-12-24c/bench_rows.sh  # save, bench
+source docs/gpu-2026-12-24c/bench_rows.sh  # save, bench, batch_checks
 BATCH='BM_CesiumBatch/pairs:1056/|BM_RumbaBatch/pairs:132/jacobi:0'
 bench batch-main1 $MAIN "$BATCH" 100
 bench batch-t10241 $NEW "$BATCH" 100
-MC=(compute-sanitizer --tool memcheck --error-exitcode 9)
-RC=(compute-sanitizer --tool racecheck --error-exitcode 9 --kernel-name kns=fused_kernel)
-export LD_LIBRARY_PATH=$NEW:$D
-job test_cuda-t1024 150 $NEW/test_cuda &
-# Catch2 reads a comma in a name as "or": escaped.
-for s in 'Gauss-Seidel\, 1' 'Jacobi\, 1'; do
-  job "memcheck-${s%%\\*}" 200 "${MC[@]}" $NEW/test_cuda "cuda: a batch equals single runs\, $s block*" &
-done
-job racecheck-Gauss-Seidel 200 env TRYON_CUDA_GRAPHS=0 "${RC[@]}" $NEW/test_cuda \
+batch_checks $NEW t1024 'Gauss-Seidel\, 1' 'Jacobi\, 1'
+LD_LIBRARY_PATH=$NEW:$D job racecheck-Gauss-Seidel 200 env TRYON_CUDA_GRAPHS=0 \
+  compute-sanitizer --tool racecheck --error-exitcode 9 --kernel-name kns=fused_kernel $NEW/test_cuda \
   'cuda: a batch equals single runs\, Gauss-Seidel\, 1 block*' &
 wait
-unset LD_LIBRARY_PATH
 save
 bench batch-t10242 $NEW "$BATCH" 100
 bench batch-main2 $MAIN "$BATCH" 100

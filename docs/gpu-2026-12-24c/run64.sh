@@ -18,19 +18,12 @@ source docs/gpu-2026-12-22/device_setup.sh  # R, M, D, start, job; /work/main, .
 [ -e /tmp/t2x1024 ] || ln -s $M /tmp/t2x1024
 MAIN=$R/.prebuilt/main NEW=$R/.prebuilt/t2x1024
 LOGS=/tmp/run64-logs; mkdir -p $LOGS
-source docs/gpu-2026-12-24c/bench_rows.sh  # save, bench
+source docs/gpu-2026-12-24c/bench_rows.sh  # save, bench, batch_checks
 ROWS='BM_CesiumBatch/pairs:1056/'
 bench rows-main1 $MAIN "$ROWS" 100
 bench rows-t2x10241 $NEW "$ROWS" 100
-MC=(compute-sanitizer --tool memcheck --error-exitcode 9)
-export LD_LIBRARY_PATH=$NEW:$D
-job test_cuda-t2x1024 150 $NEW/test_cuda &
-# Catch2 reads a comma in a name as "or": escaped.
-for s in 'Gauss-Seidel\, 2' 'Jacobi\, 2'; do
-  job "memcheck-${s%%\\*}" 200 "${MC[@]}" $NEW/test_cuda "cuda: a batch equals single runs\, $s block*" &
-done
+batch_checks $NEW t2x1024 'Gauss-Seidel\, 2' 'Jacobi\, 2'
 wait
-unset LD_LIBRARY_PATH
 save
 bench rows-t2x10242 $NEW "$ROWS" 100
 bench rows-main2 $MAIN "$ROWS" 100
