@@ -3,7 +3,7 @@
 # threads at one block a multiprocessor (batch-1024-threads.patch, "t1024")
 # against main. At one block main's block is 512 threads with up to 128
 # registers; the patch's is 1,024 threads with 64 (ptxas: the spills of the
-# two-block kernel, 308 / 456 bytes with Gauss-Seidel), as many threads a
+# two-block kernel, 540 / 744 bytes with Gauss-Seidel), as many threads a
 # multiprocessor as main's two blocks, and one garment's shared memory
 # (86 KB for a 7K skirt) where two take 172 KB, leaving L1 the rest. The
 # patch's blocks_per_sm:2 rows run main's code: a control in the same
