@@ -139,13 +139,16 @@ TRYON_INLINE TriangleCorners load_corners(const BodyView& body, int t) {
   return TriangleCorners{{tri.corner[0], tri.corner[1], tri.corner[2]}};
 }
 
-// Signed distance to body triangle t (whose corners are k), with the
-// pseudo-normal of its closest feature.
-TRYON_INLINE BodyContact triangle_contact(const BodyView& body, int t, const TriangleCorners& k, Vec3 p) {
-  const ClosestPoint cp = closest_point_on_triangle(p, k.corner[0].v, k.corner[1].v, k.corner[2].v);
+// Signed distance to body triangle t from p's closest point cp on it, with
+// the pseudo-normal of cp's feature.
+TRYON_INLINE BodyContact contact_at(const BodyView& body, int t, const ClosestPoint& cp, Vec3 p) {
   const Vec3 n = Vec3Int(body.triangles[t].normal[static_cast<int>(cp.feature)]).v;
   const float d = length(p - cp.point);
   return BodyContact{t, dot(p - cp.point, n) < 0.f ? -d : d, cp.point, n, cp.feature};
+}
+// The same, t's corners being k.
+TRYON_INLINE BodyContact triangle_contact(const BodyView& body, int t, const TriangleCorners& k, Vec3 p) {
+  return contact_at(body, t, closest_point_on_triangle(p, k.corner[0].v, k.corner[1].v, k.corner[2].v), p);
 }
 TRYON_INLINE BodyContact triangle_contact(const BodyView& body, int t, Vec3 p) {
   return triangle_contact(body, t, load_corners(body, t), p);
@@ -445,27 +448,29 @@ TRYON_INLINE BodyContact walk_to_nearest(const BodyView& body, int& t, TriangleC
     const bool across[3] = {f == TriangleFeature::edge_ab || f == TriangleFeature::vertex_a || f == TriangleFeature::vertex_b,
                             f == TriangleFeature::edge_bc || f == TriangleFeature::vertex_b || f == TriangleFeature::vertex_c,
                             f == TriangleFeature::edge_ca || f == TriangleFeature::vertex_c || f == TriangleFeature::vertex_a};
-    const float d2 = length_squared(p - c.point);
+    // The neighbours' closest points alone: only the winner's normal is
+    // loaded, after the loop, at the same depth of dependent loads.
     int next = t;
-    BodyContact next_c = c;
+    ClosestPoint next_cp{};
     TriangleCorners next_corners = corners;
-    float next_d2 = d2;
+    float next_d2 = length_squared(p - c.point);
     for (int k = 0; k < 3; ++k) {
       const int nb = corners.neighbor(k);
       if (!across[k] || nb < 0) continue;
       const TriangleCorners nb_corners = load_corners(body, nb);
-      const BodyContact cn = triangle_contact(body, nb, nb_corners, p);
-      const float dn = length_squared(p - cn.point);
+      const ClosestPoint cp = closest_point_on_triangle(p, nb_corners.corner[0].v, nb_corners.corner[1].v,
+                                                        nb_corners.corner[2].v);
+      const float dn = length_squared(p - cp.point);
       if (dn < next_d2 || (dn == next_d2 && nb < next)) {
         next = nb;
-        next_c = cn;
+        next_cp = cp;
         next_corners = nb_corners;
         next_d2 = dn;
       }
     }
     if (next == t) break;
     t = next;
-    c = next_c;
+    c = contact_at(body, t, next_cp, p);
     corners = next_corners;
   }
   return c;
