@@ -15,6 +15,8 @@
 #     t2x1024, t2x768;
 #  2. both patches' whole test_cuda and memcheck on their 2-block batch cases;
 #  3. step 1 again in the reverse order.
+# QUICK=1: step 1 alone (about 70 s), so that a machine taken back costs
+# less; CHECKS=1: step 2 alone.
 # Carry .prebuilt/main (a484481 or later, from build/), .prebuilt/t2x1024,
 # .prebuilt/t2x768 (make_prebuilt_patch.sh NAME PATCH) and .deps.
 set -u
@@ -24,9 +26,12 @@ MAIN=$R/.prebuilt/main A=$R/.prebuilt/t2x1024 B=$R/.prebuilt/t2x768
 LOGS=/tmp/run64-logs; mkdir -p $LOGS
 source docs/gpu-2026-12-24c/bench_rows.sh  # save, bench, batch_checks
 ROWS='BM_CesiumBatch/pairs:1056/'
-bench rows-main1 $MAIN "$ROWS" 100
-bench rows-t2x10241 $A "$ROWS" 100
-bench rows-t2x7681 $B "$ROWS" 100
+if [ "${CHECKS:-0}" != 1 ]; then
+  bench rows-main1 $MAIN "$ROWS" 100
+  bench rows-t2x10241 $A "$ROWS" 100
+  bench rows-t2x7681 $B "$ROWS" 100
+  [ "${QUICK:-0}" = 1 ] && { echo "(quick: done at $(( $(date +%s) - start )) s)"; exit 0; }
+fi
 batch_checks $A t2x1024 'Gauss-Seidel\, 2' 'Jacobi\, 2'
 wait
 for f in $LOGS/memcheck-Gauss-Seidel.log $LOGS/memcheck-Jacobi.log; do mv "$f" "${f%.log}-t2x1024.log"; done
@@ -34,6 +39,7 @@ batch_checks $B t2x768 'Gauss-Seidel\, 2' 'Jacobi\, 2'
 wait
 for f in $LOGS/memcheck-Gauss-Seidel.log $LOGS/memcheck-Jacobi.log; do mv "$f" "${f%.log}-t2x768.log"; done
 save
+[ "${CHECKS:-0}" = 1 ] && { echo "(checks: done at $(( $(date +%s) - start )) s)"; exit 0; }
 bench rows-t2x7682 $B "$ROWS" 100
 bench rows-t2x10242 $A "$ROWS" 100
 bench rows-main2 $MAIN "$ROWS" 100
