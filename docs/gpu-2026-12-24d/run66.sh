@@ -18,6 +18,16 @@
 # The session of 2026-12-24 from 13:23 UTC ran STEPS=bench with BUILDS="main
 # walk walk2x768" (walk2x768: walk-2x768.patch, two blocks of 768 threads
 # at 40 registers), the first call of run 66.
+# ROWS: another benchmark filter.
+# Run 69, prepared and not run (about 130 s): walk-policy.patch ("hybrid":
+# the fused paths with walk's form of the walk, the per-element kernels
+# with walkc's, which main now has) against main:
+#   STEPS="bench checks bench2" BUILDS="main hybrid" CHECKED=hybrid \
+#   ROWS='BM_CesiumBatch/pairs:1056/blocks_per_sm:1/|BM_RumbaFrame/garment:[01]/fused:0/jacobi:1/threads:0/' \
+#   bash docs/gpu-2026-12-24d/run66.sh
+# with .prebuilt/main built from HEAD (8f10fcc or later: test_cuda,
+# bench_cuda and libtryon_cuda.so from build/) and .prebuilt/hybrid from
+# make_prebuilt_patch.sh hybrid docs/gpu-2026-12-24d/walk-policy.patch.
 # Carry .prebuilt/NAME for each build and .deps (make_prebuilt_patch.sh
 # NAME PATCH builds each from HEAD).
 set -u
@@ -26,7 +36,7 @@ BUILDS=${BUILDS:-main walk walkc} CHECKED=${CHECKED:-walk walkc}
 for n in $BUILDS; do [ -e /tmp/$n ] || ln -s $M /tmp/$n; done
 LOGS=/tmp/run66-logs; mkdir -p $LOGS
 source docs/gpu-2026-12-24c/bench_rows.sh  # save, bench, batch_checks
-ROWS='BM_CesiumBatch/pairs:1056/|BM_RumbaFrame/garment:[01]/fused:0/jacobi:[01]/threads:0/'
+ROWS=${ROWS:-'BM_CesiumBatch/pairs:1056/|BM_RumbaFrame/garment:[01]/fused:0/jacobi:[01]/threads:0/'}
 reversed() { local out=; for b in "$@"; do out="$b $out"; done; echo $out; }
 for step in ${STEPS:-bench checks bench2}; do
   case $step in
