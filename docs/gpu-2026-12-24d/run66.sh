@@ -19,11 +19,12 @@
 # walk walk2x768" (walk2x768: walk-2x768.patch, two blocks of 768 threads
 # at 40 registers), the first call of run 66.
 # ROWS: another benchmark filter.
-# Run 69, prepared and not run (about 130 s): walk-policy.patch ("hybrid":
+# Run 69, prepared and not run (about 150 s; the fused:1 rows are the
+# cluster path, which takes the fused walk too): walk-policy.patch ("hybrid":
 # the fused paths with walk's form of the walk, the per-element kernels
 # with walkc's, which main now has) against main:
 #   STEPS="bench checks bench2" BUILDS="main hybrid" CHECKED=hybrid \
-#   ROWS='BM_CesiumBatch/pairs:1056/blocks_per_sm:1/|BM_RumbaFrame/garment:[01]/fused:0/jacobi:1/threads:0/' \
+#   ROWS='BM_CesiumBatch/pairs:1056/blocks_per_sm:1/|BM_RumbaFrame/garment:[01]/fused:[01]/jacobi:1/threads:0/' \
 #   bash docs/gpu-2026-12-24d/run66.sh
 # with .prebuilt/main built from HEAD (8f10fcc or later: test_cuda,
 # bench_cuda and libtryon_cuda.so from build/) and .prebuilt/hybrid from
