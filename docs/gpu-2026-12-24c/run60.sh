@@ -17,7 +17,7 @@
 # Carry .prebuilt/main, .prebuilt/t1024 and .deps (make_prebuilt60.sh).
 set -u
 source docs/gpu-2026-12-22/device_setup.sh  # R, M, D, start, job; /work/main, .deps, the scene
-[ -e /tmp/t1024 ] || ln -s $M /tmp/t1024
+for n in main t1024; do [ -e /tmp/$n ] || ln -s $M /tmp/$n; done
 MAIN=$R/.prebuilt/main NEW=$R/.prebuilt/t1024
 LOGS=/tmp/run60-logs; mkdir -p $LOGS
 source docs/gpu-2026-12-24c/bench_rows.sh  # save, bench, batch_checks

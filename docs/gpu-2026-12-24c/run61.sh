@@ -8,6 +8,8 @@
 # Carry .prebuilt/main, .prebuilt/base and .deps.
 set -u
 source docs/gpu-2026-12-22/device_setup.sh  # R, M, D, start, job; /work/main, .deps, the scene
+# .prebuilt/base from make_prebuilt60.sh names /tmp/main/build/data.
+[ -e /tmp/main ] || ln -s $M /tmp/main
 NEW=$R/.prebuilt/main BASE=$R/.prebuilt/base
 LOGS=/tmp/run61-logs; mkdir -p $LOGS
 source docs/gpu-2026-12-24c/bench_rows.sh  # save, bench

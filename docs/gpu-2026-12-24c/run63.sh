@@ -7,6 +7,8 @@
 # base. Carry .prebuilt/main, .prebuilt/base and .deps.
 set -u
 source docs/gpu-2026-12-22/device_setup.sh  # R, M, D, start, job; /work/main, .deps, the scene
+# .prebuilt/base from make_prebuilt60.sh names /tmp/main/build/data.
+[ -e /tmp/main ] || ln -s $M /tmp/main
 LOGS=/tmp/run63-logs; mkdir -p $LOGS
 source docs/gpu-2026-12-24c/bench_rows.sh  # save, bench
 ROWS='BM_RumbaBatch/pairs:132/|BM_CesiumBatchParts/iterations:25/refreshes:2/feature_points:1/'

@@ -17,7 +17,7 @@
 #  3. step 1 again in the reverse order.
 # QUICK=1: step 1 alone (about 70 s), so that a machine taken back costs
 # less; CHECKS=1: step 2 alone.
-# Carry .prebuilt/main (a484481 or later, from build/), .prebuilt/t2x1024,
+# Carry .prebuilt/main (a484481 or later: make_prebuilt_main.sh), .prebuilt/t2x1024,
 # .prebuilt/t2x768 (make_prebuilt_patch.sh NAME PATCH) and .deps.
 set -u
 source docs/gpu-2026-12-22/device_setup.sh  # R, M, D, start, job; /work/main, .deps, the scene

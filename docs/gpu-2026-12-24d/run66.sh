@@ -26,8 +26,8 @@
 #   STEPS="bench checks bench2" BUILDS="main hybrid" CHECKED=hybrid \
 #   ROWS='BM_CesiumBatch/pairs:1056/blocks_per_sm:1/|BM_RumbaFrame/garment:[01]/fused:[01]/jacobi:1/threads:0/' \
 #   bash docs/gpu-2026-12-24d/run66.sh
-# with .prebuilt/main built from HEAD (8f10fcc or later: test_cuda,
-# bench_cuda and libtryon_cuda.so from build/) and .prebuilt/hybrid from
+# with .prebuilt/main built from HEAD, 8f10fcc or later
+# (docs/gpu-2026-12-24c/make_prebuilt_main.sh), and .prebuilt/hybrid from
 # make_prebuilt_patch.sh hybrid docs/gpu-2026-12-24d/walk-policy.patch.
 # Carry .prebuilt/NAME for each build and .deps (make_prebuilt_patch.sh
 # NAME PATCH builds each from HEAD).
