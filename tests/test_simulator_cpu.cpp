@@ -1,6 +1,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <cstdint>
 
 #include "scenarios.hpp"
 #include "tryon/attach.hpp"
@@ -474,4 +475,52 @@ TEST_CASE("cpu: Jacobi substeps: the next predictions, and any pass order gives 
     const std::vector<Vec3> x = run(order);
     for (int i = 0; i < 4; ++i) REQUIRE(x[i] == in_topology_order[i]);  // bitwise
   }
+}
+
+// The fused kernels' walk (WalkReloadsCorners) and the per-element stages'
+// (WalkKeepsCorners) must end on the same triangle with the same contact:
+// the CUDA tests compare those paths' results, this checks the walk alone.
+TEST_CASE("cpu: the collision walk gives the same contact whichever way it keeps a neighbour", "[sim]") {
+  const TriMesh body = make_sphere(Vec3{0.f, 0.f, 0.f}, 0.3f, 24, 16);
+  const BodyTopology topo = build_body_topology(static_cast<int>(body.vertices.size()), body.triangles);
+  const int nt = static_cast<int>(topo.tris.size()), nv = topo.num_vertices;
+  std::vector<Vec3> face_normals(nt), vertex_normals(nv);
+  std::vector<BodyTriangle> records(nt);
+  std::vector<Aabb> boxes(nt);
+  for (int t = 0; t < nt; ++t) FaceNormals{body.vertices.data(), topo.tris.data(), face_normals.data()}(t);
+  for (int v = 0; v < nv; ++v)
+    VertexNormals{body.vertices.data(), topo.tris.data(), face_normals.data(), topo.vertex_offsets.data(),
+                  topo.vertex_corners.data(), vertex_normals.data()}(v);
+  for (int t = 0; t < nt; ++t)
+    BodyTriangles{body.vertices.data(), topo.tris.data(), face_normals.data(), vertex_normals.data(),
+                  topo.edge_neighbor.data(), records.data(), boxes.data()}(t);
+  const BodyView view{records.data(), nt};
+  // Points 0.2 to 0.4 m from the centre, each walking from a triangle near
+  // it (its nearest vertex's first triangle), so that most walks take steps.
+  std::uint32_t state = 12345u;
+  auto uniform = [&] {
+    state = state * 1664525u + 1013904223u;
+    return static_cast<float>(state >> 8) / 16777216.f;
+  };
+  int moved = 0, stopped_on_edge = 0;
+  for (int q = 0; q < 2000; ++q) {
+    const Vec3 dir = normalize_or_zero(Vec3{uniform() - 0.5f, uniform() - 0.5f, uniform() - 0.5f});
+    const Vec3 p = dir * (0.2f + 0.2f * uniform());
+    const int start = topo.vertex_corners[topo.vertex_offsets[(q * 37) % nv]] / 3;
+    int t_keep = start, t_reload = start;
+    const BodyContact keep = walk_to_nearest<WalkKeepsCorners>(view, t_keep, load_corners(view, start), p);
+    const BodyContact reload = walk_to_nearest<WalkReloadsCorners>(view, t_reload, load_corners(view, start), p);
+    INFO("point " << q);
+    REQUIRE(t_keep == t_reload);
+    REQUIRE(keep.tri == reload.tri);
+    REQUIRE(keep.distance == reload.distance);  // bitwise
+    REQUIRE(keep.point == reload.point);
+    REQUIRE(keep.normal == reload.normal);
+    REQUIRE(keep.feature == reload.feature);
+    moved += t_keep != start ? 1 : 0;
+    stopped_on_edge += keep.feature != TriangleFeature::face ? 1 : 0;
+  }
+  // The walks took steps and ended on edges and vertices too.
+  REQUIRE(moved > 500);
+  REQUIRE(stopped_on_edge > 50);
 }

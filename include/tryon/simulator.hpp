@@ -736,7 +736,10 @@ class Simulator {
         params_.feature_points};
   }
 
-  ClothFrame<Integrator, View> cloth_frame() {
+  // Walk: the collision's walk (WalkKeepsCorners; the fused paths' program
+  // takes WalkReloadsCorners).
+  template <class Walk = WalkKeepsCorners>
+  ClothFrame<Integrator, View, Walk> cloth_frame() {
     const float h = params_.frame_dt / static_cast<float>(params_.iterations);
     const float keep = fmaxf(0.f, 1.f - params_.material.damping * h);
     const int n = params_.iterations, refreshes = std::min(params_.contact_refreshes, n - 1);
@@ -744,10 +747,10 @@ class Simulator {
                                           params_.gravity, h, keep};
     const Collide collide{tables_->inv_mass.data(), tables_->attach.data(), body_view(), candidate_.data(),
                           params_.thickness, params_.friction_static, params_.friction_kinetic, contact_.data()};
-    const TetherCollide<Integrator> finish{integrate, has_tethers_ ? tables_->tethers.data() : nullptr, collide};
+    const TetherCollide<Integrator, Walk> finish{integrate, has_tethers_ ? tables_->tethers.data() : nullptr, collide};
     const bool jacobi = params_.solver == Solver::jacobi;
     const float relaxation = params_.relaxation_in_effect();
-    return ClothFrame<Integrator, View>{
+    return ClothFrame<Integrator, View, Walk>{
         FeaturePoints<View>{x_.data(), x_prev_.data(), tables_->inv_mass.data(), body_prev_.data(), body_cur_.data(),
                             body_tables_->tris.data(), dbvh_.view(), params_.thickness, hit_.data()},
         PlaceAttachments{tables_->attach.data(), body_cur_.data(), body_tables_->tris.data(), face_normals_.data(),
@@ -759,7 +762,7 @@ class Simulator {
         ProjectColour<Integrator>{x_.data(), tables_->inv_mass.data(), tables_->constraints.data(),
                                   tables_->colour_weights.data(), tables_->general.data(), h, relaxation},
         finish,
-        JacobiSubstep<Integrator>{integrate, tables_->jacobi_constraints.data(), tables_->jacobi_general.data(),
+        JacobiSubstep<Integrator, Walk>{integrate, tables_->jacobi_constraints.data(), tables_->jacobi_general.data(),
                                   tables_->type_stiffness.data(), tables_->type_compliance.data(),
                                   jacobi_predicted_.data(), jacobi_steps_.data(),
                                   tables_->vertex_constraint_offsets.data(), tables_->vertex_constraints.data(),
@@ -789,7 +792,7 @@ class Simulator {
                                      body_prev_.data()},
                         body_pose_frame(),
                         dbvh_.refit_program(swept_boxes_.data()), sbvh_.refit_program(tri_boxes_.data()),
-                        cloth_frame()};
+                        cloth_frame<WalkReloadsCorners>()};
   }
 
   // The cluster path where the backend has it and the parameters ask for

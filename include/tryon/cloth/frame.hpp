@@ -140,15 +140,16 @@ TRYON_HD Chain<First, Then> chain(const First& first, const Then& then) {
 // JacobiSubstep, a refresh, the next Integrate) each read and write only
 // their own vertex's state and the body (a tether's anchor is a fixed
 // vertex, whose prediction reads neither), so they run as one stage.
-template <class Integrator, class View>
+// Walk: what the collision's walk keeps (WalkKeepsCorners, kernels.hpp).
+template <class Integrator, class View, class Walk = WalkKeepsCorners>
 struct ClothFrame {
   FeaturePoints<View> features;
   PlaceAttachments attachments;
   ContactCandidates<View> candidates;
   Integrate<Integrator> integrate;
   ProjectColour<Integrator> project;
-  TetherCollide<Integrator> finish;  // Gauss-Seidel's last stage of a substep
-  JacobiSubstep<Integrator> jacobi;
+  TetherCollide<Integrator, Walk> finish;  // Gauss-Seidel's last stage of a substep
+  JacobiSubstep<Integrator, Walk> jacobi;
   const int* colour_offsets;  // backend memory, num_colours + 1 entries
   int* counters;
   int num_colours, num_vertices, num_constraints, iterations, refreshes, spacing;
@@ -310,7 +311,9 @@ struct FusedFrame {
   SkinNextPose skinned;  // skin.bind null: the body has no skin
   BodyPoseFrame body;
   Refit dbvh_refit, sbvh_refit;
-  ClothFrame<Integrator, View> cloth;
+  // The fused kernels take the most registers of any of their stages: the
+  // walk that holds fewer (WalkReloadsCorners).
+  ClothFrame<Integrator, View, WalkReloadsCorners> cloth;
 
   // x_fast: where the cloth phase keeps the positions (shared memory); the
   // caller copies them in before and out after.

@@ -434,10 +434,29 @@ struct ContactCandidates {
   }
 };
 
+// What the collision's walk (walk_to_nearest) keeps of a step's best
+// neighbour while it looks at the others. Both give the same contact.
+//  - WalkKeepsCorners: its corners and closest point. Each step's chain of
+//    dependent loads stays one triangle deep. This suits the per-element
+//    kernels, which those chains bound.
+//  - WalkReloadsCorners: its index and distance alone. The winner's corners
+//    are loaded again (from L1) and its closest point computed again. That
+//    is about twelve fewer live registers, for the batch's fused kernel,
+//    which its 64 registers a thread bind (runs 66 to 69 in
+//    docs/gpu-fast-path.md).
+struct WalkKeepsCorners {
+  static constexpr bool reloads = false;
+};
+struct WalkReloadsCorners {
+  static constexpr bool reloads = true;
+};
+
 // From triangle t (whose corners are `corners`), the contact of p with the
 // triangle nearest to it around t: while the closest point lies on an edge
 // or a vertex of t, t walks to a triangle across it that is closer (at most
-// 8 steps). Sets t to where the walk ended.
+// 8 steps). Sets t to where the walk ended. Only the winner's normal is
+// loaded: a step's contact needs its closest point alone.
+template <class Walk = WalkKeepsCorners>
 TRYON_INLINE BodyContact walk_to_nearest(const BodyView& body, int& t, TriangleCorners corners, Vec3 p) {
   BodyContact c = triangle_contact(body, t, corners, p);
   for (int step = 0; step < 8; ++step) {
@@ -448,12 +467,10 @@ TRYON_INLINE BodyContact walk_to_nearest(const BodyView& body, int& t, TriangleC
     const bool across[3] = {f == TriangleFeature::edge_ab || f == TriangleFeature::vertex_a || f == TriangleFeature::vertex_b,
                             f == TriangleFeature::edge_bc || f == TriangleFeature::vertex_b || f == TriangleFeature::vertex_c,
                             f == TriangleFeature::edge_ca || f == TriangleFeature::vertex_c || f == TriangleFeature::vertex_a};
-    // The neighbours' closest points alone: only the winner's normal is
-    // loaded, after the loop, at the same depth of dependent loads.
     int next = t;
-    ClosestPoint next_cp{};
-    TriangleCorners next_corners = corners;
     float next_d2 = length_squared(p - c.point);
+    ClosestPoint next_cp{};                  // WalkKeepsCorners only
+    TriangleCorners next_corners = corners;  // the same
     for (int k = 0; k < 3; ++k) {
       const int nb = corners.neighbor(k);
       if (!across[k] || nb < 0) continue;
@@ -463,15 +480,22 @@ TRYON_INLINE BodyContact walk_to_nearest(const BodyView& body, int& t, TriangleC
       const float dn = length_squared(p - cp.point);
       if (dn < next_d2 || (dn == next_d2 && nb < next)) {
         next = nb;
-        next_cp = cp;
-        next_corners = nb_corners;
         next_d2 = dn;
+        if constexpr (!Walk::reloads) {
+          next_cp = cp;
+          next_corners = nb_corners;
+        }
       }
     }
     if (next == t) break;
     t = next;
-    c = contact_at(body, t, next_cp, p);
-    corners = next_corners;
+    if constexpr (Walk::reloads) {
+      corners = load_corners(body, t);
+      c = triangle_contact(body, t, corners, p);
+    } else {
+      c = contact_at(body, t, next_cp, p);
+      corners = next_corners;
+    }
   }
   return c;
 }
@@ -517,11 +541,12 @@ struct Collide {
 
   // Vertex i at p (previous position p_prev) after the collision; whether
   // either moved. Sets candidate[i] and contact[i].
+  template <class Walk = WalkKeepsCorners>
   TRYON_HOT TRYON_HD bool resolve(int i, Vec3& p, Vec3& p_prev, const Ahead& a) const {
     contact[i] = -1;
     int t = a.candidate;
     if (t < 0) return false;
-    const BodyContact c = walk_to_nearest(body, t, a.corners, p);
+    const BodyContact c = walk_to_nearest<Walk>(body, t, a.corners, p);
     candidate[i] = t;
     if (a.attached) {
       const float target = 0.25f * thickness;
@@ -556,8 +581,9 @@ struct Collide {
 // its prediction (Integrate::predicted, which for a fixed vertex reads only
 // the pin or the body): the same value Gauss-Seidel's constraints leave at
 // the anchor, read without waiting for the anchor's own collision. One stage
-// instead of two for Gauss-Seidel, and no order between vertices.
-template <class Integrator>
+// instead of two for Gauss-Seidel, and no order between vertices. Walk: the
+// collision's walk (WalkKeepsCorners).
+template <class Integrator, class Walk = WalkKeepsCorners>
 struct TetherCollide {
   Integrate<Integrator> integrate;  // x, x_prev: the positions Gauss-Seidel's stage updates in place
   const Tether* tethers;            // null: no long-range attachments
@@ -585,7 +611,7 @@ struct TetherCollide {
       p = tethered(p, a.anchor, a.tether.rest);
       moved = true;
     }
-    return collide.resolve(i, p, p_prev, a.collide) || moved;
+    return collide.template resolve<Walk>(i, p, p_prev, a.collide) || moved;
   }
   // Gauss-Seidel's stage, after the constraint colours.
   TRYON_HOT TRYON_HD void operator()(int i) const {
@@ -672,7 +698,7 @@ struct JacobiConstraintSteps {
   }
 };
 
-template <class Integrator>
+template <class Integrator, class Walk = WalkKeepsCorners>
 struct JacobiSubstep {
   // Entries a gather batch (below). On the GPU, 8 keep that many
   // independent loads in flight; the CPU's out-of-order cores need no batch,
@@ -693,7 +719,7 @@ struct JacobiSubstep {
   const int* vertex_offsets;    // VertexConstraints: per vertex, num_vertices + 1
   const VertexConstraint* vertex_constraints;  // the constraints on each vertex
   float relaxation;
-  TetherCollide<Integrator> finish;  // its positions are not used: the anchors are fixed vertices
+  TetherCollide<Integrator, Walk> finish;  // its positions are not used: the anchors are fixed vertices
 
   // Each vertex's prediction for the first substep of a frame.
   TRYON_HD JacobiPredict<Integrator> first_predictions() const {
@@ -708,7 +734,7 @@ struct JacobiSubstep {
   TRYON_HOT TRYON_HD void operator()(int i) const {
     const JacobiPrediction own = predicted[i];
     // Loaded before the steps, so that their loads overlap (Collide::Ahead).
-    const typename TetherCollide<Integrator>::Ahead ahead = finish.ahead(i);
+    const typename TetherCollide<Integrator, Walk>::Ahead ahead = finish.ahead(i);
     const Vec3 x_before = integrate.x[i];
     const float wi = own.inv_mass;
     Vec3 p = own.x;
