@@ -6,7 +6,8 @@
 #     walk-policy.patch, = 04b1ff8) and .prebuilt/restrict (the same with
 #     restrict.patch: the batch kernel's programs pointer __restrict__), in
 #     the order hybrid, restrict, restrict, hybrid;
-#  3. HEAD's single-garment target rows and the LBVH build (as run65.sh);
+#  3. HEAD's single-garment target rows and the LBVH build (as run65.sh;
+#     TARGETS=0 leaves them out);
 #  4. restrict's whole test_cuda, and memcheck on its one-block batch cases.
 # Both builds come from docs/gpu-2026-12-24c/make_prebuilt_patch.sh. Carry
 # .prebuilt/lineinfo, .prebuilt/hybrid, .prebuilt/restrict and .deps.
@@ -21,7 +22,7 @@ bench batch-hybrid1 $R/.prebuilt/hybrid "$BATCH" 100
 bench batch-restrict1 $R/.prebuilt/restrict "$BATCH" 100
 bench batch-restrict2 $R/.prebuilt/restrict "$BATCH" 100
 bench batch-hybrid2 $R/.prebuilt/hybrid "$BATCH" 100
-bench targets-hybrid $R/.prebuilt/hybrid 'BM_RumbaFrame/garment:[0-3]/fused:[01]/jacobi:[01]/threads:0/|BM_CudaLbvhBuild/1000000' 240
+[ "${TARGETS:-1}" = 0 ] || bench targets-hybrid $R/.prebuilt/hybrid 'BM_RumbaFrame/garment:[0-3]/fused:[01]/jacobi:[01]/threads:0/|BM_CudaLbvhBuild/1000000' 240
 batch_checks $R/.prebuilt/restrict restrict 'Gauss-Seidel\, 1' 'Jacobi\, 1'
 wait
 save
