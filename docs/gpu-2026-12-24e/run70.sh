@@ -18,6 +18,9 @@ cd - > /dev/null
 # Keep a cubin's SASS only where it could not be read here.
 for s in $OUT/*.sass; do
   grep -q fused_kernel $s || { rm $s; continue; }
+  # Run 71 found every local access under the kernel's own line: keep a
+  # sample of the line comments, to see how nvdisasm names inlined lines.
+  grep -m 300 -B1 -A1 '//##' $s > ${s%.sass}.line-sample
   python3 docs/gpu-2026-12-24e/spill_lines.py $s 30 > ${s%.sass}.spills && rm $s || gzip -9 $s
   grep -A12 "Verlet, tryon::LbvhView, tryon::LbvhRefit>, 1, (tryon::SolverStages)1" ${s%.sass}.spills || true
 done

@@ -288,10 +288,12 @@ struct ClusterExec {
 // shared memory (num_vertices() of them). MinBlocks: blocks a multiprocessor
 // must hold, 1 or 2, each of fused_block_threads(MinBlocks) threads. S: the
 // solver the programs use; a kernel a solver spills fewer registers than
-// one for both.
+// one for both. The programs are not written while the kernel runs:
+// __restrict__ lets their fields be loaded where each stage uses them,
+// instead of held in registers (or spilled) across the stages (run 71).
 template <class Program, int MinBlocks, SolverStages S>
 __global__ void __launch_bounds__(fused_block_threads(MinBlocks), MinBlocks)
-    fused_kernel(const Program* programs, int phases) {
+    fused_kernel(const Program* __restrict__ programs, int phases) {
   extern __shared__ float fused_shared[];
   Vec3* x_fast = reinterpret_cast<Vec3*>(fused_shared);
   const Program& p = programs[blockIdx.x];
