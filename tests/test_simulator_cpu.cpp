@@ -440,10 +440,10 @@ TEST_CASE("cpu: Jacobi substeps: the next predictions, and any pass order gives 
     std::vector<JacobiStep> steps(constraints.size());
     const Integrate<Verlet> integrate{x.data(), x_prev.data(), inv_mass.data(), fixed_target.data(),
                                       Vec3{0.f, -9.81f, 0.f}, 0.004f, 0.99f};
-    const Collide collide{inv_mass.data(), attach.data(), BodyView{nullptr, 0}, candidate.data(), 0.01f, 0.f, 0.f,
-                          contact.data()};  // no candidates: no collision
-    const TetherCollide<Verlet> finish{integrate, nullptr, collide};
-    const JacobiSubstep<Verlet> substep{integrate, packed.packed.data(), packed.general.data(), stiffness.data(),
+    const Collide<BruteForceView> collide{inv_mass.data(), attach.data(), BodyView{nullptr, 0}, candidate.data(),
+                                          0.01f, 0.f, 0.f, contact.data(), BruteForceView{}};  // no candidates: no collision
+    const TetherCollide<Verlet, BruteForceView> finish{integrate, nullptr, collide};
+    const JacobiSubstep<Verlet, BruteForceView> substep{integrate, packed.packed.data(), packed.general.data(), stiffness.data(),
                                         compliance.data(), predicted.data(), steps.data(), vc.offsets.data(),
                                         vc.constraints.data(), 1.f, finish};
     auto require_predictions = [&] {
@@ -477,24 +477,57 @@ TEST_CASE("cpu: Jacobi substeps: the next predictions, and any pass order gives 
   }
 }
 
+// A sphere of radius 0.3 m at the origin as the collision sees a body: its
+// triangle records (corners, neighbours, pseudo-normals) and their boxes.
+struct SphereBody {
+  TriMesh mesh = make_sphere(Vec3{0.f, 0.f, 0.f}, 0.3f, 24, 16);
+  BodyTopology topo = build_body_topology(static_cast<int>(mesh.vertices.size()), mesh.triangles);
+  int nt = static_cast<int>(topo.tris.size()), nv = topo.num_vertices;
+  std::vector<BodyTriangle> records = std::vector<BodyTriangle>(nt);
+  std::vector<Aabb> boxes = std::vector<Aabb>(nt);
+  SphereBody() {
+    std::vector<Vec3> face_normals(nt), vertex_normals(nv);
+    for (int t = 0; t < nt; ++t) FaceNormals{mesh.vertices.data(), topo.tris.data(), face_normals.data()}(t);
+    for (int v = 0; v < nv; ++v)
+      VertexNormals{mesh.vertices.data(), topo.tris.data(), face_normals.data(), topo.vertex_offsets.data(),
+                    topo.vertex_corners.data(), vertex_normals.data()}(v);
+    for (int t = 0; t < nt; ++t)
+      BodyTriangles{mesh.vertices.data(), topo.tris.data(), face_normals.data(), vertex_normals.data(),
+                    topo.edge_neighbor.data(), records.data(), boxes.data()}(t);
+  }
+  BodyView view() const { return BodyView{records.data(), nt}; }
+  BruteForceView bvh() const { return BruteForceView{boxes.data(), nt}; }
+  // The triangle whose centroid lies farthest along dir.
+  int farthest_along(Vec3 dir) const {
+    int best = 0;
+    float best_d = -FLT_MAX;
+    for (int t = 0; t < nt; ++t) {
+      const Tri f = topo.tris[t];
+      const float d = dot(mesh.vertices[f.a] + mesh.vertices[f.b] + mesh.vertices[f.c], dir);
+      if (d > best_d) {
+        best_d = d;
+        best = t;
+      }
+    }
+    return best;
+  }
+  // The triangle nearest to p (the lowest index on a tie).
+  int nearest_to(Vec3 p) const {
+    int best = 0;
+    for (int t = 1; t < nt; ++t)
+      if (point_triangle_distance2(view(), t, p) < point_triangle_distance2(view(), best, p)) best = t;
+    return best;
+  }
+};
+
 // The fused kernels' walk (WalkReloadsCorners) and the per-element stages'
 // (WalkKeepsCorners) must end on the same triangle with the same contact:
 // the CUDA tests compare those paths' results, this checks the walk alone.
 TEST_CASE("cpu: the collision walk gives the same contact whichever way it keeps a neighbour", "[sim]") {
-  const TriMesh body = make_sphere(Vec3{0.f, 0.f, 0.f}, 0.3f, 24, 16);
-  const BodyTopology topo = build_body_topology(static_cast<int>(body.vertices.size()), body.triangles);
-  const int nt = static_cast<int>(topo.tris.size()), nv = topo.num_vertices;
-  std::vector<Vec3> face_normals(nt), vertex_normals(nv);
-  std::vector<BodyTriangle> records(nt);
-  std::vector<Aabb> boxes(nt);
-  for (int t = 0; t < nt; ++t) FaceNormals{body.vertices.data(), topo.tris.data(), face_normals.data()}(t);
-  for (int v = 0; v < nv; ++v)
-    VertexNormals{body.vertices.data(), topo.tris.data(), face_normals.data(), topo.vertex_offsets.data(),
-                  topo.vertex_corners.data(), vertex_normals.data()}(v);
-  for (int t = 0; t < nt; ++t)
-    BodyTriangles{body.vertices.data(), topo.tris.data(), face_normals.data(), vertex_normals.data(),
-                  topo.edge_neighbor.data(), records.data(), boxes.data()}(t);
-  const BodyView view{records.data(), nt};
+  const SphereBody sphere;
+  const BodyTopology& topo = sphere.topo;
+  const int nv = sphere.nv;
+  const BodyView view = sphere.view();
   // Points 0.2 to 0.4 m from the centre, each walking from a triangle near
   // it (its nearest vertex's first triangle), so that most walks take steps.
   std::uint32_t state = 12345u;
@@ -523,4 +556,47 @@ TEST_CASE("cpu: the collision walk gives the same contact whichever way it keeps
   // The walks took steps and ended on edges and vertices too.
   REQUIRE(moved > 500);
   REQUIRE(stopped_on_edge > 50);
+}
+
+// A walk ends on a triangle nearer than its neighbours, which need not be
+// the nearest: from a candidate left on the sphere's far side, the walk
+// stops at once and says the vertex is deep inside. The collision then asks
+// the S-BVH for the nearest triangle, which decides.
+TEST_CASE("cpu: the collision trusts a walk that ends inside only once the nearest triangle agrees", "[sim]") {
+  const SphereBody sphere;
+  const BodyView view = sphere.view();
+  const int far_side = sphere.farthest_along(Vec3{-1.f, 0.f, 0.f});
+  const float thickness = 0.01f;
+  const std::vector<float> inv_mass = {1.f};
+  const std::vector<Attachment> attach = {Attachment{0, -1, 0.f, 0.f, 0.f, 0.f}};
+  std::vector<int> candidate(1), contact(1);
+  const Collide<BruteForceView> collide{inv_mass.data(), attach.data(), view, candidate.data(), thickness,
+                                        0.f, 0.f, contact.data(), sphere.bvh()};
+  // Collides a vertex at p, at rest, whose candidate is the far side's
+  // triangle; returns whether it moved.
+  auto collide_from_far_side = [&](Vec3& p) {
+    candidate[0] = far_side;
+    Vec3 p_prev = p;
+    return collide.resolve(0, p, p_prev, collide.ahead(0));
+  };
+  SECTION("5 cm outside: left alone") {
+    const Vec3 start{0.35f, 0.01f, 0.02f};
+    const int near_side = sphere.nearest_to(start);
+    int t = far_side;
+    REQUIRE(walk_to_nearest(view, t, load_corners(view, far_side), start).distance < -0.5f);  // the walk alone
+    Vec3 p = start;
+    REQUIRE_FALSE(collide_from_far_side(p));
+    REQUIRE(p == start);
+    REQUIRE(contact[0] == -1);
+    REQUIRE(candidate[0] == near_side);  // the walk goes on from the nearest
+  }
+  SECTION("5 mm inside: pushed out to the thickness on the near side") {
+    Vec3 p{0.295f, 0.01f, 0.02f};
+    const int near_side = sphere.nearest_to(p);
+    REQUIRE(triangle_contact(view, near_side, p).distance < 0.f);
+    REQUIRE(collide_from_far_side(p));
+    REQUIRE(contact[0] == near_side);
+    REQUIRE(candidate[0] == near_side);
+    REQUIRE(triangle_contact(view, near_side, p).distance == Approx(thickness).margin(1e-6));
+  }
 }

@@ -19,7 +19,8 @@
 //               c. TetherCollide, per vertex: the long-range attachment
 //                  where the garment has pinned or attached vertices, then
 //                  Collide: walk the candidate to the nearest triangle
-//                  around it, push out to the thickness, friction.
+//                  around it (where it ends inside, the S-BVH's nearest
+//                  triangle decides), push out to the thickness, friction.
 //               The candidates of step 4 are found again
 //               `contact_refreshes` times: before the last iteration, and
 //               at even spacing back from it.
@@ -745,9 +746,10 @@ class Simulator {
     const int n = params_.iterations, refreshes = std::min(params_.contact_refreshes, n - 1);
     const Integrate<Integrator> integrate{x_.data(), x_prev_.data(), tables_->inv_mass.data(), fixed_target_.data(),
                                           params_.gravity, h, keep};
-    const Collide collide{tables_->inv_mass.data(), tables_->attach.data(), body_view(), candidate_.data(),
-                          params_.thickness, params_.friction_static, params_.friction_kinetic, contact_.data()};
-    const TetherCollide<Integrator, Walk> finish{integrate, has_tethers_ ? tables_->tethers.data() : nullptr, collide};
+    const Collide<View> collide{tables_->inv_mass.data(), tables_->attach.data(), body_view(), candidate_.data(),
+                                params_.thickness,        params_.friction_static, params_.friction_kinetic,
+                                contact_.data(),          sbvh_.view()};
+    const TetherCollide<Integrator, View, Walk> finish{integrate, has_tethers_ ? tables_->tethers.data() : nullptr, collide};
     const bool jacobi = params_.solver == Solver::jacobi;
     const float relaxation = params_.relaxation_in_effect();
     return ClothFrame<Integrator, View, Walk>{
@@ -762,7 +764,7 @@ class Simulator {
         ProjectColour<Integrator>{x_.data(), tables_->inv_mass.data(), tables_->constraints.data(),
                                   tables_->colour_weights.data(), tables_->general.data(), h, relaxation},
         finish,
-        JacobiSubstep<Integrator, Walk>{integrate, tables_->jacobi_constraints.data(), tables_->jacobi_general.data(),
+        JacobiSubstep<Integrator, View, Walk>{integrate, tables_->jacobi_constraints.data(), tables_->jacobi_general.data(),
                                   tables_->type_stiffness.data(), tables_->type_compliance.data(),
                                   jacobi_predicted_.data(), jacobi_steps_.data(),
                                   tables_->vertex_constraint_offsets.data(), tables_->vertex_constraints.data(),
@@ -777,8 +779,9 @@ class Simulator {
         refreshes > 0 ? (n - 1 + refreshes - 1) / refreshes : 1,
         params_.feature_points,
         jacobi,
-        FaceCollide{x_.data(), jacobi ? jacobi_predicted_.data() : nullptr, tables_->inv_mass.data(), face_samples_.data(),
-                    candidate_.data(), body_view(), params_.thickness, face_push_.data()},
+        FaceCollide<View>{x_.data(), jacobi ? jacobi_predicted_.data() : nullptr, tables_->inv_mass.data(),
+                          face_samples_.data(), candidate_.data(), body_view(), sbvh_.view(), params_.thickness,
+                          face_push_.data()},
         FaceGather{x_.data(), jacobi ? nullptr : x_prev_.data(), jacobi ? jacobi_predicted_.data() : nullptr,
                    tables_->inv_mass.data(), face_offsets_.data(), vertex_face_samples_.data(), face_push_.data()},
         params_.face_collisions ? static_cast<int>(face_samples_.size()) : 0};

@@ -148,13 +148,13 @@ struct ClothFrame {
   ContactCandidates<View> candidates;
   Integrate<Integrator> integrate;
   ProjectColour<Integrator> project;
-  TetherCollide<Integrator, Walk> finish;  // Gauss-Seidel's last stage of a substep
-  JacobiSubstep<Integrator, Walk> jacobi;
+  TetherCollide<Integrator, View, Walk> finish;  // Gauss-Seidel's last stage of a substep
+  JacobiSubstep<Integrator, View, Walk> jacobi;
   const int* colour_offsets;  // backend memory, num_colours + 1 entries
   int* counters;
   int num_colours, num_vertices, num_constraints, iterations, refreshes, spacing;
   bool feature_points, use_jacobi;
-  FaceCollide faces;  // both run when num_face_samples > 0 (SimParams::face_collisions)
+  FaceCollide<View> faces;  // both run when num_face_samples > 0 (SimParams::face_collisions)
   FaceGather face_gather;
   int num_face_samples;
 

@@ -500,11 +500,34 @@ TRYON_INLINE BodyContact walk_to_nearest(const BodyView& body, int& t, TriangleC
   return c;
 }
 
+// The walk's contact c (on triangle t) where it is outside; where it is
+// inside, the contact of the nearest triangle, which t becomes. The walk
+// ends on a triangle nearer than its neighbours, not always the nearest:
+// its start may be left behind (on a limb's far side) or sit on a body part
+// that passes through another. There the sign can be wrong, and a push
+// would throw the cloth across the part: on the CesiumMan scene, 4,688 of
+// 1.9M walks in 49 frames said inside where the nearest triangle said
+// outside, most of them outside every part (winding number 0). Outside is
+// the common case, so the query (no farther than the walk's triangle, so a
+// short one) seldom runs.
+template <class View>
+TRYON_INLINE BodyContact confirmed_contact(const BodyView& body, const View& sbvh, int& t, const BodyContact& c,
+                                           Vec3 p) {
+  if (!(c.distance < 0.f)) return c;
+  const Nearest nearest = query_nearest(sbvh, p, length_squared(p - c.point),
+                                        [&](int u) { return point_triangle_distance2(body, u, p); });
+  if (nearest.prim < 0 || nearest.prim == t) return c;
+  t = nearest.prim;
+  return triangle_contact(body, t, p);
+}
+
 // A vertex's collision with the body near its candidate triangle.
 // - While the closest point lies on an edge or a vertex of the candidate, the
 //   candidate walks to a triangle across it that is closer, so it follows the
 //   vertex as it slides (a signed distance to a triangle that is no longer the
 //   nearest can give the wrong side).
+// - Where the walk ends inside the body, the nearest triangle decides
+//   (confirmed_contact).
 // - Push out to the thickness along the pseudo-normal. The push is not turned
 //   into velocity: x_prev moves with it, the inward normal motion is dropped.
 // - Static and kinetic friction on the tangential motion of the substep.
@@ -512,6 +535,7 @@ TRYON_INLINE BodyContact walk_to_nearest(const BodyView& body, int& t, TriangleC
 //   are pushed out where the binding puts them inside another part of the
 //   body (a crease, or a limb passing through the binding), to a quarter of
 //   the thickness, with no friction; the next substep places them again.
+template <class View>
 struct Collide {
   const float* inv_mass;
   const Attachment* attach;
@@ -521,6 +545,7 @@ struct Collide {
   float mu_static;
   float mu_kinetic;
   int* contact;  // per vertex: the body triangle in contact, or -1
+  View sbvh;     // the body's S-BVH at this frame (confirmed_contact)
 
   // What resolve() reads that does not depend on the vertex's position. A
   // stage loads it first (ahead), before its solver's own loads, so that the
@@ -546,7 +571,7 @@ struct Collide {
     contact[i] = -1;
     int t = a.candidate;
     if (t < 0) return false;
-    const BodyContact c = walk_to_nearest<Walk>(body, t, a.corners, p);
+    const BodyContact c = confirmed_contact(body, sbvh, t, walk_to_nearest<Walk>(body, t, a.corners, p), p);
     candidate[i] = t;
     if (a.attached) {
       const float target = 0.25f * thickness;
@@ -583,18 +608,18 @@ struct Collide {
 // the anchor, read without waiting for the anchor's own collision. One stage
 // instead of two for Gauss-Seidel, and no order between vertices. Walk: the
 // collision's walk (WalkKeepsCorners).
-template <class Integrator, class Walk = WalkKeepsCorners>
+template <class Integrator, class View, class Walk = WalkKeepsCorners>
 struct TetherCollide {
   Integrate<Integrator> integrate;  // x, x_prev: the positions Gauss-Seidel's stage updates in place
   const Tether* tethers;            // null: no long-range attachments
-  Collide collide;
+  Collide<View> collide;
 
   // What resolve() reads that does not depend on the vertex's position (see
   // Collide::Ahead).
   struct Ahead {
     Tether tether{-1, 0.f};
     Vec3 anchor{0.f, 0.f, 0.f};  // the anchor's place, when tethered
-    Collide::Ahead collide;
+    typename Collide<View>::Ahead collide;
   };
   TRYON_HD Ahead ahead(int i) const {
     Ahead a;
@@ -698,7 +723,7 @@ struct JacobiConstraintSteps {
   }
 };
 
-template <class Integrator, class Walk = WalkKeepsCorners>
+template <class Integrator, class View, class Walk = WalkKeepsCorners>
 struct JacobiSubstep {
   // Entries a gather batch (below). On the GPU, 8 keep that many
   // independent loads in flight; the CPU's out-of-order cores need no batch,
@@ -719,7 +744,7 @@ struct JacobiSubstep {
   const int* vertex_offsets;    // VertexConstraints: per vertex, num_vertices + 1
   const VertexConstraint* vertex_constraints;  // the constraints on each vertex
   float relaxation;
-  TetherCollide<Integrator, Walk> finish;  // its positions are not used: the anchors are fixed vertices
+  TetherCollide<Integrator, View, Walk> finish;  // its positions are not used: the anchors are fixed vertices
 
   // Each vertex's prediction for the first substep of a frame.
   TRYON_HD JacobiPredict<Integrator> first_predictions() const {
@@ -734,7 +759,7 @@ struct JacobiSubstep {
   TRYON_HOT TRYON_HD void operator()(int i) const {
     const JacobiPrediction own = predicted[i];
     // Loaded before the steps, so that their loads overlap (Collide::Ahead).
-    const typename TetherCollide<Integrator, Walk>::Ahead ahead = finish.ahead(i);
+    const typename TetherCollide<Integrator, View, Walk>::Ahead ahead = finish.ahead(i);
     const Vec3 x_before = integrate.x[i];
     const float wi = own.inv_mass;
     Vec3 p = own.x;
@@ -786,15 +811,16 @@ struct JacobiSubstep {
 // does, points between the vertices are inside: FaceCollide keeps each
 // cloth triangle's centroid and each edge's midpoint (build_face_samples)
 // out too. Per sample, it walks from the nearest of its vertices' contact
-// candidates to the triangle nearest the point (no BVH query) and stores
-// the push that would take it out to the thickness; FaceGather then
-// moves each vertex by the mean of its samples' pushes, before the stage
-// of the vertices' own collisions. Per sample, then per vertex: no atomics,
+// candidates to the triangle nearest the point (a BVH query only where the
+// walk ends inside: confirmed_contact) and stores the push that would take
+// it out to the thickness; FaceGather then moves each vertex by the mean of
+// its samples' pushes, before the stage of the vertices' own collisions. Per sample, then per vertex: no atomics,
 // deterministic. Two stages of their own, so that the solvers' stages (and
 // the fused kernels' registers) stay as they are with the option off.
 // (Here, below the Jacobi solver, whose predictions they read.)
 
 // The per-sample half.
+template <class View>
 struct FaceCollide {
   const Vec3* x;                      // positions (Gauss-Seidel)
   const JacobiPrediction* predicted;  // or, when set, the Jacobi predictions
@@ -802,6 +828,7 @@ struct FaceCollide {
   const Tri* samples;    // build_face_samples: 3 vertices, or 2 and -1
   const int* candidate;  // per cloth vertex (ContactCandidates, Collide)
   BodyView body;
+  View sbvh;  // the body's S-BVH at this frame (confirmed_contact)
   float thickness;
   Vec3* push;  // per sample: the push of each of its vertices, or zero
   TRYON_HD Vec3 position(int v) const { return predicted ? predicted[v].x : x[v]; }
@@ -820,7 +847,8 @@ struct FaceCollide {
       c = c * (1.f / static_cast<float>(n));
       // The nearest of the vertices' candidates (the lower index on a tie),
       // then on to the nearest triangle around it: the sign of a distance
-      // to a triangle that is not the nearest can be wrong (Collide).
+      // to a triangle that is not the nearest can be wrong (Collide). Where
+      // the walk ends inside, the nearest triangle decides.
       int t = -1;
       float t_d2 = FLT_MAX;
       for (int k = 0; k < n; ++k) {
@@ -833,7 +861,7 @@ struct FaceCollide {
         }
       }
       if (t >= 0) {
-        const BodyContact nearest = walk_to_nearest(body, t, load_corners(body, t), c);
+        const BodyContact nearest = confirmed_contact(body, sbvh, t, walk_to_nearest(body, t, load_corners(body, t), c), c);
         // With equal weights, a push of the sample moves each of its
         // vertices by the whole push (the position-based step for a point
         // of weights b_k moves vertex k by b_k / sum(b^2) of it).
