@@ -5,10 +5,11 @@
 #  1. bench: the CesiumMan batch at 1,056 pairs (one block a
 #     multiprocessor, both solvers), the multi-kernel frames of the four
 #     garments (both solvers) and the cluster path's 7K skirt and dress
-#     (Jacobi), in the order restrict, confirm, confirm, restrict;
+#     (Jacobi), restrict then confirm;
 #  2. checks, together: confirm's whole test_cuda, memcheck on its one-block
 #     batch cases, and racecheck of its batch kernel on the same cases
-#     (graphs off, as racecheck needs).
+#     (graphs off, as racecheck needs);
+#  3. bench again, confirm then restrict.
 # Builds: docs/gpu-2026-12-24c/make_prebuilt_patch.sh NAME PATCH. Carry
 # .prebuilt/restrict, .prebuilt/confirm and .deps.
 set -u
@@ -19,14 +20,14 @@ source docs/gpu-2026-12-24c/bench_rows.sh  # save, bench, batch_checks
 ROWS='BM_CesiumBatch/pairs:1056/blocks_per_sm:1/|BM_RumbaFrame/garment:[0-3]/fused:0/jacobi:[01]/threads:0/|BM_RumbaFrame/garment:[01]/fused:1/jacobi:1/threads:0/'
 bench rows-restrict1 $R/.prebuilt/restrict "$ROWS" 120
 bench rows-confirm1 $R/.prebuilt/confirm "$ROWS" 120
-bench rows-confirm2 $R/.prebuilt/confirm "$ROWS" 120
-bench rows-restrict2 $R/.prebuilt/restrict "$ROWS" 120
 dir=$R/.prebuilt/confirm
 batch_checks $dir confirm 'Gauss-Seidel\, 1' 'Jacobi\, 1'
 for s in 'Gauss-Seidel\, 1' 'Jacobi\, 1'; do
-  LD_LIBRARY_PATH=$dir:$D job "racecheck-${s%%\\*}" 300 env TRYON_CUDA_GRAPHS=0 compute-sanitizer --tool racecheck \
+  LD_LIBRARY_PATH=$dir:$D job "racecheck-${s%%\\*}" 240 env TRYON_CUDA_GRAPHS=0 compute-sanitizer --tool racecheck \
     --error-exitcode 9 --kernel-name kns=fused_kernel $dir/test_cuda "cuda: a batch equals single runs\, $s block*" &
 done
 wait
 save
+bench rows-confirm2 $R/.prebuilt/confirm "$ROWS" 120
+bench rows-restrict2 $R/.prebuilt/restrict "$ROWS" 120
 echo "(all done at $(( $(date +%s) - start )) s)"
