@@ -28,6 +28,8 @@ for s in 'Gauss-Seidel\, 1' 'Jacobi\, 1'; do
 done
 wait
 save
-bench rows-confirm2 $R/.prebuilt/confirm "$ROWS" 120
-bench rows-restrict2 $R/.prebuilt/restrict "$ROWS" 120
+if [ "${SHORT:-0}" = 0 ]; then  # SHORT=1: one round of benches, for a call with little device time
+  bench rows-confirm2 $R/.prebuilt/confirm "$ROWS" 120
+  bench rows-restrict2 $R/.prebuilt/restrict "$ROWS" 120
+fi
 echo "(all done at $(( $(date +%s) - start )) s)"
