@@ -15,15 +15,19 @@
 set -u
 source docs/gpu-2026-12-22/device_setup.sh  # R, M, D, start, job; /work/main, .deps, the scene
 for b in restrict confirm; do [ -e /tmp/$b ] || ln -s $M /tmp/$b; done
-LOGS=/tmp/run73-logs; mkdir -p $LOGS
+LOGS=/tmp/run73-logs; [ "${MINI:-0}" = 0 ] || LOGS=$OUT/run73  # MINI: logs straight to $OUT, should the call be cut
+mkdir -p $LOGS
 source docs/gpu-2026-12-24c/bench_rows.sh  # save, bench, batch_checks
 ROWS='BM_CesiumBatch/pairs:1056/blocks_per_sm:1/|BM_RumbaFrame/garment:[0-3]/fused:0/jacobi:[01]/threads:0/|BM_RumbaFrame/garment:[01]/fused:1/jacobi:1/threads:0/'
+# MINI=1 (with SHORT=1, for about 200 s of device time): the batch and the
+# 7K skirt's and the dress's multi-kernel and cluster frames with Jacobi.
+[ "${MINI:-0}" = 0 ] || ROWS='BM_CesiumBatch/pairs:1056/blocks_per_sm:1/|BM_RumbaFrame/garment:[01]/fused:[01]/jacobi:1/threads:0/'
 bench rows-restrict1 $R/.prebuilt/restrict "$ROWS" 120
 bench rows-confirm1 $R/.prebuilt/confirm "$ROWS" 120
 dir=$R/.prebuilt/confirm
 batch_checks $dir confirm 'Gauss-Seidel\, 1' 'Jacobi\, 1'
 for s in 'Gauss-Seidel\, 1' 'Jacobi\, 1'; do
-  LD_LIBRARY_PATH=$dir:$D job "racecheck-${s%%\\*}" 240 env TRYON_CUDA_GRAPHS=0 compute-sanitizer --tool racecheck \
+  LD_LIBRARY_PATH=$dir:$D job "racecheck-${s%%\\*}" ${CHECK_S:-240} env TRYON_CUDA_GRAPHS=0 compute-sanitizer --tool racecheck \
     --error-exitcode 9 --kernel-name kns=fused_kernel $dir/test_cuda "cuda: a batch equals single runs\, $s block*" &
 done
 wait
