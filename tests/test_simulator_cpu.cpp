@@ -440,12 +440,14 @@ TEST_CASE("cpu: Jacobi substeps: the next predictions, and any pass order gives 
     std::vector<JacobiStep> steps(constraints.size());
     const Integrate<Verlet> integrate{x.data(), x_prev.data(), inv_mass.data(), fixed_target.data(),
                                       Vec3{0.f, -9.81f, 0.f}, 0.004f, 0.99f};
+    // No candidates: no collision.
     const Collide<BruteForceView> collide{inv_mass.data(), attach.data(), BodyView{nullptr, 0}, candidate.data(),
-                                          0.01f, 0.f, 0.f, contact.data(), BruteForceView{}};  // no candidates: no collision
+                                          0.01f,           0.f,           0.f,                  contact.data(),
+                                          BruteForceView{}};
     const TetherCollide<Verlet, BruteForceView> finish{integrate, nullptr, collide};
-    const JacobiSubstep<Verlet, BruteForceView> substep{integrate, packed.packed.data(), packed.general.data(), stiffness.data(),
-                                        compliance.data(), predicted.data(), steps.data(), vc.offsets.data(),
-                                        vc.constraints.data(), 1.f, finish};
+    const JacobiSubstep<Verlet, BruteForceView> substep{
+        integrate,        packed.packed.data(), packed.general.data(), stiffness.data(), compliance.data(),
+        predicted.data(), steps.data(),         vc.offsets.data(),     vc.constraints.data(), 1.f, finish};
     auto require_predictions = [&] {
       for (int i = 0; i < 4; ++i) {
         INFO("vertex " << i);
@@ -599,4 +601,33 @@ TEST_CASE("cpu: the collision trusts a walk that ends inside only once the neare
     REQUIRE(candidate[0] == near_side);
     REQUIRE(triangle_contact(view, near_side, p).distance == Approx(thickness).margin(1e-6));
   }
+}
+
+// The same for the face collisions' samples, which walk from their
+// vertices' candidates.
+TEST_CASE("cpu: a face sample's push follows the nearest triangle where its walk ends inside", "[sim]") {
+  const SphereBody sphere;
+  const BodyView view = sphere.view();
+  const int far_side = sphere.farthest_along(Vec3{-1.f, 0.f, 0.f});
+  const float thickness = 0.01f;
+  const std::vector<float> inv_mass(3, 1.f);
+  const std::vector<Tri> samples = {Tri{0, 1, 2}};  // the triangle's centroid
+  const std::vector<int> candidate(3, far_side);
+  auto push_at = [&](float x) {
+    // A small cloth triangle whose centroid is (x, 0.01, 0.02).
+    const std::vector<Vec3> cloth = {{x, 0.f, 0.01f}, {x, 0.02f, 0.01f}, {x, 0.01f, 0.04f}};
+    std::vector<Vec3> push(1);
+    const FaceCollide<BruteForceView> faces{cloth.data(), nullptr,      inv_mass.data(), samples.data(),
+                                            candidate.data(), view,     sphere.bvh(),    thickness,
+                                            push.data()};
+    faces(0);
+    return push[0];
+  };
+  const Vec3 outside{0.35f, 0.01f, 0.02f}, inside{0.295f, 0.01f, 0.02f};
+  int t = far_side;
+  REQUIRE(walk_to_nearest(view, t, load_corners(view, far_side), outside).distance < -0.5f);  // the walk alone
+  REQUIRE(push_at(outside.x) == Vec3{0.f, 0.f, 0.f});
+  const int near_side = sphere.nearest_to(inside);
+  REQUIRE(triangle_contact(view, near_side, inside).distance < 0.f);
+  REQUIRE(triangle_contact(view, near_side, inside + push_at(inside.x)).distance == Approx(thickness).margin(1e-6));
 }

@@ -861,7 +861,8 @@ struct FaceCollide {
         }
       }
       if (t >= 0) {
-        const BodyContact nearest = confirmed_contact(body, sbvh, t, walk_to_nearest(body, t, load_corners(body, t), c), c);
+        const BodyContact walked = walk_to_nearest(body, t, load_corners(body, t), c);
+        const BodyContact nearest = confirmed_contact(body, sbvh, t, walked, c);
         // With equal weights, a push of the sample moves each of its
         // vertices by the whole push (the position-based step for a point
         // of weights b_k moves vertex k by b_k / sum(b^2) of it).
