@@ -749,7 +749,8 @@ class Simulator {
     const Collide<View> collide{tables_->inv_mass.data(), tables_->attach.data(), body_view(), candidate_.data(),
                                 params_.thickness,        params_.friction_static, params_.friction_kinetic,
                                 contact_.data(),          sbvh_.view()};
-    const TetherCollide<Integrator, View, Walk> finish{integrate, has_tethers_ ? tables_->tethers.data() : nullptr, collide};
+    const TetherCollide<Integrator, View, Walk> finish{integrate, has_tethers_ ? tables_->tethers.data() : nullptr,
+                                                       collide};
     const bool jacobi = params_.solver == Solver::jacobi;
     const float relaxation = params_.relaxation_in_effect();
     return ClothFrame<Integrator, View, Walk>{
@@ -764,11 +765,11 @@ class Simulator {
         ProjectColour<Integrator>{x_.data(), tables_->inv_mass.data(), tables_->constraints.data(),
                                   tables_->colour_weights.data(), tables_->general.data(), h, relaxation},
         finish,
-        JacobiSubstep<Integrator, View, Walk>{integrate, tables_->jacobi_constraints.data(), tables_->jacobi_general.data(),
-                                  tables_->type_stiffness.data(), tables_->type_compliance.data(),
-                                  jacobi_predicted_.data(), jacobi_steps_.data(),
-                                  tables_->vertex_constraint_offsets.data(), tables_->vertex_constraints.data(),
-                                  relaxation, finish},
+        JacobiSubstep<Integrator, View, Walk>{integrate, tables_->jacobi_constraints.data(),
+                                              tables_->jacobi_general.data(), tables_->type_stiffness.data(),
+                                              tables_->type_compliance.data(), jacobi_predicted_.data(),
+                                              jacobi_steps_.data(), tables_->vertex_constraint_offsets.data(),
+                                              tables_->vertex_constraints.data(), relaxation, finish},
         tables_->colour_offsets.data(),
         counters_.data(),
         static_cast<int>(topology_->colour_offsets.size()) - 1,

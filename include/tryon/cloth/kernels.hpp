@@ -514,11 +514,10 @@ template <class View>
 TRYON_INLINE BodyContact confirmed_contact(const BodyView& body, const View& sbvh, int& t, const BodyContact& c,
                                            Vec3 p) {
   if (!(c.distance < 0.f)) return c;
-  const Nearest nearest = query_nearest(sbvh, p, length_squared(p - c.point),
-                                        [&](int u) { return point_triangle_distance2(body, u, p); });
-  if (nearest.prim < 0 || nearest.prim == t) return c;
-  t = nearest.prim;
-  return triangle_contact(body, t, p);
+  const BodyContact nearest = body_contact(body, sbvh, p, -c.distance);
+  if (nearest.tri < 0 || nearest.tri == t) return c;
+  t = nearest.tri;
+  return nearest;
 }
 
 // A vertex's collision with the body near its candidate triangle.
@@ -814,8 +813,8 @@ struct JacobiSubstep {
 // candidates to the triangle nearest the point (a BVH query only where the
 // walk ends inside: confirmed_contact) and stores the push that would take
 // it out to the thickness; FaceGather then moves each vertex by the mean of
-// its samples' pushes, before the stage of the vertices' own collisions. Per sample, then per vertex: no atomics,
-// deterministic. Two stages of their own, so that the solvers' stages (and
+// its samples' pushes, before the stage of the vertices' own collisions.
+// Per sample, then per vertex: no atomics, deterministic. Two stages of their own, so that the solvers' stages (and
 // the fused kernels' registers) stay as they are with the option off.
 // (Here, below the Jacobi solver, whose predictions they read.)
 
