@@ -18,6 +18,7 @@ cmake --build "$B" --target tryon_cuda -j1 > "$B/ptxas.log" 2>&1 || { tail -30 "
 python3 - "$B/ptxas.log" <<'EOF'
 import re, subprocess, sys
 kernel = None
+properties_of = None
 rows = {}
 for line in open(sys.argv[1]):
     m = re.search(r"Compiling entry function '([^']+)'", line)
@@ -26,8 +27,14 @@ for line in open(sys.argv[1]):
         continue
     if kernel is None:
         continue
-    m = re.search(r"(\d+) bytes spill stores, (\d+) bytes spill loads", line)
+    # A function the kernel calls (TRYON_COLD) has its own properties,
+    # between the kernel's: only the kernel's count.
+    m = re.search(r"Function properties for (\S+)", line)
     if m:
+        properties_of = m.group(1)
+        continue
+    m = re.search(r"(\d+) bytes spill stores, (\d+) bytes spill loads", line)
+    if m and properties_of == kernel:
         rows.setdefault(kernel, {})["spills"] = "%s / %s" % m.groups()
     m = re.search(r"Used (\d+) registers", line)
     if m:
