@@ -27,8 +27,8 @@ for line in open(sys.argv[1]):
         continue
     if kernel is None:
         continue
-    # A function the kernel calls (TRYON_COLD) has its own properties,
-    # between the kernel's: only the kernel's count.
+    # A function that a kernel calls out of line (__noinline__) has its own
+    # properties after the kernel's: only the kernel's own count.
     m = re.search(r"Function properties for (\S+)", line)
     if m:
         properties_of = m.group(1)
