@@ -631,3 +631,27 @@ TEST_CASE("cpu: a face sample's push follows the nearest triangle where its walk
   REQUIRE(triangle_contact(view, near_side, inside).distance < 0.f);
   REQUIRE(triangle_contact(view, near_side, inside + push_at(inside.x)).distance == Approx(thickness).margin(1e-6));
 }
+
+// A feature point can be carried deeper into another part than the search
+// reach (the motion that sets the reach leaves out its jump): its search
+// reaches as far as its previous candidate instead.
+TEST_CASE("cpu: a feature point deeper inside than the reach still finds its nearest triangle", "[sim]") {
+  const SphereBody sphere;
+  const float radius = 0.02f;  // the reach of a vertex at rest
+  const Vec3 before{0.31f, 0.01f, 0.02f}, p{0.27f, 0.01f, 0.02f};  // 1 cm outside, then 3 cm inside
+  const std::vector<Vec3> x = {p}, x_prev = {p};
+  const std::vector<float> inv_mass = {1.f};
+  const std::vector<Attachment> attach = {Attachment{0, -1, 0.f, 0.f, 0.f, 0.f}};
+  const int nearest = sphere.nearest_to(p);
+  REQUIRE(point_triangle_distance2(sphere.view(), nearest, p) > radius * radius);  // beyond the reach
+  auto candidate_for = [&](int feature_point) {
+    std::vector<int> candidate = {sphere.nearest_to(before)};
+    const std::vector<int> driver = {feature_point};
+    ContactCandidates<BruteForceView>{x.data(),     x_prev.data(), inv_mass.data(),  attach.data(),
+                                      nullptr,      sphere.view(), sphere.bvh(),     radius,
+                                      25.f,         candidate.data(), driver.data()}(0);
+    return candidate[0];
+  };
+  REQUIRE(candidate_for(-1) == -1);  // no feature point: nothing within reach
+  REQUIRE(candidate_for(0) == nearest);
+}

@@ -469,6 +469,7 @@ class Simulator {
     scratch_.resize(std::max<std::size_t>(num_vertices_, topology_->constraints.size()));
 
     backend_->fill(candidate_.data(), candidate_.size(), -1);
+    backend_->fill(hit_.data(), hit_.size(), -1);  // no feature points before the first frame
     // Both trees exist from here on (the D-BVH over the rest pose, not yet
     // swept), so every buffer that a frame reads has its final address.
     body_pose_frame().swept_boxes(*backend_);
@@ -760,7 +761,7 @@ class Simulator {
                          fixed_target_.data()},
         ContactCandidates<View>{x_.data(), x_prev_.data(), tables_->inv_mass.data(), tables_->attach.data(), fixed_target_.data(),
                                 body_view(), sbvh_.view(), params_.collision_radius, static_cast<float>(n),
-                                candidate_.data()},
+                                candidate_.data(), hit_.data()},
         integrate,
         ProjectColour<Integrator>{x_.data(), tables_->inv_mass.data(), tables_->constraints.data(),
                                   tables_->colour_weights.data(), tables_->general.data(), h, relaxation},

@@ -390,6 +390,10 @@ TRYON_INLINE Vec3 tethered(Vec3 p, Vec3 anchor, float rest) {
 // static during the iterations, so one query a frame replaces one per
 // iteration; the reach grows with the vertex's speed, so that a vertex falling
 // fast still finds the surface that it will reach within this frame.
+// A feature point's jump (FeaturePoints moves x_prev with x) is not in that
+// speed: a hand can carry it centimetres, into another part deeper than the
+// reach. For a feature point the search reaches as far as its previous
+// candidate, which bounds the nearest triangle.
 template <class View>
 struct ContactCandidates {
   const Vec3* x;
@@ -402,6 +406,7 @@ struct ContactCandidates {
   float radius;
   float substeps;  // iterations per frame: substep motion times this is the frame's motion
   int* candidate;  // in: last frame's candidate or -1; out: this frame's
+  const int* feature_point;  // per vertex: this frame's driving triangle (FeaturePoints), or -1
   // A backend may run each vertex's query on several threads (OneLane).
   static constexpr bool uses_lanes = true;
   template <class Lanes>
@@ -429,7 +434,10 @@ struct ContactCandidates {
     // Last frame's candidate bounds the search: the nearest triangle is no
     // farther than it, so the answer is the same and the traversal shorter.
     float r2 = reach * reach;
-    if (previous >= 0) r2 = min_f(r2, point_triangle_distance2(body, previous, p));
+    if (previous >= 0) {
+      const float previous2 = point_triangle_distance2(body, previous, p);
+      r2 = feature_point[i] >= 0 ? previous2 : min_f(r2, previous2);
+    }
     return query_nearest(sbvh, p, r2, [&](int t) { return point_triangle_distance2(body, t, p); }, lanes).prim;
   }
 };
