@@ -10,7 +10,8 @@
 //      points   triangle that hits them (Eq. 1 and Eq. 2; FeaturePoints);
 //               attached vertices placed on the body (PlaceAttachments).
 //   4. Contact  each cloth vertex's nearest triangle within the collision
-//               radius (ContactCandidates).
+//               radius and its motion; a feature point's, as far as its
+//               previous candidate (ContactCandidates).
 //   5. Iterations, `iterations` times, each a substep of frame_dt/iterations:
 //               a. Integrate: Verlet prediction; pins and attachments placed.
 //               b. ProjectColour, one constraint colour after the other:
