@@ -655,3 +655,154 @@ TEST_CASE("cpu: a feature point deeper inside than the reach still finds its nea
   REQUIRE(candidate_for(-1) == -1);  // no feature point: nothing within reach
   REQUIRE(candidate_for(0) == nearest);
 }
+
+namespace {
+// Records a frame program's stages, by what each runs per element, without
+// running them: the schedule of ClothFrame::run.
+struct ScheduleRecorder {
+  std::vector<std::string> stages;
+  std::string branch;  // "side:" or "main:" inside fork_join
+
+  template <class F>
+  void for_each(int, const F& f) {
+    stages.push_back(branch + name(f));
+  }
+  template <class F>
+  void for_each_colour(const int*, int, const F&) {
+    stages.push_back(branch + "colours");
+  }
+  void count(int, const int*, int*) { stages.push_back(branch + "count"); }
+  template <class Side, class Main>
+  void fork_join(const Side& side, const Main& main) {
+    REQUIRE(branch.empty());  // no branch inside a branch
+    branch = "side:";
+    side(*this);
+    branch = "main:";
+    main(*this);
+    branch.clear();
+  }
+
+  template <class A, class B>
+  static std::string name(const Chain<A, B>& c) {
+    return name(c.first) + "+" + name(c.then);
+  }
+  template <class I, class V, class W>
+  static std::string name(const JacobiSubstep<I, V, W>& j) {
+    return j.finish.collide.refreshed ? "jacobi(refreshed)" : "jacobi";
+  }
+  template <class I, class V, class W>
+  static std::string name(const TetherCollide<I, V, W>& t) {
+    return t.collide.refreshed ? "finish(refreshed)" : "finish";
+  }
+  template <class V>
+  static std::string name(const ContactCandidates<V>&) {
+    return "query";
+  }
+  template <class V>
+  static std::string name(const StartRefresh<V>&) {
+    return "start";
+  }
+  template <class V>
+  static std::string name(const FinishRefresh<V>&) {
+    return "answer";
+  }
+  template <class I>
+  static std::string name(const Integrate<I>&) {
+    return "integrate";
+  }
+  template <class F>
+  static std::string name(const F&) {
+    return "other";
+  }
+};
+
+// The last stage of each iteration (the one with the solver's collision),
+// in order, and the stages of the side branches with the iteration whose
+// last stage came before them.
+struct IterationEnds {
+  std::vector<std::string> ends;
+  std::vector<std::pair<int, std::string>> side;
+};
+IterationEnds iteration_ends(const std::vector<std::string>& stages) {
+  IterationEnds r;
+  for (const std::string& s : stages) {
+    const std::string bare = s.substr(s.find(':') == std::string::npos ? 0 : s.find(':') + 1);
+    if (s.rfind("side:", 0) == 0)
+      r.side.emplace_back(static_cast<int>(r.ends.size()) - 1, bare);
+    else if (bare.find("jacobi") != std::string::npos || bare.find("finish") != std::string::npos)
+      r.ends.push_back(bare);
+  }
+  return r;
+}
+
+ClothFrame<Verlet, LbvhView> frame_schedule(bool jacobi, int iterations, int refreshes, int lead) {
+  static int refreshed_marker;  // only compared with null
+  ClothFrame<Verlet, LbvhView> f{};
+  f.use_jacobi = jacobi;
+  f.iterations = iterations;
+  f.refreshes = refreshes;
+  f.spacing = refreshes > 0 ? (iterations - 1 + refreshes - 1) / refreshes : 1;  // as Simulator sets it
+  f.refresh_lead = lead;
+  f.refreshed = &refreshed_marker;
+  f.num_vertices = 10;
+  return f;
+}
+}  // namespace
+
+// A refresh started early (SimParams::refresh_lead) chains its queries'
+// start to the last stage `lead` iterations before the one it is for,
+// answers them on a branch beside the iterations between, and that
+// iteration's collision takes the answers.
+TEST_CASE("cpu: the schedule of refreshes started early", "[sim]") {
+  const bool jacobi = GENERATE(false, true);
+  INFO("jacobi " << jacobi);
+  const std::string end = jacobi ? "jacobi" : "finish+integrate";
+  const std::string refreshed = jacobi ? "jacobi(refreshed)" : "finish(refreshed)+integrate";
+  auto ends_of = [&](int iterations, int refreshes, int lead) {
+    ScheduleRecorder r;
+    frame_schedule(jacobi, iterations, refreshes, lead).run(r);
+    return iteration_ends(r.stages);
+  };
+  auto last = [&](const std::string& s) {  // Gauss-Seidel's last iteration has no integration after it
+    return jacobi ? s : s.substr(0, s.size() - std::string("+integrate").size());
+  };
+
+  SECTION("lead 0: the queries in the last stage of the iteration before") {
+    const IterationEnds e = ends_of(25, 2, 0);
+    REQUIRE(e.ends.size() == 25);
+    REQUIRE(e.side.empty());
+    for (int it = 0; it < 25; ++it) {
+      INFO("iteration " << it);
+      const std::string with_query = jacobi ? "jacobi+query" : "finish+query+integrate";
+      REQUIRE(e.ends[it] == (it == 11 || it == 23 ? with_query : it == 24 ? last(end) : end));
+    }
+  }
+  SECTION("lead 3: started after iterations 8 and 20, taken by 12 and 24") {
+    const IterationEnds e = ends_of(25, 2, 3);
+    REQUIRE(e.ends.size() == 25);
+    for (int it = 0; it < 25; ++it) {
+      INFO("iteration " << it);
+      const std::string started = jacobi ? "jacobi+start" : "finish+start+integrate";
+      const std::string expected = it == 8 || it == 20 ? started
+                                   : it == 12          ? refreshed
+                                   : it == 24          ? last(refreshed)
+                                                       : end;
+      REQUIRE(e.ends[it] == expected);
+    }
+    REQUIRE(e.side == std::vector<std::pair<int, std::string>>{{8, "answer"}, {20, "answer"}});
+  }
+  SECTION("a lead longer than the spacing allows starts after the refresh before") {
+    // spacing 12: the refresh before iteration 24 starts no earlier than after 13.
+    const IterationEnds e = ends_of(25, 2, 40);
+    REQUIRE(e.side == std::vector<std::pair<int, std::string>>{{1, "answer"}, {13, "answer"}});
+    REQUIRE(e.ends[12] == refreshed);
+    REQUIRE(e.ends[24] == last(refreshed));
+  }
+  SECTION("too few iterations between refreshes for a lead: in the iteration before") {
+    const IterationEnds e = ends_of(5, 2, 3);  // spacing 2
+    REQUIRE(e.side.empty());
+    REQUIRE(e.ends.size() == 5);
+    REQUIRE(e.ends[1] == (jacobi ? "jacobi+query" : "finish+query+integrate"));
+    REQUIRE(e.ends[3] == (jacobi ? "jacobi+query" : "finish+query+integrate"));
+  }
+}

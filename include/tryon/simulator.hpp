@@ -465,6 +465,10 @@ class Simulator {
     hit_.resize(num_vertices_);
     contact_.resize(num_vertices_);
     candidate_.resize(num_vertices_);
+    if (params_.refresh_lead > 0) {
+      refresh_queries_.resize(num_vertices_);
+      refreshed_.resize(num_vertices_);
+    }
     flags_.resize(num_vertices_);
     counters_.resize(4);
     scratch_.resize(std::max<std::size_t>(num_vertices_, topology_->constraints.size()));
@@ -787,7 +791,10 @@ class Simulator {
                           face_push_.data()},
         FaceGather{x_.data(), jacobi ? nullptr : x_prev_.data(), jacobi ? jacobi_predicted_.data() : nullptr,
                    tables_->inv_mass.data(), face_offsets_.data(), vertex_face_samples_.data(), face_push_.data()},
-        params_.face_collisions ? static_cast<int>(face_samples_.size()) : 0};
+        params_.face_collisions ? static_cast<int>(face_samples_.size()) : 0,
+        params_.refresh_lead,
+        refresh_queries_.data(),
+        refreshed_.data()};
   }
 
   // The whole frame as one program for the fused path; `input` and
@@ -864,6 +871,8 @@ class Simulator {
   Buffer<BodyTriangle> body_triangles_;
   Buffer<Aabb> tri_boxes_, swept_boxes_;
   Buffer<int> hit_, candidate_, contact_, flags_, counters_;
+  Buffer<RefreshQuery> refresh_queries_;  // a refresh started early (SimParams::refresh_lead)
+  Buffer<int> refreshed_;
   // Where a frame's stage times are taken (stats()).
   enum FramePoint { kFrameStart, kDbvhDone, kDriveDone, kSbvhStart, kSbvhDone, kTreesDone, kFrameEnd, kFramePoints };
   typename Backend::Event events_[kFramePoints];

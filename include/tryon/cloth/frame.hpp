@@ -48,6 +48,13 @@ struct LaunchExec {
   void for_each_colour(const int*, int, const F& f) {
     backend.for_each_group(colour_offsets, f);
   }
+  // side(*this) and main(*this), at once where the backend can (its
+  // fork_join: two streams); neither may touch what the other writes, nor
+  // count().
+  template <class Side, class Main>
+  void fork_join(const Side& side, const Main& main) {
+    backend.fork_join([&] { side(*this); }, [&] { main(*this); });
+  }
   // *out = the number of i in [0, n) with per_vertex[i] >= 0.
   void count(int n, const int* per_vertex, int* out) {
     backend.for_each(static_cast<std::size_t>(n), frame_detail::MarkNonNegative{per_vertex, flags});
@@ -157,6 +164,11 @@ struct ClothFrame {
   FaceCollide<View> faces;  // both run when num_face_samples > 0 (SimParams::face_collisions)
   FaceGather face_gather;
   int num_face_samples;
+  // A refresh started early (SimParams::refresh_lead): at most this many
+  // iterations before the one it is for, its queries and answers here.
+  int refresh_lead;
+  RefreshQuery* refresh_queries;
+  int* refreshed;
 
   // The same frame with the positions read and written at `x` (the batch's
   // fused path points them at shared memory).
@@ -175,6 +187,21 @@ struct ClothFrame {
   TRYON_HD bool refresh_before(int it) const {
     const int back = iterations - 1 - it;
     return refreshes > 0 && it > 0 && back % spacing == 0 && back / spacing < refreshes;
+  }
+
+  // How many iterations early the refresh before iteration `it` starts:
+  // refresh_lead, but no earlier than after the first iteration, and after
+  // the iteration that took the refresh before it.
+  TRYON_HD int lead_of(int it) const {
+    const int lead = refresh_lead < it - 1 ? refresh_lead : it - 1;
+    return lead < spacing - 2 ? lead : (spacing - 2 > 0 ? spacing - 2 : 0);
+  }
+  // The iteration whose refresh starts after iteration `it` ends, early
+  // (lead_of > 0), or -1.
+  TRYON_HD int refresh_started_after(int it) const {
+    for (int r = it + 2; r < iterations && r <= it + 1 + refresh_lead; ++r)
+      if (refresh_before(r) && r - 1 - lead_of(r) == it) return r;
+    return -1;
   }
 
   // The whole cloth part. S fixes the solver at compile time (it must be
@@ -243,31 +270,113 @@ struct ClothFrame {
   template <bool Faces, class Exec>
   TRYON_HD void gauss_seidel_substeps(Exec& ex) const {
     ex.for_each(num_vertices, chain(attachments, chain(candidates_for(iterations), integrate)));
-    for (int it = 0; it < iterations; ++it) {
-      ex.for_each_colour(colour_offsets, num_colours, project);
-      face_collisions<Faces>(ex);
-      if (it + 1 == iterations)
-        ex.for_each(num_vertices, finish);
-      else if (refresh_before(it + 1))
-        ex.for_each(num_vertices, chain(chain(finish, candidates_for(iterations - it - 1)), integrate));
-      else
-        ex.for_each(num_vertices, chain(finish, integrate));
-    }
+    substeps<Faces, false>(ex);
   }
 
   TRYON_EXEC_TEMPLATE
   template <bool Faces, class Exec>
   TRYON_HD void jacobi_substeps(Exec& ex) const {
     ex.for_each(num_vertices, chain(attachments, chain(candidates_for(iterations), jacobi.first_predictions())));
+    substeps<Faces, true>(ex);
+  }
+
+  // The iterations after the frame's first stage. Each is its constraint
+  // stages, then its last stage (last_stage). A refresh runs in the last
+  // stage of the iteration before the one it is for; one started early
+  // runs on its own branch beside the iterations up to that one (fork_join).
+  TRYON_EXEC_TEMPLATE
+  template <bool Faces, bool Jacobi, class Exec>
+  TRYON_HD void substeps(Exec& ex) const {
     for (int it = 0; it < iterations; ++it) {
-      ex.for_each(num_constraints, jacobi.constraint_steps());
-      face_collisions<Faces>(ex);  // from the predictions, as the steps
-      if (it + 1 < iterations && refresh_before(it + 1))
-        ex.for_each(num_vertices, chain(jacobi, candidates_for(iterations - it - 1)));
-      else
+      constraint_stages<Faces, Jacobi>(ex);
+      const int early = refresh_started_after(it);
+      if (early >= 0) {
+        last_stage<Jacobi>(ex, it, chain(substep_end<Jacobi>(), start_refresh(it)));
+        ex.fork_join(RefreshBranch{*this, it}, IterationsBranch<Faces, Jacobi>{*this, it + 1, early});
+        last_stage<Jacobi>(ex, early, substep_end<Jacobi>(refreshed));
+        it = early;
+      } else if (it + 1 < iterations && refresh_before(it + 1)) {
+        last_stage<Jacobi>(ex, it, chain(substep_end<Jacobi>(), candidates_for(iterations - it - 1)));
+      } else if constexpr (Jacobi) {
         ex.for_each(num_vertices, jacobi);
+      } else {
+        last_stage<Jacobi>(ex, it, finish);
+      }
     }
   }
+
+  // The constraints' stages of an iteration: Jacobi's steps, or
+  // Gauss-Seidel's colours; then the face collisions.
+  TRYON_EXEC_TEMPLATE
+  template <bool Faces, bool Jacobi, class Exec>
+  TRYON_HD void constraint_stages(Exec& ex) const {
+    if constexpr (Jacobi)
+      ex.for_each(num_constraints, jacobi.constraint_steps());
+    else
+      ex.for_each_colour(colour_offsets, num_colours, project);
+    face_collisions<Faces>(ex);  // Jacobi: from the predictions, as the steps
+  }
+
+  // The last stage of iteration it, whose per-vertex part is `end`; with
+  // Gauss-Seidel the next iteration's integration in the same stage.
+  TRYON_EXEC_TEMPLATE
+  template <bool Jacobi, class End, class Exec>
+  TRYON_HD void last_stage(Exec& ex, int it, const End& end) const {
+    if (Jacobi || it + 1 == iterations)
+      ex.for_each(num_vertices, end);
+    else
+      ex.for_each(num_vertices, chain(end, integrate));
+  }
+
+  // The solver's per-vertex end of a substep (tether and collision),
+  // taking its candidates from `from` where that is not null.
+  template <bool Jacobi>
+  TRYON_HD auto substep_end(const int* from = nullptr) const {
+    if constexpr (Jacobi) {
+      JacobiSubstep<Integrator, View, Walk> end = jacobi;
+      end.finish.collide.refreshed = from;
+      return end;
+    } else {
+      TetherCollide<Integrator, View, Walk> end = finish;
+      end.collide.refreshed = from;
+      return end;
+    }
+  }
+
+  TRYON_HD StartRefresh<View> start_refresh(int it) const {
+    return StartRefresh<View>{candidates_for(iterations - it - 1), refresh_queries, refreshed};
+  }
+
+  // The branches of a refresh started after iteration `after`: its queries,
+  // and the iterations from `from` up to (not including) the last stage of
+  // iteration `to`, the one that takes the answers.
+  struct RefreshBranch {
+    const ClothFrame& frame;
+    int after;
+    TRYON_EXEC_TEMPLATE
+    template <class Exec>
+    TRYON_HD void operator()(Exec& ex) const {
+      const StartRefresh<View> s = frame.start_refresh(after);
+      ex.for_each(frame.num_vertices, FinishRefresh<View>{s.candidates, frame.refresh_queries, frame.refreshed});
+    }
+  };
+  template <bool Faces, bool Jacobi>
+  struct IterationsBranch {
+    const ClothFrame& frame;
+    int from, to;
+    TRYON_EXEC_TEMPLATE
+    template <class Exec>
+    TRYON_HD void operator()(Exec& ex) const {
+      for (int it = from; it < to; ++it) {
+        frame.template constraint_stages<Faces, Jacobi>(ex);
+        if constexpr (Jacobi)
+          ex.for_each(frame.num_vertices, frame.jacobi);
+        else
+          frame.template last_stage<Jacobi>(ex, it, frame.finish);
+      }
+      frame.template constraint_stages<Faces, Jacobi>(ex);
+    }
+  };
 };
 
 // The body's next pose from a packed input (the batch uploads every body in

@@ -416,12 +416,15 @@ struct ContactCandidates {
   }
   TRYON_HOT TRYON_HD void operator()(int i) const { (*this)(i, OneLane{}); }
 
- private:
-  template <class Lanes>
-  TRYON_HOT TRYON_HD int nearest(int i, const Lanes& lanes) const {
-    const int previous = candidate[i];
+  // Where vertex i's query starts: its position and reach, as ContactCandidates
+  // reads them now (reach negative: a pinned vertex, which has no candidate).
+  struct Start {
+    Vec3 p;
+    float reach;
+  };
+  TRYON_HD Start start(int i) const {
     const bool fixed = inv_mass[i] == 0.f;
-    if (fixed && attach[i].triangle < 0) return -1;  // pinned: placed by the user alone
+    if (fixed && attach[i].triangle < 0) return {Vec3{0.f, 0.f, 0.f}, -1.f};  // pinned: placed by the user alone
     // An attached vertex's collision is tested where each substep places it,
     // not where the last collision pushed it (or, in a frame's first stage,
     // where it was last frame): in a crease, the push can bring it nearer to
@@ -430,16 +433,72 @@ struct ContactCandidates {
     // binding's triangle (else the vertex is outside): the search reaches as
     // far as the binding's offset.
     const Vec3 p = fixed ? fixed_target[i] : x[i];
-    const float reach = radius + (fixed ? fabsf(attach[i].offset) : 1.5f * substeps * length(p - x_prev[i]));
-    // Last frame's candidate bounds the search: the nearest triangle is no
+    return {p, radius + (fixed ? fabsf(attach[i].offset) : 1.5f * substeps * length(p - x_prev[i]))};
+  }
+  // The nearest triangle to s.p within s.reach; `previous`: the vertex's
+  // candidate before, or -1.
+  template <class Lanes>
+  TRYON_HOT TRYON_HD int nearest_from(int i, const Start& s, int previous, const Lanes& lanes) const {
+    // The previous candidate bounds the search: the nearest triangle is no
     // farther than it, so the answer is the same and the traversal shorter.
-    float r2 = reach * reach;
+    float r2 = s.reach * s.reach;
     if (previous >= 0) {
-      const float previous2 = point_triangle_distance2(body, previous, p);
+      const float previous2 = point_triangle_distance2(body, previous, s.p);
       r2 = feature_point[i] >= 0 ? previous2 : min_f(r2, previous2);
     }
+    const Vec3 p = s.p;
     return query_nearest(sbvh, p, r2, [&](int t) { return point_triangle_distance2(body, t, p); }, lanes).prim;
   }
+
+ private:
+  template <class Lanes>
+  TRYON_HOT TRYON_HD int nearest(int i, const Lanes& lanes) const {
+    const int previous = candidate[i];
+    const Start s = start(i);
+    return s.reach < 0.f ? -1 : nearest_from(i, s, previous, lanes);
+  }
+};
+
+// A contact refresh started early (SimParams::refresh_lead), in two halves.
+// StartRefresh, chained to the last stage of an iteration, keeps each
+// vertex's query as ContactCandidates would make it there. FinishRefresh
+// answers them while the next iterations run (a GPU runs it beside them,
+// on a second stream); the last stage of the iteration the refresh is for
+// takes the answers as its candidates (Collide::refreshed). The query is
+// the same; only its answer arrives some iterations later, which the walk
+// from it then covers.
+struct alignas(16) RefreshQuery {
+  Vec3 p;
+  float reach;  // negative: no query (a pinned vertex)
+};
+static_assert(sizeof(RefreshQuery) == 16, "RefreshQuery: one 16-byte load");
+
+template <class View>
+struct StartRefresh {
+  ContactCandidates<View> candidates;  // its `substeps`: those left after this iteration
+  RefreshQuery* query;
+  int* refreshed;  // gets the candidate the query starts from
+  TRYON_HOT TRYON_HD void operator()(int i) const {
+    const typename ContactCandidates<View>::Start s = candidates.start(i);
+    query[i] = RefreshQuery{s.p, s.reach};
+    refreshed[i] = candidates.candidate[i];
+  }
+};
+
+template <class View>
+struct FinishRefresh {
+  ContactCandidates<View> candidates;
+  const RefreshQuery* query;
+  int* refreshed;  // in: the candidate the query starts from; out: the refreshed one
+  static constexpr bool uses_lanes = true;
+  template <class Lanes>
+  TRYON_HOT TRYON_HD void operator()(int i, const Lanes& lanes) const {
+    const RefreshQuery q = query[i];
+    const int previous = refreshed[i];
+    const int found = q.reach < 0.f ? -1 : candidates.nearest_from(i, {q.p, q.reach}, previous, lanes);
+    if (lanes.rank() == 0) refreshed[i] = found;
+  }
+  TRYON_HOT TRYON_HD void operator()(int i) const { (*this)(i, OneLane{}); }
 };
 
 // What the collision's walk (walk_to_nearest) keeps of a step's best
@@ -553,6 +612,9 @@ struct Collide {
   float mu_kinetic;
   int* contact;  // per vertex: the body triangle in contact, or -1
   View sbvh;     // the body's S-BVH at this frame (confirmed_contact)
+  // Where this stage takes each vertex's candidate from: a refresh started
+  // early (FinishRefresh), or null for `candidate`.
+  const int* refreshed = nullptr;
 
   // What resolve() reads that does not depend on the vertex's position. A
   // stage loads it first (ahead), before its solver's own loads, so that the
@@ -565,7 +627,7 @@ struct Collide {
   };
   TRYON_HD Ahead ahead(int i) const {
     Ahead a;
-    a.candidate = candidate[i];
+    a.candidate = refreshed ? refreshed[i] : candidate[i];
     a.attached = inv_mass[i] == 0.f;
     if (a.candidate >= 0) a.corners = load_corners(body, a.candidate);
     return a;
@@ -577,7 +639,10 @@ struct Collide {
   TRYON_HOT TRYON_HD bool resolve(int i, Vec3& p, Vec3& p_prev, const Ahead& a) const {
     contact[i] = -1;
     int t = a.candidate;
-    if (t < 0) return false;
+    if (t < 0) {
+      if (refreshed) candidate[i] = -1;  // the refresh found none
+      return false;
+    }
     const BodyContact c = confirmed_contact(body, sbvh, t, walk_to_nearest<Walk>(body, t, a.corners, p), p);
     candidate[i] = t;
     if (a.attached) {

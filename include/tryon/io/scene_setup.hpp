@@ -191,6 +191,7 @@ inline SimParams sim_params(const Scene& scene, float fps) {
   p.thickness = scene.thickness;
   p.relaxation = scene.relaxation;
   p.contact_refreshes = scene.contact_refreshes;
+  p.refresh_lead = scene.refresh_lead;
   p.collision_radius = std::max(p.collision_radius, scene.thickness);
   p.material = Material::by_name(scene.material);
   p.resolve_initial_penetration = scene.resolve_initial;

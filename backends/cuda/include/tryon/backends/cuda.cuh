@@ -240,6 +240,12 @@ struct BlockExec {
       __syncthreads();
     }
   }
+  // One after the other: a block has no second stream.
+  template <class Side, class Main>
+  __device__ void fork_join(const Side& side, const Main& main) {
+    side(*this);
+    main(*this);
+  }
   // *out = the number of i in [0, n) with per_vertex[i] >= 0.
   __device__ void count(int n, const int* per_vertex, int* out) {
     __shared__ int total;
@@ -269,6 +275,12 @@ struct ClusterExec {
       for (int i = offsets[c] + rank; i < end; i += threads) f(i);
       barrier();
     }
+  }
+  // One after the other, as BlockExec.
+  template <class Side, class Main>
+  __device__ void fork_join(const Side& side, const Main& main) {
+    side(*this);
+    main(*this);
   }
   // Each warp adds its sum to *out once. No shared memory: the cluster
   // kernel has none, so racecheck (which checks shared memory alone) need
