@@ -305,10 +305,8 @@ TEST_CASE("cuda: the fused and multi-kernel paths agree", "[cuda][fused]") {
   require_device();
   using namespace scenarios;
   const Solver solver = GENERATE(Solver::gauss_seidel, Solver::jacobi);
-  const int lead = GENERATE(0, 3);  // SimParams::refresh_lead: the cluster runs both branches in turn
-  INFO("solver " << solver_name(solver) << ", refresh lead " << lead);
-  SimParams p = with_solver(batch_params(), solver);
-  p.refresh_lead = lead;
+  INFO("solver " << solver_name(solver));
+  const SimParams p = with_solver(batch_params(), solver);
   for (int k = 0; k < 4; ++k) {
     INFO("pair " << k);
     const BatchPair s = batch_pair(k);
@@ -427,8 +425,9 @@ void require_batch_equals_singles(Solver solver, int blocks_per_sm, bool face_co
   // spheres meshed as pairs 0 to 2's: they read those pairs' tables.
   REQUIRE(batch.garment_tables() == 4);
   REQUIRE(batch.body_tables() == 3);
-  // The fused kernel has no face collisions: such a batch runs pair by pair.
-  REQUIRE(batch.fused() == !face_collisions);
+  // The fused kernel has no face collisions and no refreshes started early:
+  // such a batch runs pair by pair.
+  REQUIRE(batch.fused() == !(face_collisions || lead > 0));
   if (batch.fused()) {
     REQUIRE(batch.set_blocks_per_sm(0) == 1);  // the default: one block of 1,024 threads a pair
     REQUIRE(batch.set_blocks_per_sm(blocks_per_sm) == blocks_per_sm);
@@ -470,8 +469,8 @@ TEST_CASE("cuda: a batch equals single runs, Jacobi, 1 block a multiprocessor", 
 TEST_CASE("cuda: a batch equals single runs, Jacobi, 2 blocks a multiprocessor", "[cuda][batch]") {
   require_batch_equals_singles(Solver::jacobi, 2);
 }
-// The refreshes started early (SimParams::refresh_lead): the single runs
-// answer them on a second stream, the batch's blocks in turn.
+// The refreshes started early (SimParams::refresh_lead): the batch runs
+// pair by pair, each pair's refreshes answered on a second stream.
 TEST_CASE("cuda: a batch with refreshes started early equals single runs (Gauss-Seidel)", "[cuda][batch]") {
   require_batch_equals_singles(Solver::gauss_seidel, 1, false, 3);
 }

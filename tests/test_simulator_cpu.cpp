@@ -687,12 +687,16 @@ struct ScheduleRecorder {
     return name(c.first) + "+" + name(c.then);
   }
   template <class I, class V, class W>
-  static std::string name(const JacobiSubstep<I, V, W>& j) {
-    return j.finish.collide.refreshed ? "jacobi(refreshed)" : "jacobi";
+  static std::string name(const JacobiSubstep<I, V, W>&) {
+    return "jacobi";
   }
   template <class I, class V, class W>
-  static std::string name(const TetherCollide<I, V, W>& t) {
-    return t.collide.refreshed ? "finish(refreshed)" : "finish";
+  static std::string name(const TetherCollide<I, V, W>&) {
+    return "finish";
+  }
+  template <class E>
+  static std::string name(const TakeRefreshed<E>& t) {
+    return name(t.end) + "(refreshed)";
   }
   template <class V>
   static std::string name(const ContactCandidates<V>&) {
@@ -736,14 +740,12 @@ IterationEnds iteration_ends(const std::vector<std::string>& stages) {
 }
 
 ClothFrame<Verlet, LbvhView> frame_schedule(bool jacobi, int iterations, int refreshes, int lead) {
-  static int refreshed_marker;  // only compared with null
   ClothFrame<Verlet, LbvhView> f{};
   f.use_jacobi = jacobi;
   f.iterations = iterations;
   f.refreshes = refreshes;
   f.spacing = refreshes > 0 ? (iterations - 1 + refreshes - 1) / refreshes : 1;  // as Simulator sets it
   f.refresh_lead = lead;
-  f.refreshed = &refreshed_marker;
   f.num_vertices = 10;
   return f;
 }
@@ -798,6 +800,16 @@ TEST_CASE("cpu: the schedule of refreshes started early", "[sim]") {
     REQUIRE(e.ends[12] == refreshed);
     REQUIRE(e.ends[24] == last(refreshed));
   }
+  SECTION("the fused kernels' program leaves early refreshes out (AllParts false)") {
+    ScheduleRecorder r;
+    const ClothFrame<Verlet, LbvhView> f = frame_schedule(jacobi, 25, 2, 3);
+    f.drive(r);
+    f.solve<SolverStages::either, false>(r);
+    const IterationEnds e = iteration_ends(r.stages);
+    REQUIRE(e.side.empty());
+    REQUIRE(e.ends[11] == (jacobi ? "jacobi+query" : "finish+query+integrate"));
+    REQUIRE(e.ends[23] == (jacobi ? "jacobi+query" : "finish+query+integrate"));
+  }
   SECTION("too few iterations between refreshes for a lead: in the iteration before") {
     const IterationEnds e = ends_of(5, 2, 3);  // spacing 2
     REQUIRE(e.side.empty());
@@ -805,4 +817,16 @@ TEST_CASE("cpu: the schedule of refreshes started early", "[sim]") {
     REQUIRE(e.ends[1] == (jacobi ? "jacobi+query" : "finish+query+integrate"));
     REQUIRE(e.ends[3] == (jacobi ? "jacobi+query" : "finish+query+integrate"));
   }
+}
+
+TEST_CASE("cpu: refresh_lead is checked", "[sim]") {
+  SimParams p;
+  p.refresh_lead = -1;
+  REQUIRE_THROWS_WITH(p.validate(), Catch::Contains("refresh_lead must be in [0, 10000], got -1"));
+  p.refresh_lead = 3;
+  REQUIRE_NOTHROW(p.validate());
+  p.frame_path = FramePath::fused;
+  REQUIRE_THROWS_WITH(p.validate(), Catch::Contains("refresh_lead runs on the multi-kernel path only"));
+  p.refresh_lead = 0;
+  REQUIRE_NOTHROW(p.validate());
 }

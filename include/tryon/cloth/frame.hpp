@@ -12,6 +12,7 @@
 // and count(n, per_vertex, out).
 #pragma once
 
+#include <type_traits>
 #include <vector>
 
 #include "tryon/cloth/kernels.hpp"
@@ -205,15 +206,16 @@ struct ClothFrame {
   }
 
   // The whole cloth part. S fixes the solver at compile time (it must be
-  // use_jacobi's); either: use_jacobi chooses. Faces false leaves the face
-  // collisions' stages out of the code (the fused kernels: their registers
-  // stay as they were without them; SimParams::validate keeps the option
-  // off those paths).
+  // use_jacobi's); either: use_jacobi chooses. AllParts false leaves out of
+  // the code the parts that only the multi-kernel path runs: the face
+  // collisions and the refreshes started early (the fused kernels: their
+  // registers stay as they were without them; SimParams::validate keeps
+  // both off those paths).
   TRYON_EXEC_TEMPLATE
-  template <SolverStages S = SolverStages::either, bool Faces = true, class Exec>
+  template <SolverStages S = SolverStages::either, bool AllParts = true, class Exec>
   TRYON_HD void run(Exec& ex) const {
     drive(ex);
-    solve<S, Faces>(ex);
+    solve<S, AllParts>(ex);
   }
 
   // Step 1, and its count: it reads and writes only the free vertices'
@@ -230,16 +232,16 @@ struct ClothFrame {
 
   // Steps 2 to 4.
   TRYON_EXEC_TEMPLATE
-  template <SolverStages S = SolverStages::either, bool Faces = true, class Exec>
+  template <SolverStages S = SolverStages::either, bool AllParts = true, class Exec>
   TRYON_HD void solve(Exec& ex) const {
     if constexpr (S == SolverStages::jacobi)
-      jacobi_substeps<Faces>(ex);
+      jacobi_substeps<AllParts>(ex);
     else if constexpr (S == SolverStages::gauss_seidel)
-      gauss_seidel_substeps<Faces>(ex);
+      gauss_seidel_substeps<AllParts>(ex);
     else if (use_jacobi)
-      jacobi_substeps<Faces>(ex);
+      jacobi_substeps<AllParts>(ex);
     else
-      gauss_seidel_substeps<Faces>(ex);
+      gauss_seidel_substeps<AllParts>(ex);
     ex.count(num_vertices, finish.collide.contact, &counters[1]);
   }
 
@@ -267,40 +269,47 @@ struct ClothFrame {
   // stage: that stage's other parts read it for their own vertex only, and
   // a tether reads its anchor's in a later stage.
   TRYON_EXEC_TEMPLATE
-  template <bool Faces, class Exec>
+  template <bool AllParts, class Exec>
   TRYON_HD void gauss_seidel_substeps(Exec& ex) const {
     ex.for_each(num_vertices, chain(attachments, chain(candidates_for(iterations), integrate)));
-    substeps<Faces, false>(ex);
+    substeps<AllParts, false>(ex);
   }
 
   TRYON_EXEC_TEMPLATE
-  template <bool Faces, class Exec>
+  template <bool AllParts, class Exec>
   TRYON_HD void jacobi_substeps(Exec& ex) const {
     ex.for_each(num_vertices, chain(attachments, chain(candidates_for(iterations), jacobi.first_predictions())));
-    substeps<Faces, true>(ex);
+    substeps<AllParts, true>(ex);
   }
 
   // The iterations after the frame's first stage. Each is its constraint
-  // stages, then its last stage (last_stage). A refresh runs in the last
-  // stage of the iteration before the one it is for; one started early
-  // runs on its own branch beside the iterations up to that one (fork_join).
+  // stages, then its last stage. A refresh runs in the last stage of the
+  // iteration before the one it is for, or starts early (refresh_early).
   TRYON_EXEC_TEMPLATE
-  template <bool Faces, bool Jacobi, class Exec>
+  template <bool AllParts, bool Jacobi, class Exec>
   TRYON_HD void substeps(Exec& ex) const {
     for (int it = 0; it < iterations; ++it) {
-      constraint_stages<Faces, Jacobi>(ex);
-      const int early = refresh_started_after(it);
-      if (early >= 0) {
-        last_stage<Jacobi>(ex, it, chain(substep_end<Jacobi>(), start_refresh(it)));
-        ex.fork_join(RefreshBranch{*this, it}, IterationsBranch<Faces, Jacobi>{*this, it + 1, early});
-        last_stage<Jacobi>(ex, early, substep_end<Jacobi>(refreshed));
-        it = early;
-      } else if (it + 1 < iterations && refresh_before(it + 1)) {
-        last_stage<Jacobi>(ex, it, chain(substep_end<Jacobi>(), candidates_for(iterations - it - 1)));
-      } else if constexpr (Jacobi) {
-        ex.for_each(num_vertices, jacobi);
+      constraint_stages<AllParts, Jacobi>(ex);
+      if constexpr (AllParts) {
+        const int early = refresh_started_after(it);
+        if (early >= 0) {
+          refresh_early<Jacobi>(ex, it, early);
+          it = early;
+          continue;
+        }
+      }
+      const bool refresh = it + 1 < iterations && refresh_before(it + 1);
+      if constexpr (Jacobi) {
+        if (refresh)
+          ex.for_each(num_vertices, chain(jacobi, candidates_for(iterations - it - 1)));
+        else
+          ex.for_each(num_vertices, jacobi);
+      } else if (it + 1 == iterations) {
+        ex.for_each(num_vertices, finish);
+      } else if (refresh) {
+        ex.for_each(num_vertices, chain(chain(finish, candidates_for(iterations - it - 1)), integrate));
       } else {
-        last_stage<Jacobi>(ex, it, finish);
+        ex.for_each(num_vertices, chain(finish, integrate));
       }
     }
   }
@@ -308,48 +317,57 @@ struct ClothFrame {
   // The constraints' stages of an iteration: Jacobi's steps, or
   // Gauss-Seidel's colours; then the face collisions.
   TRYON_EXEC_TEMPLATE
-  template <bool Faces, bool Jacobi, class Exec>
+  template <bool AllParts, bool Jacobi, class Exec>
   TRYON_HD void constraint_stages(Exec& ex) const {
     if constexpr (Jacobi)
       ex.for_each(num_constraints, jacobi.constraint_steps());
     else
       ex.for_each_colour(colour_offsets, num_colours, project);
-    face_collisions<Faces>(ex);  // Jacobi: from the predictions, as the steps
+    face_collisions<AllParts>(ex);  // Jacobi: from the predictions, as the steps
   }
 
-  // The last stage of iteration it, whose per-vertex part is `end`; with
-  // Gauss-Seidel the next iteration's integration in the same stage.
-  TRYON_EXEC_TEMPLATE
-  template <bool Jacobi, class End, class Exec>
-  TRYON_HD void last_stage(Exec& ex, int it, const End& end) const {
-    if (Jacobi || it + 1 == iterations)
-      ex.for_each(num_vertices, end);
-    else
-      ex.for_each(num_vertices, chain(end, integrate));
-  }
-
-  // The solver's per-vertex end of a substep (tether and collision),
-  // taking its candidates from `from` where that is not null.
+  // The solver's per-vertex end of a substep: its tether and collision.
   template <bool Jacobi>
-  TRYON_HD auto substep_end(const int* from = nullptr) const {
-    if constexpr (Jacobi) {
-      JacobiSubstep<Integrator, View, Walk> end = jacobi;
-      end.finish.collide.refreshed = from;
+  TRYON_HD const auto& substep_end() const {
+    if constexpr (Jacobi)
+      return jacobi;
+    else
+      return finish;
+  }
+
+  // `end` followed, with Gauss-Seidel, by the next iteration's integration
+  // in the same stage: the last stage of an iteration but the frame's last.
+  template <bool Jacobi, class End>
+  TRYON_HD auto then_next(const End& end) const {
+    if constexpr (Jacobi)
       return end;
-    } else {
-      TetherCollide<Integrator, View, Walk> end = finish;
-      end.collide.refreshed = from;
-      return end;
-    }
+    else
+      return chain(end, integrate);
+  }
+
+  // The refresh for iteration `early`, started after iteration it: the
+  // queries' start in it's last stage, their answers on a branch beside the
+  // iterations between, taken by early's last stage.
+  TRYON_EXEC_TEMPLATE
+  template <bool Jacobi, class Exec>
+  TRYON_HD void refresh_early(Exec& ex, int it, int early) const {
+    ex.for_each(num_vertices, then_next<Jacobi>(chain(substep_end<Jacobi>(), start_refresh(it))));
+    ex.fork_join(RefreshBranch{*this, it}, IterationsBranch<Jacobi>{*this, it + 1, early});
+    using End = std::decay_t<decltype(substep_end<Jacobi>())>;
+    const TakeRefreshed<End> take{substep_end<Jacobi>(), refreshed, candidates.candidate};
+    if (!Jacobi && early + 1 == iterations)
+      ex.for_each(num_vertices, take);
+    else
+      ex.for_each(num_vertices, then_next<Jacobi>(take));
   }
 
   TRYON_HD StartRefresh<View> start_refresh(int it) const {
     return StartRefresh<View>{candidates_for(iterations - it - 1), refresh_queries, refreshed};
   }
 
-  // The branches of a refresh started after iteration `after`: its queries,
-  // and the iterations from `from` up to (not including) the last stage of
-  // iteration `to`, the one that takes the answers.
+  // The branches of a refresh started after iteration `after`: its
+  // queries, and the iterations from `from` up to the last stage of
+  // iteration `to`, which takes the answers.
   struct RefreshBranch {
     const ClothFrame& frame;
     int after;
@@ -360,21 +378,18 @@ struct ClothFrame {
       ex.for_each(frame.num_vertices, FinishRefresh<View>{s.candidates, frame.refresh_queries, frame.refreshed});
     }
   };
-  template <bool Faces, bool Jacobi>
+  template <bool Jacobi>
   struct IterationsBranch {
     const ClothFrame& frame;
     int from, to;
     TRYON_EXEC_TEMPLATE
     template <class Exec>
     TRYON_HD void operator()(Exec& ex) const {
-      for (int it = from; it < to; ++it) {
-        frame.template constraint_stages<Faces, Jacobi>(ex);
-        if constexpr (Jacobi)
-          ex.for_each(frame.num_vertices, frame.jacobi);
-        else
-          frame.template last_stage<Jacobi>(ex, it, frame.finish);
+      for (int it = from; it < to; ++it) {  // none is the frame's last
+        frame.template constraint_stages<true, Jacobi>(ex);
+        ex.for_each(frame.num_vertices, frame.template then_next<Jacobi>(frame.template substep_end<Jacobi>()));
       }
-      frame.template constraint_stages<Faces, Jacobi>(ex);
+      frame.template constraint_stages<true, Jacobi>(ex);
     }
   };
 };

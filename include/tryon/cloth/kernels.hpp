@@ -459,14 +459,14 @@ struct ContactCandidates {
   }
 };
 
-// A contact refresh started early (SimParams::refresh_lead), in two halves.
-// StartRefresh, chained to the last stage of an iteration, keeps each
-// vertex's query as ContactCandidates would make it there. FinishRefresh
-// answers them while the next iterations run (a GPU runs it beside them,
-// on a second stream); the last stage of the iteration the refresh is for
-// takes the answers as its candidates (Collide::refreshed). The query is
-// the same; only its answer arrives some iterations later, which the walk
-// from it then covers.
+// A contact refresh started early (SimParams::refresh_lead), in three
+// parts. StartRefresh, chained to the last stage of an iteration, keeps
+// each vertex's query as ContactCandidates would make it there.
+// FinishRefresh answers them while the next iterations run (a GPU runs it
+// beside them, on a second stream). TakeRefreshed makes the answers the
+// candidates of the last stage of the iteration the refresh is for. The
+// query is the same; only its answer arrives some iterations later, which
+// the walk from it then covers.
 struct alignas(16) RefreshQuery {
   Vec3 p;
   float reach;  // negative: no query (a pinned vertex)
@@ -499,6 +499,19 @@ struct FinishRefresh {
     if (lanes.rank() == 0) refreshed[i] = found;
   }
   TRYON_HOT TRYON_HD void operator()(int i) const { (*this)(i, OneLane{}); }
+};
+
+// `end` (the solver's end of a substep, TetherCollide or JacobiSubstep)
+// with each vertex's refreshed candidate in place of its own.
+template <class End>
+struct TakeRefreshed {
+  End end;
+  const int* refreshed;
+  int* candidate;  // the one `end` reads
+  TRYON_HOT TRYON_HD void operator()(int i) const {
+    candidate[i] = refreshed[i];
+    end(i);
+  }
 };
 
 // What the collision's walk (walk_to_nearest) keeps of a step's best
@@ -612,9 +625,6 @@ struct Collide {
   float mu_kinetic;
   int* contact;  // per vertex: the body triangle in contact, or -1
   View sbvh;     // the body's S-BVH at this frame (confirmed_contact)
-  // Where this stage takes each vertex's candidate from: a refresh started
-  // early (FinishRefresh), or null for `candidate`.
-  const int* refreshed = nullptr;
 
   // What resolve() reads that does not depend on the vertex's position. A
   // stage loads it first (ahead), before its solver's own loads, so that the
@@ -627,7 +637,7 @@ struct Collide {
   };
   TRYON_HD Ahead ahead(int i) const {
     Ahead a;
-    a.candidate = refreshed ? refreshed[i] : candidate[i];
+    a.candidate = candidate[i];
     a.attached = inv_mass[i] == 0.f;
     if (a.candidate >= 0) a.corners = load_corners(body, a.candidate);
     return a;
@@ -639,10 +649,7 @@ struct Collide {
   TRYON_HOT TRYON_HD bool resolve(int i, Vec3& p, Vec3& p_prev, const Ahead& a) const {
     contact[i] = -1;
     int t = a.candidate;
-    if (t < 0) {
-      if (refreshed) candidate[i] = -1;  // the refresh found none
-      return false;
-    }
+    if (t < 0) return false;
     const BodyContact c = confirmed_contact(body, sbvh, t, walk_to_nearest<Walk>(body, t, a.corners, p), p);
     candidate[i] = t;
     if (a.attached) {

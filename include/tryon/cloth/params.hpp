@@ -92,10 +92,12 @@ struct SimParams {
   // iterations - 1): a nearest-triangle query a vertex each.
   int contact_refreshes = 2;
   // How many iterations before the one it is for a refresh's queries start
-  // (0: in the iteration just before it). A GPU answers them beside those
-  // iterations, off the frame's critical path; the walk then covers the
-  // motion since. At most the iterations from the frame's start, or from
-  // the refresh before, allow (docs/solvers.md).
+  // (0: in the iteration just before it). A GPU answers them on a second
+  // stream beside those iterations, off the frame's critical path; the
+  // walk then covers the motion since. At most what the iterations from
+  // the frame's start, or from the refresh before, allow. On the
+  // multi-kernel path only (frame_path fused is an error; a batch runs pair
+  // by pair); docs/solvers.md has what it gains and costs.
   int refresh_lead = 0;
   bool feature_points = true;  // the method's local driving; off only to measure its effect
   // Keep each cloth triangle's centroid and each edge's midpoint out of the

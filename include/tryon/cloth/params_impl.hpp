@@ -56,6 +56,8 @@ inline void SimParams::validate() const {
     fail("contact_refreshes must be in [0, 10000], got " + std::to_string(contact_refreshes));
   if (refresh_lead < 0 || refresh_lead > 10000)
     fail("refresh_lead must be in [0, 10000], got " + std::to_string(refresh_lead));
+  if (refresh_lead > 0 && frame_path == FramePath::fused)
+    fail("refresh_lead runs on the multi-kernel path only: frame_path must be automatic or multi_kernel, not fused");
   if (dbvh_rebuild_interval < 1 || sbvh_rebuild_interval < 1) fail("BVH rebuild intervals must be at least 1");
   const Material& m = material;
   if (!(m.density > 0.f)) fail("material density must be positive");
