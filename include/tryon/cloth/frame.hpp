@@ -8,8 +8,10 @@
 //    positions in shared memory (the fused path of a batch).
 //  - the CUDA backend's ClusterExec: the same on one thread-block cluster,
 //    the positions in global memory (the fused path of a single garment).
-// An executor provides for_each(n, f), for_each_colour(offsets, colours, f)
-// and count(n, per_vertex, out).
+// An executor provides for_each(n, f), for_each_colour(offsets, colours, f),
+// count(n, per_vertex, out) and fork_join(side, main) (two sequences of
+// stages that touch different data: side(ex) and main(ex), on two streams
+// where the backend has them).
 #pragma once
 
 #include <type_traits>
@@ -345,9 +347,10 @@ struct ClothFrame {
       return chain(end, integrate);
   }
 
-  // The refresh for iteration `early`, started after iteration it: the
-  // queries' start in it's last stage, their answers on a branch beside the
-  // iterations between, taken by early's last stage.
+  // The refresh for iteration `early`, started after iteration `it`: the
+  // queries start in the last stage of `it`, are answered on a branch
+  // beside the iterations between, and the last stage of `early` takes
+  // the answers.
   TRYON_EXEC_TEMPLATE
   template <bool Jacobi, class Exec>
   TRYON_HD void refresh_early(Exec& ex, int it, int early) const {
