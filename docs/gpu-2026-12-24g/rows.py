@@ -20,6 +20,7 @@ print('| row | '+' | '.join(builds)+' | '+' | '.join('%s / %s'%(b,builds[0]) for
 print('|'+'---|'*(1+2*len(builds)-1))
 for k in val:
     means={b:sum(val[k][b])/len(val[k][b]) for b in builds if val[k][b]}
+    if builds[0] not in means: continue  # a row only later builds have (run 76's leads)
     cells=[', '.join(('{:,.0f}'.format(x) if x > 1000 else '%.4g'%x) for x in val[k][b]) for b in builds]
     rat=['%+.1f %%'%(100*(means[b]/means[builds[0]]-1)) if b in means else '' for b in builds[1:]]
     print('| %s | %s | %s |'%(k.replace('BM_',''),' | '.join(cells),' | '.join(rat)))
