@@ -830,3 +830,45 @@ TEST_CASE("cpu: refresh_lead is checked", "[sim]") {
   p.refresh_lead = 0;
   REQUIRE_NOTHROW(p.validate());
 }
+
+// The three parts of a refresh started early: the query kept where the
+// iteration it starts after left the vertex, answered as ContactCandidates
+// would answer it there (not where the vertex is when the answer comes),
+// and that answer the candidate the solver's end of a substep reads.
+TEST_CASE("cpu: a refresh started early answers the query of where it started", "[sim]") {
+  const SphereBody sphere;
+  const Vec3 at_start{0.305f, 0.01f, 0.02f}, later{-0.01f, 0.305f, 0.02f};  // 5 mm outside, a quarter turn apart
+  std::vector<Vec3> x = {at_start}, x_prev = {at_start};
+  const std::vector<float> inv_mass = {1.f};
+  const std::vector<Attachment> attach = {Attachment{0, -1, 0.f, 0.f, 0.f, 0.f}};
+  const std::vector<int> no_feature_point = {-1};
+  std::vector<int> candidate = {-1};
+  const ContactCandidates<BruteForceView> candidates{x.data(),      x_prev.data(), inv_mass.data(), attach.data(),
+                                                     nullptr,       sphere.view(), sphere.bvh(),    0.02f,
+                                                     25.f,          candidate.data(), no_feature_point.data()};
+  std::vector<RefreshQuery> query(1);
+  std::vector<int> refreshed = {-7};
+  StartRefresh<BruteForceView>{candidates, query.data(), refreshed.data()}(0);
+  REQUIRE(refreshed[0] == -1);  // the candidate the query starts from
+  x[0] = x_prev[0] = later;     // the iterations beside the query move the vertex
+  FinishRefresh<BruteForceView>{candidates, query.data(), refreshed.data()}(0);
+  REQUIRE(refreshed[0] == sphere.nearest_to(at_start));
+  REQUIRE(refreshed[0] != sphere.nearest_to(later));
+  std::vector<int> direct = {-1};
+  x[0] = x_prev[0] = at_start;
+  ContactCandidates<BruteForceView> now = candidates;
+  now.candidate = direct.data();
+  now(0);
+  REQUIRE(refreshed[0] == direct[0]);  // the same query
+
+  struct SeenCandidate {  // stands for the solver's end of a substep
+    const int* candidate;
+    int* seen;
+    void operator()(int i) const { seen[i] = candidate[i]; }
+  };
+  std::vector<int> seen = {-2};
+  candidate[0] = sphere.nearest_to(later);  // what the walks had left
+  TakeRefreshed<SeenCandidate>{SeenCandidate{candidate.data(), seen.data()}, refreshed.data(), candidate.data()}(0);
+  REQUIRE(seen[0] == refreshed[0]);
+  REQUIRE(candidate[0] == refreshed[0]);
+}
