@@ -829,6 +829,22 @@ TEST_CASE("cpu: refresh_lead is checked", "[sim]") {
   REQUIRE_THROWS_WITH(p.validate(), Catch::Contains("refresh_lead runs on the multi-kernel path only"));
   p.refresh_lead = 0;
   REQUIRE_NOTHROW(p.validate());
+
+  // A lead that a refresh of the frame cannot take whole (25 iterations, 2
+  // refreshes: 12 apart, the first after iteration 11) is refused by name.
+  const TriMesh sphere = make_sphere({0.f, 0.f, 0.f}, 0.3f, 16, 8);
+  const TriMesh cloth = make_grid(4, 4, 0.2f, 0.2f, 0.4f);
+  SimParams q;
+  q.refresh_lead = 10;
+  REQUIRE_NOTHROW(CpuVerlet(scenarios::garment_of(cloth), scenarios::body_of(sphere), q));
+  q.refresh_lead = 11;
+  REQUIRE_THROWS_WITH(CpuVerlet(scenarios::garment_of(cloth), scenarios::body_of(sphere), q),
+                      Catch::Contains("refresh_lead 11: with 25 iterations and 2 contact refreshes, a refresh can start "
+                                      "at most 10 iterations early"));
+  q.contact_refreshes = 0;
+  q.refresh_lead = 1;
+  REQUIRE_THROWS_WITH(CpuVerlet(scenarios::garment_of(cloth), scenarios::body_of(sphere), q),
+                      Catch::Contains("at most 0 iterations early"));
 }
 
 // The three parts of a refresh started early: the query kept where the

@@ -480,6 +480,7 @@ class Simulator {
     body_pose_frame().swept_boxes(*backend_);
     if (params_.feature_points) dbvh_.build(swept_boxes_.data(), num_body_tris_, false);
     update_body_pose(true);
+    check_refresh_lead();
     check_initial_penetration();
     choose_frame_path();
     backend_->synchronize();
@@ -820,6 +821,18 @@ class Simulator {
         cluster_blocks_ = backend_->template prepare_cluster<FusedProgram>(params_.solver == Solver::jacobi);
       }
     }
+  }
+
+  // A lead that some refresh of the frame cannot take is an error, not
+  // shortened in silence.
+  void check_refresh_lead() {
+    if (params_.refresh_lead == 0) return;
+    const int largest = cloth_frame().largest_lead();
+    if (params_.refresh_lead > largest)
+      throw InputError("SimParams::refresh_lead " + std::to_string(params_.refresh_lead) + ": with " +
+                       std::to_string(params_.iterations) + " iterations and " +
+                       std::to_string(params_.contact_refreshes) + " contact refreshes, a refresh can start at most " +
+                       std::to_string(largest) + " iterations early");
   }
 
   void check_initial_penetration() {

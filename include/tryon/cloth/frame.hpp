@@ -199,6 +199,17 @@ struct ClothFrame {
     const int lead = refresh_lead < it - 1 ? refresh_lead : it - 1;
     return lead < spacing - 2 ? lead : (spacing - 2 > 0 ? spacing - 2 : 0);
   }
+  // The largest refresh_lead that every refresh of the frame takes whole
+  // (lead_of shortens a longer one); 0 without refreshes.
+  TRYON_HD int largest_lead() const {
+    int largest = -1;
+    for (int r = 1; r < iterations; ++r) {
+      if (!refresh_before(r)) continue;
+      const int most = r - 1 < spacing - 2 ? r - 1 : spacing - 2;
+      largest = largest < 0 || most < largest ? most : largest;
+    }
+    return largest > 0 ? largest : 0;
+  }
   // The iteration whose refresh starts after iteration `it` ends, early
   // (lead_of > 0), or -1.
   TRYON_HD int refresh_started_after(int it) const {

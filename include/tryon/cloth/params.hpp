@@ -95,7 +95,8 @@ struct SimParams {
   // (0: in the iteration just before it). A GPU answers them on a second
   // stream beside those iterations, off the frame's critical path; the
   // walk then covers the motion since. At most what the iterations from
-  // the frame's start, or from the refresh before, allow. On the
+  // the frame's start, or from the refresh before, allow (more is an
+  // InputError from the Simulator). On the
   // multi-kernel path only (frame_path fused is an error; a batch runs pair
   // by pair); docs/solvers.md has what it gains and costs.
   int refresh_lead = 0;
