@@ -115,21 +115,23 @@ static int warm_up_frames(const SimParams& p) { return 2 * std::max(p.dbvh_rebui
 // A frame of garment `garment` on the Rumba mannequin; `threads` a block of
 // the per-element launches (0: automatic; tryon::cuda::set_threads_per_block).
 // `lanes`: threads a contact candidate's query (0: the default;
-// tryon::cuda::set_query_lanes). `lead`: SimParams::refresh_lead.
+// tryon::cuda::set_query_lanes). `lead`: SimParams::refresh_lead; `lag`:
+// SimParams::first_query_lag.
 static void rumba_frame(benchmark::State& state, int garment, bool fused, bool jacobi, int threads,
-                        bool face_collisions, int lanes = 0, int lead = 0) {
+                        bool face_collisions, int lanes = 0, int lead = 0, int lag = 0) {
   const bench::RumbaCase& c = rumba(garment);
   SimParams p = c.params;
   p.frame_path = fused ? FramePath::fused : FramePath::multi_kernel;
   p.solver = jacobi ? Solver::jacobi : Solver::gauss_seidel;
   p.face_collisions = face_collisions;
   p.refresh_lead = lead;
+  p.first_query_lag = lag;
   static std::map<long, std::unique_ptr<cuda::Simulator<Verlet, Lbvh>>> sims;
   // The launches keep the block size of the first frames (their graphs).
   cuda::set_threads_per_block(threads);
   const int default_lanes = cuda::query_lanes();
   if (lanes > 0) cuda::set_query_lanes(lanes);
-  auto& sim = cached(sims, 4194304L * lead + 65536L * lanes + 4096 * garment + 2048 * face_collisions + 1024 * fused + 512 * jacobi + threads,
+  auto& sim = cached(sims, 67108864L * lag + 4194304L * lead + 65536L * lanes + 4096 * garment + 2048 * face_collisions + 1024 * fused + 512 * jacobi + threads,
                      [&] { return new cuda::Simulator<Verlet, Lbvh>(c.garment, c.body, p); });
   std::size_t f = static_cast<std::size_t>(sim.frame());
   for (int k = 0; k < warm_up_frames(p); ++k) sim.step(c.poses[++f % c.poses.size()]);
@@ -196,6 +198,20 @@ BENCHMARK(BM_RumbaFrameRefreshLead)
     ->ArgNames({"garment", "jacobi", "lead"})
     ->ArgsProduct({{kSkirt7k, kDress}, {1, 0}, {0, 1, 2, 3, 4}})
     ->Args({kSkirt100k, 1, 0})->Args({kSkirt100k, 1, 2})
+    ->UseManualTime()->Unit(benchmark::kMillisecond)->MinTime(0.3);
+
+// The multi-kernel frames with the frame's first contact query answered
+// beside its first `lag` iterations (SimParams::first_query_lag), alone and
+// with the refreshes started `lead` early, against each other in one run.
+static void BM_RumbaFrameFirstQueryLag(benchmark::State& state) {
+  rumba_frame(state, static_cast<int>(state.range(0)), false, state.range(1) != 0, 0, false, 0,
+              static_cast<int>(state.range(2)), static_cast<int>(state.range(3)));
+}
+BENCHMARK(BM_RumbaFrameFirstQueryLag)
+    ->ArgNames({"garment", "jacobi", "lead", "lag"})
+    ->ArgsProduct({{kSkirt7k, kDress}, {1, 0}, {0}, {0, 1, 2, 3, 4}})
+    ->ArgsProduct({{kSkirt7k, kDress}, {1, 0}, {1, 4}, {0, 3}})
+    ->Args({kSkirt100k, 1, 0, 0})->Args({kSkirt100k, 1, 0, 2})
     ->UseManualTime()->Unit(benchmark::kMillisecond)->MinTime(0.3);
 
 // Times frames of a batch: prepare(f) readies frame f's input outside the

@@ -209,7 +209,7 @@ int main(int argc, char** argv) {
   Options o;
   io::Scene scene;
   io::GarmentSource flag_garment;
-  int frames = 0, iterations = 0, contact_refreshes = -1, refresh_lead = -1;
+  int frames = 0, iterations = 0, contact_refreshes = -1, refresh_lead = -1, first_query_lag = -1;
   float fps = 0.f, thickness = 0.f, relaxation = 0.f;
   std::string material, integrator, frame_path, solver;
   std::vector<float> garment_offset;
@@ -242,6 +242,9 @@ int main(int argc, char** argv) {
       ->check(non_negative);
   app.add_option("--refresh-lead", refresh_lead,
                  "Iterations before the one it is for that a contact refresh starts (SimParams::refresh_lead)")
+      ->check(non_negative);
+  app.add_option("--first-query-lag", first_query_lag,
+                 "A frame's first iterations that run beside its first contact query (SimParams::first_query_lag)")
       ->check(non_negative);
   app.add_option("--frame-path", frame_path, "GPU frame path: automatic, multi_kernel or fused (SimParams::frame_path)")
       ->check(CLI::IsMember({"automatic", "multi_kernel", "fused"}));
@@ -317,6 +320,7 @@ int main(int argc, char** argv) {
     if (app.count("--relaxation") > 0) scene.relaxation = relaxation;
     if (app.count("--contact-refreshes") > 0) scene.contact_refreshes = contact_refreshes;
     if (app.count("--refresh-lead") > 0) scene.refresh_lead = refresh_lead;
+    if (app.count("--first-query-lag") > 0) scene.first_query_lag = first_query_lag;
     if (!frame_path.empty()) scene.frame_path = frame_path;
     if (!solver.empty()) scene.solver = solver;
     if (!material.empty()) scene.material = material;

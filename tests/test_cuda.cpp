@@ -251,11 +251,13 @@ TEST_CASE("cuda: the GPU agrees with the CPU backend", "[cuda]") {
   const TriMesh sphere = make_sphere({0.f, 0.f, 0.f}, 0.3f, 32, 16);
   const TriMesh cloth = make_grid(40, 40, 1.0f, 1.0f, 0.305f);
   const Solver solver = GENERATE(Solver::gauss_seidel, Solver::jacobi);
-  // 3: the refreshes' queries on a second stream, beside three iterations.
-  const int lead = GENERATE(0, 3);
-  INFO("solver " << solver_name(solver) << ", refresh lead " << lead);
+  // 3: the refreshes' queries (lead), or the frame's first query (lag), on
+  // a second stream, beside three iterations.
+  const auto [lead, lag] = GENERATE(table<int, int>({{0, 0}, {3, 0}, {0, 3}, {3, 3}}));
+  INFO("solver " << solver_name(solver) << ", refresh lead " << lead << ", first query lag " << lag);
   SimParams p = with_solver(SimParams{}, solver);
   p.refresh_lead = lead;
+  p.first_query_lag = lag;
   Simulator<CpuBackend, Verlet, Lbvh> cpu(garment_of(cloth), body_of(sphere), p);
   GpuVerlet gpu(garment_of(cloth), body_of(sphere), p);
   int feature_points = 0;
@@ -274,7 +276,7 @@ TEST_CASE("cuda: the GPU agrees with the CPU backend", "[cuda]") {
   const double scale = 1.0;  // the garment is 1 m across
   const double difference = (a - b).cwiseAbs().maxCoeff();
   // Printed with every run: how far the backends are from agreeing to the bit.
-  WARN("solver " << solver_name(solver) << ", refresh lead " << lead << ": largest CPU-GPU position difference " << difference
+  WARN("solver " << solver_name(solver) << ", refresh lead " << lead << ", first query lag " << lag << ": largest CPU-GPU position difference " << difference
                  << " m, contacts differing at ties " << ties);
   // A contact taken on the other triangle of a tie pushes the vertex along
   // that triangle's normal: the sphere's neighbouring normals differ by about
@@ -407,7 +409,8 @@ namespace {
 // A batch of N pairs, one launch a stage, gives the frames of N single runs.
 // A test case for each solver and blocks a multiprocessor, so that each can
 // run under compute-sanitizer in a process of its own.
-void require_batch_equals_singles(Solver solver, int blocks_per_sm, bool face_collisions = false, int lead = 0) {
+void require_batch_equals_singles(Solver solver, int blocks_per_sm, bool face_collisions = false, int lead = 0,
+                                  int lag = 0) {
   require_device();
   using namespace scenarios;
   const int pairs = 6, frames = 20;
@@ -416,18 +419,19 @@ void require_batch_equals_singles(Solver solver, int blocks_per_sm, bool face_co
   const std::vector<Garment>& garments = b.garments;
   const std::vector<Body>& bodies = b.bodies;
   INFO("solver " << solver_name(solver) << ", blocks per multiprocessor " << blocks_per_sm << ", face collisions "
-                  << face_collisions << ", refresh lead " << lead);
+                  << face_collisions << ", refresh lead " << lead << ", first query lag " << lag);
   SimParams p = with_solver(batch_params(), solver);
   p.face_collisions = face_collisions;
   p.refresh_lead = lead;
+  p.first_query_lag = lag;
   cuda::BatchSimulator<Verlet> batch(garments, bodies, p);
   // Pairs 4 and 5 wear pair 0's and pair 1's grids, pairs 3 to 5 stand on
   // spheres meshed as pairs 0 to 2's: they read those pairs' tables.
   REQUIRE(batch.garment_tables() == 4);
   REQUIRE(batch.body_tables() == 3);
-  // The fused kernel has no face collisions and no refreshes started early:
-  // such a batch runs pair by pair.
-  REQUIRE(batch.fused() == !(face_collisions || lead > 0));
+  // The fused kernel has no face collisions, no refreshes started early and
+  // no lagging first query: such a batch runs pair by pair.
+  REQUIRE(batch.fused() == !(face_collisions || lead > 0 || lag > 0));
   if (batch.fused()) {
     REQUIRE(batch.set_blocks_per_sm(0) == 1);  // the default: one block of 1,024 threads a pair
     REQUIRE(batch.set_blocks_per_sm(blocks_per_sm) == blocks_per_sm);
@@ -469,13 +473,20 @@ TEST_CASE("cuda: a batch equals single runs, Jacobi, 1 block a multiprocessor", 
 TEST_CASE("cuda: a batch equals single runs, Jacobi, 2 blocks a multiprocessor", "[cuda][batch]") {
   require_batch_equals_singles(Solver::jacobi, 2);
 }
-// The refreshes started early (SimParams::refresh_lead): the batch runs
-// pair by pair, each pair's refreshes answered on a second stream.
+// The refreshes started early (SimParams::refresh_lead) and the first query
+// lagging (first_query_lag): the batch runs pair by pair, each pair's
+// queries answered on a second stream.
 TEST_CASE("cuda: a batch with refreshes started early equals single runs (Gauss-Seidel)", "[cuda][batch]") {
   require_batch_equals_singles(Solver::gauss_seidel, 1, false, 3);
 }
+TEST_CASE("cuda: a batch with the first query lagging equals single runs (Gauss-Seidel)", "[cuda][batch]") {
+  require_batch_equals_singles(Solver::gauss_seidel, 1, false, 3, 2);
+}
 TEST_CASE("cuda: a batch with refreshes started early equals single runs (Jacobi)", "[cuda][batch]") {
   require_batch_equals_singles(Solver::jacobi, 1, false, 3);
+}
+TEST_CASE("cuda: a batch with the first query lagging equals single runs (Jacobi)", "[cuda][batch]") {
+  require_batch_equals_singles(Solver::jacobi, 1, false, 3, 2);
 }
 // The cloth lies on spheres: its triangles' centroids and edges' midpoints
 // dip inside by a fraction of a millimetre, so the face collisions push.

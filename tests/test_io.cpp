@@ -298,6 +298,11 @@ TEST_CASE("scene: keys are checked and paths resolved", "[io]") {
                                          "l.json", "/d"),
                          25.f)
               .refresh_lead == 3);
+  REQUIRE(io::sim_params(s, 25.f).first_query_lag == 0);
+  REQUIRE(io::sim_params(io::parse_scene(R"({"body": {"sequence": "x"}, "garments": [{"mesh": "a.obj"}], "first_query_lag": 2})",
+                                         "g.json", "/d"),
+                         25.f)
+              .first_query_lag == 2);
   REQUIRE_THROWS_WITH(io::parse_scene(R"({"body": {"sequence": "x"}, "garments": [{"mesh": "a.obj"}], "solver": "sor"})",
                                       "q.json", "/d"),
                       Catch::Contains("q.json: tryon: unknown solver 'sor'"));

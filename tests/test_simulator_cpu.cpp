@@ -739,13 +739,14 @@ IterationEnds iteration_ends(const std::vector<std::string>& stages) {
   return r;
 }
 
-ClothFrame<Verlet, LbvhView> frame_schedule(bool jacobi, int iterations, int refreshes, int lead) {
+ClothFrame<Verlet, LbvhView> frame_schedule(bool jacobi, int iterations, int refreshes, int lead, int lag = 0) {
   ClothFrame<Verlet, LbvhView> f{};
   f.use_jacobi = jacobi;
   f.iterations = iterations;
   f.refreshes = refreshes;
   f.spacing = refreshes > 0 ? (iterations - 1 + refreshes - 1) / refreshes : 1;  // as Simulator sets it
   f.refresh_lead = lead;
+  f.first_query_lag = lag;
   f.num_vertices = 10;
   return f;
 }
@@ -760,9 +761,9 @@ TEST_CASE("cpu: the schedule of refreshes started early", "[sim]") {
   INFO("jacobi " << jacobi);
   const std::string end = jacobi ? "jacobi" : "finish+integrate";
   const std::string refreshed = jacobi ? "jacobi(refreshed)" : "finish(refreshed)+integrate";
-  auto ends_of = [&](int iterations, int refreshes, int lead) {
+  auto ends_of = [&](int iterations, int refreshes, int lead, int lag = 0) {
     ScheduleRecorder r;
-    frame_schedule(jacobi, iterations, refreshes, lead).run(r);
+    frame_schedule(jacobi, iterations, refreshes, lead, lag).run(r);
     return iteration_ends(r.stages);
   };
   auto last = [&](const std::string& s) {  // Gauss-Seidel's last iteration has no integration after it
@@ -807,8 +808,45 @@ TEST_CASE("cpu: the schedule of refreshes started early", "[sim]") {
     f.solve<SolverStages::either, false>(r);
     const IterationEnds e = iteration_ends(r.stages);
     REQUIRE(e.side.empty());
+    ScheduleRecorder lagging;
+    const ClothFrame<Verlet, LbvhView> g = frame_schedule(jacobi, 25, 2, 0, 3);
+    g.drive(lagging);
+    g.solve<SolverStages::either, false>(lagging);
+    REQUIRE(lagging.stages == r.stages);
     REQUIRE(e.ends[11] == (jacobi ? "jacobi+query" : "finish+query+integrate"));
     REQUIRE(e.ends[23] == (jacobi ? "jacobi+query" : "finish+query+integrate"));
+  }
+  SECTION("the first query lagging 3: started in the first stage, taken by iteration 2") {
+    ScheduleRecorder r;
+    frame_schedule(jacobi, 25, 2, 0, 3).run(r);
+    const std::string first = jacobi ? "other+start+other" : "other+start+integrate";
+    REQUIRE(r.stages[2] == first);  // after the feature points and their count
+    const IterationEnds e = iteration_ends(r.stages);
+    REQUIRE(e.ends.size() == 25);
+    REQUIRE(e.side == std::vector<std::pair<int, std::string>>{{-1, "answer"}});  // beside iterations 0 to 2
+    for (int it = 0; it < 25; ++it) {
+      INFO("iteration " << it);
+      const std::string with_query = jacobi ? "jacobi+query" : "finish+query+integrate";
+      REQUIRE(e.ends[it] == (it == 2 ? refreshed : it == 11 || it == 23 ? with_query : it == 24 ? last(end) : end));
+    }
+  }
+  SECTION("the first query lagging, and the refreshes started early") {
+    const IterationEnds e = ends_of(25, 2, 3, 8);  // the first refresh starts after iteration 8
+    REQUIRE(e.side == std::vector<std::pair<int, std::string>>{{-1, "answer"}, {8, "answer"}, {20, "answer"}});
+    REQUIRE(e.ends[7] == refreshed);
+    REQUIRE(e.ends[8] == (jacobi ? "jacobi+start" : "finish+start+integrate"));
+    REQUIRE(e.ends[12] == refreshed);
+    REQUIRE(e.ends[24] == last(refreshed));
+  }
+  SECTION("the largest lag: the iterations before the first refresh starts") {
+    REQUIRE(frame_schedule(jacobi, 25, 2, 0).largest_first_query_lag() == 11);
+    REQUIRE(frame_schedule(jacobi, 25, 2, 3).largest_first_query_lag() == 8);
+    REQUIRE(frame_schedule(jacobi, 25, 0, 0).largest_first_query_lag() == 24);
+    REQUIRE(frame_schedule(jacobi, 1, 0, 0).largest_first_query_lag() == 0);
+    // A frame asked for more takes the largest (the Simulator refuses it).
+    const IterationEnds e = ends_of(25, 2, 3, 40);
+    REQUIRE(e.ends[7] == refreshed);
+    REQUIRE(e.side.size() == 3);
   }
   SECTION("too few iterations between refreshes for a lead: in the iteration before") {
     const IterationEnds e = ends_of(5, 2, 3);  // spacing 2
@@ -845,6 +883,60 @@ TEST_CASE("cpu: refresh_lead is checked", "[sim]") {
   q.refresh_lead = 1;
   REQUIRE_THROWS_WITH(CpuVerlet(scenarios::garment_of(cloth), scenarios::body_of(sphere), q),
                       Catch::Contains("at most 0 iterations early"));
+}
+
+// A frame whose first iterations collide with last frame's candidates
+// (SimParams::first_query_lag; the first frame's are found where the
+// garment starts) keeps the cloth out of a sphere that rises into it.
+// (Its positions are not compared with a frame whose query comes first:
+// moving the thickness by 0.01 mm moves this cloth's hem by 2 to 4 cm.)
+TEST_CASE("cpu: the first query lagging keeps the cloth out", "[sim]") {
+  using namespace scenarios;
+  const Solver solver = GENERATE(Solver::gauss_seidel, Solver::jacobi);
+  INFO("solver " << solver_name(solver));
+  const TriMesh sphere = make_sphere({0.f, 0.f, 0.f}, 0.3f, 32, 16);
+  const TriMesh cloth = make_grid(40, 40, 1.0f, 1.0f, 0.305f);
+  SimParams p = with_solver(SimParams{}, solver);
+  p.first_query_lag = 3;
+  CpuVerlet sim(garment_of(cloth), body_of(sphere), p);
+  for (int f = 1; f <= 10; ++f) {
+    sim.step(moved(sphere, {0.f, 0.006f * f, 0.f}));
+    INFO("frame " << f);
+    const QualityMetrics q = sim.measure();
+    REQUIRE(q.finite);
+    REQUIRE(q.inside == 0);
+    REQUIRE(q.max_speed < 50.0);  // the explosion check's bound
+    REQUIRE(sim.stats().contacts > 0);  // the cloth lies on the sphere
+  }
+}
+
+TEST_CASE("cpu: first_query_lag is checked", "[sim]") {
+  SimParams p;
+  p.first_query_lag = -2;
+  REQUIRE_THROWS_WITH(p.validate(), Catch::Contains("first_query_lag must be in [0, 10000], got -2"));
+  p.first_query_lag = 3;
+  REQUIRE_NOTHROW(p.validate());
+  p.frame_path = FramePath::fused;
+  REQUIRE_THROWS_WITH(p.validate(), Catch::Contains("first_query_lag runs on the multi-kernel path only"));
+
+  // Its answers are taken before the first refresh starts: after iteration
+  // 11 with the defaults, after 8 with the refreshes started 3 early.
+  const TriMesh sphere = make_sphere({0.f, 0.f, 0.f}, 0.3f, 16, 8);
+  const TriMesh cloth = make_grid(4, 4, 0.2f, 0.2f, 0.4f);
+  auto make = [&](int lag, int lead, int refreshes) {
+    SimParams q;
+    q.first_query_lag = lag;
+    q.refresh_lead = lead;
+    q.contact_refreshes = refreshes;
+    return CpuVerlet(scenarios::garment_of(cloth), scenarios::body_of(sphere), q);
+  };
+  REQUIRE_NOTHROW(make(11, 0, 2));
+  REQUIRE_THROWS_WITH(make(12, 0, 2), Catch::Contains("first_query_lag 12: with 25 iterations and 2 contact refreshes "
+                                                      "and a refresh_lead of 0, at most 11 iterations"));
+  REQUIRE_NOTHROW(make(8, 3, 2));
+  REQUIRE_THROWS_WITH(make(9, 3, 2), Catch::Contains("at most 8 iterations can run before the first refresh starts"));
+  REQUIRE_NOTHROW(make(24, 0, 0));
+  REQUIRE_THROWS_WITH(make(25, 0, 0), Catch::Contains("at most 24 iterations"));
 }
 
 // The three parts of a refresh started early: the query kept where the

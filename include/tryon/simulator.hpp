@@ -465,7 +465,7 @@ class Simulator {
     hit_.resize(num_vertices_);
     contact_.resize(num_vertices_);
     candidate_.resize(num_vertices_);
-    if (params_.refresh_lead > 0) {
+    if (params_.refresh_lead > 0 || params_.first_query_lag > 0) {
       refresh_queries_.resize(num_vertices_);
       refreshed_.resize(num_vertices_);
     }
@@ -482,6 +482,12 @@ class Simulator {
     update_body_pose(true);
     check_refresh_lead();
     check_initial_penetration();
+    if (params_.first_query_lag > 0) {
+      // The first frame's first iterations collide with these (where the
+      // garment starts), as a later frame's with the last frame's.
+      LaunchExec<Backend> ex{*backend_, topology_->colour_offsets, flags_.data()};
+      ex.for_each(num_vertices_, cloth_frame().candidates);
+    }
     choose_frame_path();
     backend_->synchronize();
   }
@@ -795,7 +801,8 @@ class Simulator {
         params_.face_collisions ? static_cast<int>(face_samples_.size()) : 0,
         params_.refresh_lead,
         refresh_queries_.data(),
-        refreshed_.data()};
+        refreshed_.data(),
+        params_.first_query_lag};
   }
 
   // The whole frame as one program for the fused path; `input` and
@@ -823,16 +830,20 @@ class Simulator {
     }
   }
 
-  // A lead that some refresh of the frame cannot take is an error, not
-  // shortened in silence.
+  // A lead that some refresh of the frame cannot take, or a lag that the
+  // first refresh leaves no room for, is an error, not shortened in silence.
   void check_refresh_lead() {
-    if (params_.refresh_lead == 0) return;
+    const std::string schedule = std::to_string(params_.iterations) + " iterations and " +
+                                 std::to_string(params_.contact_refreshes) + " contact refreshes";
     const int largest = cloth_frame().largest_lead();
     if (params_.refresh_lead > largest)
-      throw InputError("SimParams::refresh_lead " + std::to_string(params_.refresh_lead) + ": with " +
-                       std::to_string(params_.iterations) + " iterations and " +
-                       std::to_string(params_.contact_refreshes) + " contact refreshes, a refresh can start at most " +
-                       std::to_string(largest) + " iterations early");
+      throw InputError("SimParams::refresh_lead " + std::to_string(params_.refresh_lead) + ": with " + schedule +
+                       ", a refresh can start at most " + std::to_string(largest) + " iterations early");
+    const int largest_lag = cloth_frame().largest_first_query_lag();
+    if (params_.first_query_lag > largest_lag)
+      throw InputError("SimParams::first_query_lag " + std::to_string(params_.first_query_lag) + ": with " + schedule +
+                       " and a refresh_lead of " + std::to_string(params_.refresh_lead) + ", at most " +
+                       std::to_string(largest_lag) + " iterations can run before the first refresh starts");
   }
 
   void check_initial_penetration() {

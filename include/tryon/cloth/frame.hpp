@@ -170,8 +170,12 @@ struct ClothFrame {
   // A refresh started early (SimParams::refresh_lead): at most this many
   // iterations before the one it is for, its queries and answers here.
   int refresh_lead;
-  RefreshQuery* refresh_queries;
+  RefreshQuery* refresh_queries;  // also the frame's first query's, when it lags
   int* refreshed;
+  // The frame's first contact query answered beside its first this many
+  // iterations (SimParams::first_query_lag), which collide with last
+  // frame's candidates until the last stage of iteration lag - 1 takes it.
+  int first_query_lag;
 
   // The same frame with the positions read and written at `x` (the batch's
   // fused path points them at shared memory).
@@ -209,6 +213,18 @@ struct ClothFrame {
       largest = largest < 0 || most < largest ? most : largest;
     }
     return largest > 0 ? largest : 0;
+  }
+  // The largest first_query_lag that the frame takes: its answers are taken
+  // before the first refresh's queries start (they share their buffers) and
+  // before the frame's last iteration.
+  TRYON_HD int largest_first_query_lag() const {
+    for (int r = 1; r < iterations; ++r)
+      if (refresh_before(r)) return r - 1 - lead_of(r);
+    return iterations > 1 ? iterations - 1 : 0;
+  }
+  TRYON_HD int first_query_lag_taken() const {
+    const int most = largest_first_query_lag();
+    return first_query_lag < most ? first_query_lag : most;
   }
   // The iteration whose refresh starts after iteration `it` ends, early
   // (lead_of > 0), or -1.
@@ -284,24 +300,45 @@ struct ClothFrame {
   TRYON_EXEC_TEMPLATE
   template <bool AllParts, class Exec>
   TRYON_HD void gauss_seidel_substeps(Exec& ex) const {
-    ex.for_each(num_vertices, chain(attachments, chain(candidates_for(iterations), integrate)));
-    substeps<AllParts, false>(ex);
+    first_stage_then_substeps<AllParts, false>(ex, integrate);
   }
 
   TRYON_EXEC_TEMPLATE
   template <bool AllParts, class Exec>
   TRYON_HD void jacobi_substeps(Exec& ex) const {
-    ex.for_each(num_vertices, chain(attachments, chain(candidates_for(iterations), jacobi.first_predictions())));
-    substeps<AllParts, true>(ex);
+    first_stage_then_substeps<AllParts, true>(ex, jacobi.first_predictions());
   }
 
-  // The iterations after the frame's first stage. Each is its constraint
-  // stages, then its last stage. A refresh runs in the last stage of the
-  // iteration before the one it is for, or starts early (refresh_early).
+  // The frame's first stage, whose contact query is for every substep, then
+  // `first` (the first integration or prediction); then the iterations.
+  // When the query lags (first_query_lag), the first stage keeps the
+  // queries, a branch answers them beside the first iterations, and the
+  // last stage of iteration lag - 1 takes the answers.
+  TRYON_EXEC_TEMPLATE
+  template <bool AllParts, bool Jacobi, class Exec, class First>
+  TRYON_HD void first_stage_then_substeps(Exec& ex, const First& first) const {
+    if constexpr (AllParts) {
+      const int lag = first_query_lag_taken();
+      if (lag > 0) {
+        ex.for_each(num_vertices, chain(attachments, chain(start_query(iterations), first)));
+        ex.fork_join(RefreshBranch{*this, iterations}, IterationsBranch<Jacobi>{*this, 0, lag - 1});
+        take_refreshed<Jacobi>(ex, lag - 1);
+        substeps<AllParts, Jacobi>(ex, lag);
+        return;
+      }
+    }
+    ex.for_each(num_vertices, chain(attachments, chain(candidates_for(iterations), first)));
+    substeps<AllParts, Jacobi>(ex, 0);
+  }
+
+  // The iterations from `from`, after the frame's first stage. Each is its
+  // constraint stages, then its last stage. A refresh runs in the last
+  // stage of the iteration before the one it is for, or starts early
+  // (refresh_early).
   TRYON_EXEC_TEMPLATE
   template <bool AllParts, bool Jacobi, class Exec>
-  TRYON_HD void substeps(Exec& ex) const {
-    for (int it = 0; it < iterations; ++it) {
+  TRYON_HD void substeps(Exec& ex, int from) const {
+    for (int it = from; it < iterations; ++it) {
       constraint_stages<AllParts, Jacobi>(ex);
       if constexpr (AllParts) {
         const int early = refresh_started_after(it);
@@ -365,30 +402,41 @@ struct ClothFrame {
   TRYON_EXEC_TEMPLATE
   template <bool Jacobi, class Exec>
   TRYON_HD void refresh_early(Exec& ex, int it, int early) const {
-    ex.for_each(num_vertices, then_next<Jacobi>(chain(substep_end<Jacobi>(), start_refresh(it))));
-    ex.fork_join(RefreshBranch{*this, it}, IterationsBranch<Jacobi>{*this, it + 1, early});
+    const int substeps_left = iterations - it - 1;
+    ex.for_each(num_vertices, then_next<Jacobi>(chain(substep_end<Jacobi>(), start_query(substeps_left))));
+    ex.fork_join(RefreshBranch{*this, substeps_left}, IterationsBranch<Jacobi>{*this, it + 1, early});
+    take_refreshed<Jacobi>(ex, early);
+  }
+
+  // The last stage of iteration `it`, with the answers of a query started
+  // before it as the candidates.
+  TRYON_EXEC_TEMPLATE
+  template <bool Jacobi, class Exec>
+  TRYON_HD void take_refreshed(Exec& ex, int it) const {
     using End = std::decay_t<decltype(substep_end<Jacobi>())>;
     const TakeRefreshed<End> take{substep_end<Jacobi>(), refreshed, candidates.candidate};
-    if (!Jacobi && early + 1 == iterations)
+    if (!Jacobi && it + 1 == iterations)
       ex.for_each(num_vertices, take);
     else
       ex.for_each(num_vertices, then_next<Jacobi>(take));
   }
 
-  TRYON_HD StartRefresh<View> start_refresh(int it) const {
-    return StartRefresh<View>{candidates_for(iterations - it - 1), refresh_queries, refreshed};
+  // The queries of a refresh, or of the frame's first query, kept where
+  // they start, with `substeps_left` substeps to come.
+  TRYON_HD StartRefresh<View> start_query(int substeps_left) const {
+    return StartRefresh<View>{candidates_for(substeps_left), refresh_queries, refreshed};
   }
 
-  // The branches of a refresh started after iteration `after`: its
-  // queries, and the iterations from `from` up to the last stage of
-  // iteration `to`, which takes the answers.
+  // The branches of a query that does not wait: its answers, and the
+  // iterations from `from` up to the last stage of iteration `to`, which
+  // takes them.
   struct RefreshBranch {
     const ClothFrame& frame;
-    int after;
+    int substeps_left;
     TRYON_EXEC_TEMPLATE
     template <class Exec>
     TRYON_HD void operator()(Exec& ex) const {
-      const StartRefresh<View> s = frame.start_refresh(after);
+      const StartRefresh<View> s = frame.start_query(substeps_left);
       ex.for_each(frame.num_vertices, FinishRefresh<View>{s.candidates, frame.refresh_queries, frame.refreshed});
     }
   };

@@ -100,6 +100,15 @@ struct SimParams {
   // multi-kernel path only (frame_path fused is an error; a batch runs pair
   // by pair); docs/solvers.md has what it gains and costs.
   int refresh_lead = 0;
+  // How many of a frame's first iterations run beside its first contact
+  // query (0: none; the query comes first). They collide with last frame's
+  // candidates, walked; the last stage of iteration first_query_lag - 1
+  // takes the query's answers. The query is the same; it leaves the
+  // frame's critical path on a GPU (a second stream). At most the
+  // iterations before the first refresh starts (more is an InputError from
+  // the Simulator). On the multi-kernel path only, as refresh_lead;
+  // docs/solvers.md has what it gains and costs.
+  int first_query_lag = 0;
   bool feature_points = true;  // the method's local driving; off only to measure its effect
   // Keep each cloth triangle's centroid and each edge's midpoint out of the
   // body too, not only the vertices: a thin or sharp body part (a hand, an

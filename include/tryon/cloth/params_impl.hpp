@@ -58,6 +58,10 @@ inline void SimParams::validate() const {
     fail("refresh_lead must be in [0, 10000], got " + std::to_string(refresh_lead));
   if (refresh_lead > 0 && frame_path == FramePath::fused)
     fail("refresh_lead runs on the multi-kernel path only: frame_path must be automatic or multi_kernel, not fused");
+  if (first_query_lag < 0 || first_query_lag > 10000)
+    fail("first_query_lag must be in [0, 10000], got " + std::to_string(first_query_lag));
+  if (first_query_lag > 0 && frame_path == FramePath::fused)
+    fail("first_query_lag runs on the multi-kernel path only: frame_path must be automatic or multi_kernel, not fused");
   if (dbvh_rebuild_interval < 1 || sbvh_rebuild_interval < 1) fail("BVH rebuild intervals must be at least 1");
   const Material& m = material;
   if (!(m.density > 0.f)) fail("material density must be positive");

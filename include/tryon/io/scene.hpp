@@ -49,6 +49,7 @@ struct Scene {
   float relaxation = 0.f;  // over-relaxation of the constraint steps (SimParams::relaxation; 0: the solver's default)
   int contact_refreshes = SimParams{}.contact_refreshes;
   int refresh_lead = SimParams{}.refresh_lead;
+  int first_query_lag = SimParams{}.first_query_lag;
   std::string frame_path = "automatic";  // SimParams::frame_path, by name
   std::string solver = "gauss_seidel";   // SimParams::solver, by name
   std::string material = "cotton", integrator = "verlet";
@@ -146,7 +147,7 @@ inline Scene parse_scene(const std::string& text, const std::string& path, const
   Scene s;
   s.path = path;
   expect_keys(j, {"body", "garments", "frames", "iterations", "thickness", "material", "integrator",
-                  "feature_points", "resolve_initial_penetration", "relaxation", "contact_refreshes", "refresh_lead", "frame_path", "solver",
+                  "feature_points", "resolve_initial_penetration", "relaxation", "contact_refreshes", "refresh_lead", "first_query_lag", "frame_path", "solver",
                   "face_collisions", "comment"},
               "the scene", path);
   if (!j.contains("body")) throw InputError(path + ": the scene has no body");
@@ -223,6 +224,7 @@ inline Scene parse_scene(const std::string& text, const std::string& path, const
   get(j, "relaxation", s.relaxation, "the scene", path);
   get(j, "contact_refreshes", s.contact_refreshes, "the scene", path);
   get(j, "refresh_lead", s.refresh_lead, "the scene", path);
+  get(j, "first_query_lag", s.first_query_lag, "the scene", path);
   get(j, "frame_path", s.frame_path, "the scene", path);
   get(j, "solver", s.solver, "the scene", path);
   try {

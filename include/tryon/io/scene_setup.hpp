@@ -192,6 +192,7 @@ inline SimParams sim_params(const Scene& scene, float fps) {
   p.relaxation = scene.relaxation;
   p.contact_refreshes = scene.contact_refreshes;
   p.refresh_lead = scene.refresh_lead;
+  p.first_query_lag = scene.first_query_lag;
   p.collision_radius = std::max(p.collision_radius, scene.thickness);
   p.material = Material::by_name(scene.material);
   p.resolve_initial_penetration = scene.resolve_initial;
