@@ -885,11 +885,13 @@ TEST_CASE("cpu: refresh_lead is checked", "[sim]") {
                       Catch::Contains("at most 0 iterations early"));
 }
 
-// A frame whose first iterations collide with last frame's candidates
-// (SimParams::first_query_lag; the first frame's are found where the
-// garment starts) keeps the cloth out of a sphere that rises into it.
-// (Its positions are not compared with a frame whose query comes first:
-// moving the thickness by 0.01 mm moves this cloth's hem by 2 to 4 cm.)
+// A frame whose first collisions use last frame's candidates
+// (SimParams::first_query_lag 3; the first frame's are found where the
+// garment starts) keeps the cloth out of a sphere that rises into it. (Its
+// positions are not compared with a frame whose query comes first: moving
+// the thickness by 0.01 mm moves this cloth's hem by 2 to 4 cm.) A lag of
+// 1 gives the frames of 0 to the bit: the first collision takes the
+// answers.
 TEST_CASE("cpu: the first query lagging keeps the cloth out", "[sim]") {
   using namespace scenarios;
   const Solver solver = GENERATE(Solver::gauss_seidel, Solver::jacobi);
@@ -897,17 +899,27 @@ TEST_CASE("cpu: the first query lagging keeps the cloth out", "[sim]") {
   const TriMesh sphere = make_sphere({0.f, 0.f, 0.f}, 0.3f, 32, 16);
   const TriMesh cloth = make_grid(40, 40, 1.0f, 1.0f, 0.305f);
   SimParams p = with_solver(SimParams{}, solver);
+  CpuVerlet first(garment_of(cloth), body_of(sphere), p);
+  p.first_query_lag = 1;
+  CpuVerlet one(garment_of(cloth), body_of(sphere), p);
   p.first_query_lag = 3;
   CpuVerlet sim(garment_of(cloth), body_of(sphere), p);
+  bool differs = false;
   for (int f = 1; f <= 10; ++f) {
-    sim.step(moved(sphere, {0.f, 0.006f * f, 0.f}));
+    const MatrixX3f body = moved(sphere, {0.f, 0.006f * f, 0.f});
+    first.step(body);
+    one.step(body);
+    sim.step(body);
     INFO("frame " << f);
     const QualityMetrics q = sim.measure();
     REQUIRE(q.finite);
     REQUIRE(q.inside == 0);
     REQUIRE(q.max_speed < 50.0);  // the explosion check's bound
     REQUIRE(sim.stats().contacts > 0);  // the cloth lies on the sphere
+    REQUIRE(one.positions() == first.positions());
+    differs = differs || sim.positions() != first.positions();
   }
+  REQUIRE(differs);  // a lag of 3 has collisions before the answers
 }
 
 TEST_CASE("cpu: first_query_lag is checked", "[sim]") {

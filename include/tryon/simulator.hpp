@@ -482,9 +482,10 @@ class Simulator {
     update_body_pose(true);
     check_refresh_lead();
     check_initial_penetration();
-    if (params_.first_query_lag > 0) {
-      // The first frame's first iterations collide with these (where the
-      // garment starts), as a later frame's with the last frame's.
+    if (params_.first_query_lag > 1) {
+      // The first frame's first collisions use these (where the garment
+      // starts), as a later frame's use the last frame's. (With a lag of 1
+      // the first collision takes the query's answers: none comes before.)
       LaunchExec<Backend> ex{*backend_, topology_->colour_offsets, flags_.data()};
       ex.for_each(num_vertices_, cloth_frame().candidates);
     }

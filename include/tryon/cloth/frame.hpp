@@ -173,7 +173,7 @@ struct ClothFrame {
   RefreshQuery* refresh_queries;  // also the frame's first query's, when it lags
   int* refreshed;
   // The frame's first contact query answered beside its first this many
-  // iterations (SimParams::first_query_lag), which collide with last
+  // iterations (SimParams::first_query_lag): their collisions use last
   // frame's candidates until the last stage of iteration lag - 1 takes it.
   int first_query_lag;
 

@@ -101,9 +101,11 @@ struct SimParams {
   // by pair); docs/solvers.md has what it gains and costs.
   int refresh_lead = 0;
   // How many of a frame's first iterations run beside its first contact
-  // query (0: none; the query comes first). They collide with last frame's
-  // candidates, walked; the last stage of iteration first_query_lag - 1
-  // takes the query's answers. The query is the same; it leaves the
+  // query (0: none; the query comes first). The last stage of iteration
+  // first_query_lag - 1, with its collision, takes the query's answers;
+  // the collisions before it use last frame's candidates, walked (so 1
+  // gives the results of 0, with only the first iteration's constraint
+  // stages beside the query). The query is the same; it leaves the
   // frame's critical path on a GPU (a second stream). At most the
   // iterations before the first refresh starts (more is an InputError from
   // the Simulator). On the multi-kernel path only, as refresh_lead;
