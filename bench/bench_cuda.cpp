@@ -209,8 +209,8 @@ static void BM_RumbaFrameFirstQueryLag(benchmark::State& state) {
 }
 BENCHMARK(BM_RumbaFrameFirstQueryLag)
     ->ArgNames({"garment", "jacobi", "lead", "lag"})
-    ->ArgsProduct({{kSkirt7k, kDress}, {1, 0}, {0}, {0, 1, 2, 3, 4}})
-    ->ArgsProduct({{kSkirt7k, kDress}, {1, 0}, {1, 4}, {0, 3}})
+    ->ArgsProduct({{kSkirt7k, kDress}, {1, 0}, {0}, {0, 1, 2, 3, 4, 6, 8}})
+    ->ArgsProduct({{kSkirt7k, kDress}, {1, 0}, {1, 4}, {0, 3, 5, 7}})
     ->Args({kSkirt100k, 1, 0, 0})->Args({kSkirt100k, 1, 0, 2})
     ->UseManualTime()->Unit(benchmark::kMillisecond)->MinTime(0.3);
 

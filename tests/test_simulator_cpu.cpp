@@ -857,16 +857,24 @@ TEST_CASE("cpu: the schedule of refreshes started early", "[sim]") {
   }
 }
 
-TEST_CASE("cpu: refresh_lead is checked", "[sim]") {
+namespace {
+// A count of iterations of the multi-kernel schedule (refresh_lead,
+// first_query_lag): its range, and the fused path refused.
+void require_schedule_count_checked(int SimParams::*count, const std::string& name) {
   SimParams p;
-  p.refresh_lead = -1;
-  REQUIRE_THROWS_WITH(p.validate(), Catch::Contains("refresh_lead must be in [0, 10000], got -1"));
-  p.refresh_lead = 3;
+  p.*count = -1;
+  REQUIRE_THROWS_WITH(p.validate(), Catch::Contains(name + " must be in [0, 10000], got -1"));
+  p.*count = 3;
   REQUIRE_NOTHROW(p.validate());
   p.frame_path = FramePath::fused;
-  REQUIRE_THROWS_WITH(p.validate(), Catch::Contains("refresh_lead runs on the multi-kernel path only"));
-  p.refresh_lead = 0;
+  REQUIRE_THROWS_WITH(p.validate(), Catch::Contains(name + " runs on the multi-kernel path only"));
+  p.*count = 0;
   REQUIRE_NOTHROW(p.validate());
+}
+}  // namespace
+
+TEST_CASE("cpu: refresh_lead is checked", "[sim]") {
+  require_schedule_count_checked(&SimParams::refresh_lead, "refresh_lead");
 
   // A lead that a refresh of the frame cannot take whole (25 iterations, 2
   // refreshes: 12 apart, the first after iteration 11) is refused by name.
@@ -923,13 +931,7 @@ TEST_CASE("cpu: the first query lagging keeps the cloth out", "[sim]") {
 }
 
 TEST_CASE("cpu: first_query_lag is checked", "[sim]") {
-  SimParams p;
-  p.first_query_lag = -2;
-  REQUIRE_THROWS_WITH(p.validate(), Catch::Contains("first_query_lag must be in [0, 10000], got -2"));
-  p.first_query_lag = 3;
-  REQUIRE_NOTHROW(p.validate());
-  p.frame_path = FramePath::fused;
-  REQUIRE_THROWS_WITH(p.validate(), Catch::Contains("first_query_lag runs on the multi-kernel path only"));
+  require_schedule_count_checked(&SimParams::first_query_lag, "first_query_lag");
 
   // Its answers are taken before the first refresh starts: after iteration
   // 11 with the defaults, after 8 with the refreshes started 3 early.

@@ -3,11 +3,12 @@
 # in the repository root: SCENE (examples/scenes/*.json) with SOLVER at
 # three thicknesses (3.8, 4.0 and 4.2 mm) and first-query lags 0 to 3 on the
 # CPU, one line a run: the vertex-frames inside and the deepest
-# penetration. EXTRA: more tryon-drape options (--refresh-lead 1).
+# penetration. EXTRA: more tryon-drape options (--refresh-lead 1); LAGS
+# (environment): other lags (LAGS="4 5 6").
 # lag_ensemble.txt: what it printed (2-core AMD EPYC, about 20 s a run).
 SC=$1 SOL=$2 B=${3:-build-cpu}
 shift 3 2>/dev/null
-for T in 0.0038 0.0040 0.0042; do for L in 0 1 2 3; do
+for T in 0.0038 0.0040 0.0042; do for L in ${LAGS:-0 1 2 3}; do
   f=$(mktemp)
   "$B"/examples/tryon-drape --scene examples/scenes/$SC --backend cpu --no-frames --solver $SOL --thickness $T \
     --first-query-lag $L "$@" --metrics-csv $f > /dev/null 2>&1 || echo "failed: thickness $T lag $L"
