@@ -480,7 +480,7 @@ class Simulator {
     body_pose_frame().swept_boxes(*backend_);
     if (params_.feature_points) dbvh_.build(swept_boxes_.data(), num_body_tris_, false);
     update_body_pose(true);
-    check_refresh_lead();
+    check_query_schedule();
     check_initial_penetration();
     if (params_.first_query_lag > 1) {
       // The first frame's first collisions use these (where the garment
@@ -833,7 +833,7 @@ class Simulator {
 
   // A lead that some refresh of the frame cannot take, or a lag that the
   // first refresh leaves no room for, is an error, not shortened in silence.
-  void check_refresh_lead() {
+  void check_query_schedule() {
     const std::string schedule = std::to_string(params_.iterations) + " iterations and " +
                                  std::to_string(params_.contact_refreshes) + " contact refreshes";
     const int largest = cloth_frame().largest_lead();

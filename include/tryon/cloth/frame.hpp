@@ -237,9 +237,9 @@ struct ClothFrame {
   // The whole cloth part. S fixes the solver at compile time (it must be
   // use_jacobi's); either: use_jacobi chooses. AllParts false leaves out of
   // the code the parts that only the multi-kernel path runs: the face
-  // collisions and the refreshes started early (the fused kernels: their
-  // registers stay as they were without them; SimParams::validate keeps
-  // both off those paths).
+  // collisions, the refreshes started early and the lagging first query
+  // (the fused kernels: their registers stay as they were without them;
+  // SimParams::validate keeps all three off those paths).
   TRYON_EXEC_TEMPLATE
   template <SolverStages S = SolverStages::either, bool AllParts = true, class Exec>
   TRYON_HD void run(Exec& ex) const {
