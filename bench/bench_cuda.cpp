@@ -116,9 +116,9 @@ static int warm_up_frames(const SimParams& p) { return 2 * std::max(p.dbvh_rebui
 // the per-element launches (0: automatic; tryon::cuda::set_threads_per_block).
 // `lanes`: threads a contact candidate's query (0: the default;
 // tryon::cuda::set_query_lanes). `lead`: SimParams::refresh_lead; `lag`:
-// SimParams::first_query_lag.
+// SimParams::first_query_lag (-1: the solver's).
 static void rumba_frame(benchmark::State& state, int garment, bool fused, bool jacobi, int threads,
-                        bool face_collisions, int lanes = 0, int lead = 0, int lag = 0) {
+                        bool face_collisions, int lanes = 0, int lead = -1, int lag = -1) {
   const bench::RumbaCase& c = rumba(garment);
   SimParams p = c.params;
   p.frame_path = fused ? FramePath::fused : FramePath::multi_kernel;
@@ -131,7 +131,7 @@ static void rumba_frame(benchmark::State& state, int garment, bool fused, bool j
   cuda::set_threads_per_block(threads);
   const int default_lanes = cuda::query_lanes();
   if (lanes > 0) cuda::set_query_lanes(lanes);
-  auto& sim = cached(sims, 67108864L * lag + 4194304L * lead + 65536L * lanes + 4096 * garment + 2048 * face_collisions + 1024 * fused + 512 * jacobi + threads,
+  auto& sim = cached(sims, 67108864L * (lag + 1) + 4194304L * (lead + 1) + 65536L * lanes + 4096 * garment + 2048 * face_collisions + 1024 * fused + 512 * jacobi + threads,
                      [&] { return new cuda::Simulator<Verlet, Lbvh>(c.garment, c.body, p); });
   std::size_t f = static_cast<std::size_t>(sim.frame());
   for (int k = 0; k < warm_up_frames(p); ++k) sim.step(c.poses[++f % c.poses.size()]);
@@ -189,10 +189,11 @@ BENCHMARK(BM_RumbaFrameQueryLanes)
     ->UseManualTime()->Unit(benchmark::kMillisecond)->MinTime(0.3);
 
 // The multi-kernel frames with the contact refreshes started `lead`
-// iterations early (SimParams::refresh_lead), against each other in one run.
+// iterations early (SimParams::refresh_lead) and no lag, against each other
+// in one run.
 static void BM_RumbaFrameRefreshLead(benchmark::State& state) {
   rumba_frame(state, static_cast<int>(state.range(0)), false, state.range(1) != 0, 0, false, 0,
-              static_cast<int>(state.range(2)));
+              static_cast<int>(state.range(2)), 0);
 }
 BENCHMARK(BM_RumbaFrameRefreshLead)
     ->ArgNames({"garment", "jacobi", "lead"})
@@ -301,14 +302,17 @@ static void time_cesium_walks(benchmark::State& state, cuda::BatchSimulator<Verl
 // range(0) pairs of CesiumMan (skinned glTF, 3,273 vertices) wearing a 7K
 // skirt (56 x 128 vertices): only the joint transforms go to the GPU each
 // frame (BatchSimulator::step_skinned), every body is skinned in its block.
-static void BM_CesiumBatch(benchmark::State& state) {
+// `lead`, `lag`: SimParams::refresh_lead and first_query_lag (-1: the solver's).
+static void cesium_batch(benchmark::State& state, int pairs, int blocks_per_sm, bool jacobi, int lead = -1,
+                         int lag = -1) {
   static const bench::RumbaCase c = bench::cesium_skirt(56, 128, 48);
-  const int pairs = static_cast<int>(state.range(0)), blocks_per_sm = static_cast<int>(state.range(1));
   SimParams p = c.params;
-  p.solver = state.range(2) ? Solver::jacobi : Solver::gauss_seidel;
+  p.solver = jacobi ? Solver::jacobi : Solver::gauss_seidel;
+  p.refresh_lead = lead;
+  p.first_query_lag = lag;
   static std::map<long, std::unique_ptr<cuda::BatchSimulator<Verlet>>> batches;
   static std::map<long, double> build_s;
-  const long key = 8 * pairs + 2 * blocks_per_sm + state.range(2);
+  const long key = 262144L * (lag + 1) + 16384L * (lead + 1) + 8 * pairs + 2 * blocks_per_sm + jacobi;
   auto& batch = cached(batches, key, [&] {
     auto* b = timed(&build_s[key], [&] {
       return new cuda::BatchSimulator<Verlet>(std::vector<Garment>(pairs, c.garment), std::vector<Body>(pairs, c.body), p);
@@ -319,10 +323,25 @@ static void BM_CesiumBatch(benchmark::State& state) {
   state.counters["build_s"] = build_s[key];  // the batch's construction, on the host
   time_cesium_walks(state, batch, c, pairs, warm_up_frames(c.params));
 }
+static void BM_CesiumBatch(benchmark::State& state) {
+  cesium_batch(state, static_cast<int>(state.range(0)), static_cast<int>(state.range(1)), state.range(2) != 0);
+}
 // Both solvers keep one position a vertex in shared memory (86 KB for the
 // 7K skirt): two blocks fit a multiprocessor.
 BENCHMARK(BM_CesiumBatch)->ArgNames({"pairs", "blocks_per_sm", "jacobi"})
     ->Args({528, 2, 0})->Args({1056, 1, 0})->Args({1056, 2, 0})->Args({1056, 1, 1})->Args({1056, 2, 1})
+    ->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(20);
+
+// The 1,056-pair batch (one block a multiprocessor) with a given lead and
+// lag: the fused kernel answers each query where it starts, so against
+// BM_CesiumBatch's rows (the solver's lead and lag) these are what the
+// schedule costs a block, which has no second stream.
+static void BM_CesiumBatchQuerySchedule(benchmark::State& state) {
+  cesium_batch(state, 1056, 1, state.range(0) != 0, static_cast<int>(state.range(1)),
+               static_cast<int>(state.range(2)));
+}
+BENCHMARK(BM_CesiumBatchQuerySchedule)->ArgNames({"jacobi", "lead", "lag"})
+    ->Args({0, 0, 0})->Args({1, 0, 0})
     ->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(20);
 
 // The CesiumMan batch (1,056 pairs, the default blocks a multiprocessor,

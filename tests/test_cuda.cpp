@@ -287,6 +287,34 @@ TEST_CASE("cuda: the GPU agrees with the CPU backend", "[cuda]") {
   REQUIRE(difference <= allowed);
 }
 
+// A lag of 1 runs only the first iteration's constraint stages beside the
+// frame's first query, whose answers that iteration's collision takes: the
+// frames of a lag of 0, to the bit, on a second stream too.
+TEST_CASE("cuda: the first query lagging 1 gives the frames of 0", "[cuda]") {
+  require_device();
+  using namespace scenarios;
+  const TriMesh sphere = make_sphere({0.f, 0.f, 0.f}, 0.3f, 32, 16);
+  const TriMesh cloth = make_grid(40, 40, 1.0f, 1.0f, 0.305f);
+  const Solver solver = GENERATE(Solver::gauss_seidel, Solver::jacobi);
+  INFO("solver " << solver_name(solver));
+  SimParams p = with_solver(SimParams{}, solver);
+  p.first_query_lag = 0;
+  GpuVerlet first(garment_of(cloth), body_of(sphere), p);
+  p.first_query_lag = 1;
+  GpuVerlet one(garment_of(cloth), body_of(sphere), p);
+  int contacts = 0;
+  for (int f = 1; f <= 10; ++f) {
+    const MatrixX3f body = moved(sphere, {0.f, 0.006f * f, 0.f});
+    first.step(body);
+    one.step(body);
+    INFO("frame " << f);
+    REQUIRE(one.contact_triangles() == first.contact_triangles());
+    REQUIRE(one.positions() == first.positions());
+    contacts += one.stats().contacts;
+  }
+  REQUIRE(contacts > 0);  // the cloth lies on the sphere
+}
+
 namespace {
 // Positions agree within 1e-5 of the garment's size (0.9 m).
 void require_close(const MatrixX3f& a, const MatrixX3f& b) {
@@ -303,12 +331,19 @@ SimParams with_path(SimParams p, FramePath path) {
 // multi-kernel path: the same feature points and contacts every frame, over
 // every kind of frame (rebuilds of either tree, both, none), each replayed
 // from its CUDA graph.
+// With the solver's lead and lag (-1: Gauss-Seidel's refreshes started an
+// iteration early, the first query lagging 3; Jacobi's lagging 8), the
+// cluster answers each query where it starts, the multi-kernel path beside
+// the iterations; and with neither.
 TEST_CASE("cuda: the fused and multi-kernel paths agree", "[cuda][fused]") {
   require_device();
   using namespace scenarios;
   const Solver solver = GENERATE(Solver::gauss_seidel, Solver::jacobi);
-  INFO("solver " << solver_name(solver));
-  const SimParams p = with_solver(batch_params(), solver);
+  const auto [lead, lag] = GENERATE(table<int, int>({{-1, -1}, {0, 0}}));
+  INFO("solver " << solver_name(solver) << ", refresh lead " << lead << ", first query lag " << lag);
+  SimParams p = with_solver(batch_params(), solver);
+  p.refresh_lead = lead;
+  p.first_query_lag = lag;
   for (int k = 0; k < 4; ++k) {
     INFO("pair " << k);
     const BatchPair s = batch_pair(k);
@@ -409,8 +444,8 @@ namespace {
 // A batch of N pairs, one launch a stage, gives the frames of N single runs.
 // A test case for each solver and blocks a multiprocessor, so that each can
 // run under compute-sanitizer in a process of its own.
-void require_batch_equals_singles(Solver solver, int blocks_per_sm, bool face_collisions = false, int lead = 0,
-                                  int lag = 0) {
+void require_batch_equals_singles(Solver solver, int blocks_per_sm, bool face_collisions = false, int lead = -1,
+                                  int lag = -1) {
   require_device();
   using namespace scenarios;
   const int pairs = 6, frames = 20;
@@ -429,9 +464,8 @@ void require_batch_equals_singles(Solver solver, int blocks_per_sm, bool face_co
   // spheres meshed as pairs 0 to 2's: they read those pairs' tables.
   REQUIRE(batch.garment_tables() == 4);
   REQUIRE(batch.body_tables() == 3);
-  // The fused kernel has no face collisions, no refreshes started early and
-  // no lagging first query: such a batch runs pair by pair.
-  REQUIRE(batch.fused() == !(face_collisions || lead > 0 || lag > 0));
+  // The fused kernel has no face collisions: such a batch runs pair by pair.
+  REQUIRE(batch.fused() == !face_collisions);
   if (batch.fused()) {
     REQUIRE(batch.set_blocks_per_sm(0) == 1);  // the default: one block of 1,024 threads a pair
     REQUIRE(batch.set_blocks_per_sm(blocks_per_sm) == blocks_per_sm);
@@ -474,8 +508,8 @@ TEST_CASE("cuda: a batch equals single runs, Jacobi, 2 blocks a multiprocessor",
   require_batch_equals_singles(Solver::jacobi, 2);
 }
 // The refreshes started early (SimParams::refresh_lead) and the first query
-// lagging (first_query_lag): the batch runs pair by pair, each pair's
-// queries answered on a second stream.
+// lagging (first_query_lag): the fused batch kernel answers the queries
+// where they start, the single runs on a second stream.
 TEST_CASE("cuda: a batch with refreshes started early equals single runs (Gauss-Seidel)", "[cuda][batch]") {
   require_batch_equals_singles(Solver::gauss_seidel, 1, false, 3);
 }

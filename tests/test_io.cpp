@@ -293,12 +293,12 @@ TEST_CASE("scene: keys are checked and paths resolved", "[io]") {
       R"({"body": {"sequence": "x"}, "garments": [{"mesh": "a.obj"}], "solver": "jacobi", "relaxation": 1.2})", "s.json", "/d");
   REQUIRE(io::sim_params(jacobi, 25.f).solver == Solver::jacobi);
   REQUIRE(io::sim_params(jacobi, 25.f).relaxation_in_effect() == 1.2f);
-  REQUIRE(io::sim_params(s, 25.f).refresh_lead == 0);
+  REQUIRE(io::sim_params(s, 25.f).refresh_lead == -1);
   REQUIRE(io::sim_params(io::parse_scene(R"({"body": {"sequence": "x"}, "garments": [{"mesh": "a.obj"}], "refresh_lead": 3})",
                                          "l.json", "/d"),
                          25.f)
               .refresh_lead == 3);
-  REQUIRE(io::sim_params(s, 25.f).first_query_lag == 0);
+  REQUIRE(io::sim_params(s, 25.f).first_query_lag == -1);
   REQUIRE(io::sim_params(io::parse_scene(R"({"body": {"sequence": "x"}, "garments": [{"mesh": "a.obj"}], "first_query_lag": 2})",
                                          "g.json", "/d"),
                          25.f)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <set>
 
 #include "scenarios.hpp"
 #include "tryon/attach.hpp"
@@ -658,8 +659,11 @@ TEST_CASE("cpu: a feature point deeper inside than the reach still finds its nea
 
 namespace {
 // Records a frame program's stages, by what each runs per element, without
-// running them: the schedule of ClothFrame::run.
-struct ScheduleRecorder {
+// running them: the schedule of ClothFrame::run. Branches: an executor
+// with a second stream (LaunchExec's), or without (the fused kernels').
+template <bool Branches>
+struct ScheduleRecorderOf {
+  static constexpr bool has_second_stream = Branches;
   std::vector<std::string> stages;
   std::string branch;  // "side:" or "main:" inside fork_join
 
@@ -710,15 +714,22 @@ struct ScheduleRecorder {
   static std::string name(const FinishRefresh<V>&) {
     return "answer";
   }
+  static std::string name(const frame_detail::TakeAnswers&) { return "take"; }
   template <class I>
   static std::string name(const Integrate<I>&) {
     return "integrate";
   }
+  template <class V>
+  static std::string name(const FaceCollide<V>&) {
+    return "faces";
+  }
+  static std::string name(const FaceGather&) { return "faces-gather"; }
   template <class F>
   static std::string name(const F&) {
     return "other";
   }
 };
+using ScheduleRecorder = ScheduleRecorderOf<true>;
 
 // The last stage of each iteration (the one with the solver's collision),
 // in order, and the stages of the side branches with the iteration whose
@@ -801,20 +812,75 @@ TEST_CASE("cpu: the schedule of refreshes started early", "[sim]") {
     REQUIRE(e.ends[12] == refreshed);
     REQUIRE(e.ends[24] == last(refreshed));
   }
-  SECTION("the fused kernels' program leaves early refreshes out (AllParts false)") {
-    ScheduleRecorder r;
-    const ClothFrame<Verlet, LbvhView> f = frame_schedule(jacobi, 25, 2, 3);
-    f.drive(r);
-    f.solve<SolverStages::either, false>(r);
-    const IterationEnds e = iteration_ends(r.stages);
-    REQUIRE(e.side.empty());
-    ScheduleRecorder lagging;
-    const ClothFrame<Verlet, LbvhView> g = frame_schedule(jacobi, 25, 2, 0, 3);
-    g.drive(lagging);
-    g.solve<SolverStages::either, false>(lagging);
-    REQUIRE(lagging.stages == r.stages);
-    REQUIRE(e.ends[11] == (jacobi ? "jacobi+query" : "finish+query+integrate"));
-    REQUIRE(e.ends[23] == (jacobi ? "jacobi+query" : "finish+query+integrate"));
+  SECTION("without a second stream (the fused kernels): the same parts in the same order, in one sequence") {
+    // Each stage's per-element parts in order, a chain split into its
+    // parts. A query that does not wait is a start, its answer and a take
+    // (before the end of a substep that takes it); the answer reads only the
+    // start's record and the body, so it is left out. A query in place is a
+    // start there, and a take before the next end of a substep, where only
+    // the integration, the colours or the Jacobi steps (which read no
+    // candidate) come between. Equal lists run the same parts on each vertex
+    // in the same order (a chain's parts read and write only their own
+    // vertex): the same results.
+    auto parts = [](const std::vector<std::string>& stages) {
+      std::vector<std::string> r;
+      bool queried = false;  // a query in place waits for its take
+      for (std::string s : stages) {
+        s = s.substr(s.find(':') == std::string::npos ? 0 : s.find(':') + 1);
+        for (std::size_t at = 0; at <= s.size();) {
+          const std::size_t plus = std::min(s.find('+', at), s.size());
+          std::string part = s.substr(at, plus - at);
+          at = plus + 1;
+          const std::size_t taken = part.find("(refreshed)");
+          if (taken != std::string::npos) {
+            r.push_back("take");
+            part = part.substr(0, taken);
+          }
+          if (part == "answer") continue;
+          if (part == "query") {
+            REQUIRE_FALSE(queried);
+            queried = true;
+            part = "start";
+          } else if (queried && (part == "finish" || part == "jacobi")) {
+            r.push_back("take");
+            queried = false;
+          } else if (queried) {
+            REQUIRE((part == "integrate" || part == "colours" || part == "other"));
+          }
+          r.push_back(part);
+        }
+      }
+      return r;
+    };
+    for (const auto& [lead, lag] : std::vector<std::pair<int, int>>{{0, 0}, {3, 0}, {0, 1}, {0, 3}, {1, 3}, {3, 8}, {40, 0}}) {
+      INFO("lead " << lead << ", lag " << lag);
+      ClothFrame<Verlet, LbvhView> f = frame_schedule(jacobi, 25, 2, lead, lag);
+      ScheduleRecorderOf<true> branches;
+      ScheduleRecorderOf<false> one;
+      f.run<SolverStages::either, false>(branches);
+      f.run<SolverStages::either, false>(one);  // the fused kernels' program
+      for (const std::string& s : one.stages) REQUIRE(s.rfind("side:", 0) == std::string::npos);
+      REQUIRE(parts(one.stages) == parts(branches.stages));
+      REQUIRE(std::count(one.stages.begin(), one.stages.end(), "answer") == 3);  // the first query, 2 refreshes
+      REQUIRE(std::count(one.stages.begin(), one.stages.end(), "take") == 3);
+      // Each end of a substep is one of two stages (Jacobi: one), whatever
+      // the lead and the lag: the kernel's code holds no more.
+      std::set<std::string> ends;
+      for (const std::string& e : iteration_ends(one.stages).ends) ends.insert(e);
+      REQUIRE(ends == (jacobi ? std::set<std::string>{"jacobi"} : std::set<std::string>{"finish", "finish+integrate"}));
+    }
+  }
+  SECTION("Faces false leaves out the face collisions, two stages an iteration, alone") {
+    ClothFrame<Verlet, LbvhView> f = frame_schedule(jacobi, 25, 2, 3, 2);
+    f.num_face_samples = 4;
+    ScheduleRecorder all, without;
+    f.run(all);
+    f.run<SolverStages::either, false>(without);
+    std::vector<std::string> expected;
+    for (const std::string& s : all.stages)
+      if (s.find("faces") == std::string::npos) expected.push_back(s);
+    REQUIRE(expected.size() == all.stages.size() - 50);
+    REQUIRE(without.stages == expected);
   }
   SECTION("the first query lagging 3: started in the first stage, taken by iteration 2") {
     ScheduleRecorder r;
@@ -858,17 +924,19 @@ TEST_CASE("cpu: the schedule of refreshes started early", "[sim]") {
 }
 
 namespace {
-// A count of iterations of the multi-kernel schedule (refresh_lead,
-// first_query_lag): its range, and the fused path refused.
+// A count of iterations of the frame's schedule (refresh_lead,
+// first_query_lag): its range (-1: the solver's), on every frame path.
 void require_schedule_count_checked(int SimParams::*count, const std::string& name) {
   SimParams p;
-  p.*count = -1;
-  REQUIRE_THROWS_WITH(p.validate(), Catch::Contains(name + " must be in [0, 10000], got -1"));
+  REQUIRE(p.*count == -1);
+  REQUIRE_NOTHROW(p.validate());
+  p.*count = -2;
+  REQUIRE_THROWS_WITH(p.validate(), Catch::Contains(name + " must be in [0, 10000], or -1 for the solver's, got -2"));
+  p.*count = 10001;
+  REQUIRE_THROWS_WITH(p.validate(), Catch::Contains(name + " must be in [0, 10000], or -1 for the solver's, got 10001"));
   p.*count = 3;
   REQUIRE_NOTHROW(p.validate());
-  p.frame_path = FramePath::fused;
-  REQUIRE_THROWS_WITH(p.validate(), Catch::Contains(name + " runs on the multi-kernel path only"));
-  p.*count = 0;
+  p.frame_path = FramePath::fused;  // the fused paths answer the queries where they start
   REQUIRE_NOTHROW(p.validate());
 }
 }  // namespace
@@ -907,6 +975,7 @@ TEST_CASE("cpu: the first query lagging keeps the cloth out", "[sim]") {
   const TriMesh sphere = make_sphere({0.f, 0.f, 0.f}, 0.3f, 32, 16);
   const TriMesh cloth = make_grid(40, 40, 1.0f, 1.0f, 0.305f);
   SimParams p = with_solver(SimParams{}, solver);
+  p.first_query_lag = 0;
   CpuVerlet first(garment_of(cloth), body_of(sphere), p);
   p.first_query_lag = 1;
   CpuVerlet one(garment_of(cloth), body_of(sphere), p);
@@ -928,6 +997,55 @@ TEST_CASE("cpu: the first query lagging keeps the cloth out", "[sim]") {
     differs = differs || sim.positions() != first.positions();
   }
   REQUIRE(differs);  // a lag of 3 has collisions before the answers
+}
+
+// The solver's schedule (-1, the default): Gauss-Seidel's lead 1 and lag
+// 3, Jacobi's lag 8, shortened where the iterations allow less; a value
+// given is taken as it is, and checked.
+TEST_CASE("cpu: the solver's query schedule", "[sim]") {
+  using namespace scenarios;
+  SimParams p;
+  REQUIRE(p.query_schedule_asked().refresh_lead == 1);
+  REQUIRE(p.query_schedule_asked().first_query_lag == 3);
+  p.solver = Solver::jacobi;
+  REQUIRE(p.query_schedule_asked().refresh_lead == 0);
+  REQUIRE(p.query_schedule_asked().first_query_lag == 8);
+  p.first_query_lag = 2;
+  REQUIRE(p.query_schedule_asked().first_query_lag == 2);
+  REQUIRE(p.query_schedule_asked().refresh_lead == 0);
+
+  const TriMesh sphere = make_sphere({0.f, 0.f, 0.f}, 0.3f, 32, 16);
+  const TriMesh cloth = make_grid(40, 40, 1.0f, 1.0f, 0.305f);
+  const Solver solver = GENERATE(Solver::gauss_seidel, Solver::jacobi);
+  INFO("solver " << solver_name(solver));
+  const SimParams automatic = with_solver(SimParams{}, solver);
+  SimParams given = automatic, none = automatic;
+  given.refresh_lead = solver == Solver::jacobi ? 0 : 1;
+  given.first_query_lag = solver == Solver::jacobi ? 8 : 3;
+  none.refresh_lead = none.first_query_lag = 0;
+  CpuVerlet a(garment_of(cloth), body_of(sphere), automatic), g(garment_of(cloth), body_of(sphere), given),
+      n(garment_of(cloth), body_of(sphere), none);
+  bool differs = false;
+  for (int f = 1; f <= 6; ++f) {
+    const MatrixX3f body = moved(sphere, {0.f, 0.006f * f, 0.f});
+    a.step(body);
+    g.step(body);
+    n.step(body);
+    REQUIRE(a.positions() == g.positions());
+    differs = differs || a.positions() != n.positions();
+  }
+  REQUIRE(differs);
+
+  // 5 iterations, 2 refreshes (before iterations 2 and 4): no room for a
+  // lead, nor a lag past 1. The solver's is shortened; a value given is refused.
+  SimParams few = automatic;
+  few.iterations = 5;
+  REQUIRE_NOTHROW(CpuVerlet(garment_of(cloth), body_of(sphere), few));
+  few.first_query_lag = 2;
+  REQUIRE_THROWS_WITH(CpuVerlet(garment_of(cloth), body_of(sphere), few), Catch::Contains("at most 1 iterations"));
+  few.first_query_lag = -1;
+  few.refresh_lead = 1;
+  REQUIRE_THROWS_WITH(CpuVerlet(garment_of(cloth), body_of(sphere), few), Catch::Contains("at most 0 iterations early"));
 }
 
 TEST_CASE("cpu: first_query_lag is checked", "[sim]") {

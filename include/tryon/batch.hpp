@@ -146,11 +146,9 @@ class BatchSimulator {
   // one, each pair's Simulator has refused it already).
   void choose_path(FramePath path) {
     if constexpr (Backend::has_fused_path) {
-      // The fused kernel has no face collisions, no refreshes started
-      // early and no lagging first query (ClothFrame::run).
+      // The fused kernel has no face collisions (ClothFrame::run).
       const SimParams& p = instances_.front()->params_;
-      if (path == FramePath::multi_kernel || p.face_collisions || p.refresh_lead > 0 || p.first_query_lag > 0)
-        return;
+      if (path == FramePath::multi_kernel || p.face_collisions) return;
       const std::size_t limit = backend_.fused_shared_limit();
       const std::size_t per_vertex = sizeof(Vec3);  // a vertex's position, with either solver
       for (std::size_t i = 0; i < instances_.size(); ++i) {

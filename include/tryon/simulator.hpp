@@ -465,7 +465,10 @@ class Simulator {
     hit_.resize(num_vertices_);
     contact_.resize(num_vertices_);
     candidate_.resize(num_vertices_);
-    if (params_.refresh_lead > 0 || params_.first_query_lag > 0) {
+    // A query that does not wait keeps its record and answers here; the
+    // fused path keeps every query so (ClothFrame::substeps_in_one_sequence).
+    const QuerySchedule asked = params_.query_schedule_asked();
+    if (asked.refresh_lead > 0 || asked.first_query_lag > 0 || Backend::has_fused_path) {
       refresh_queries_.resize(num_vertices_);
       refreshed_.resize(num_vertices_);
     }
@@ -482,7 +485,7 @@ class Simulator {
     update_body_pose(true);
     check_query_schedule();
     check_initial_penetration();
-    if (params_.first_query_lag > 1) {
+    if (cloth_frame().first_query_lag_taken() > 1) {
       // The first frame's first collisions use these (where the garment
       // starts), as a later frame's use the last frame's. (With a lag of 1
       // the first collision takes the query's answers: none comes before.)
@@ -800,10 +803,10 @@ class Simulator {
         FaceGather{x_.data(), jacobi ? nullptr : x_prev_.data(), jacobi ? jacobi_predicted_.data() : nullptr,
                    tables_->inv_mass.data(), face_offsets_.data(), vertex_face_samples_.data(), face_push_.data()},
         params_.face_collisions ? static_cast<int>(face_samples_.size()) : 0,
-        params_.refresh_lead,
+        params_.query_schedule_asked().refresh_lead,
         refresh_queries_.data(),
         refreshed_.data(),
-        params_.first_query_lag};
+        params_.query_schedule_asked().first_query_lag};
   }
 
   // The whole frame as one program for the fused path; `input` and
@@ -832,18 +835,21 @@ class Simulator {
   }
 
   // A lead that some refresh of the frame cannot take, or a lag that the
-  // first refresh leaves no room for, is an error, not shortened in silence.
+  // first refresh leaves no room for, is an error, not shortened in silence;
+  // the solver's (-1) are shortened (ClothFrame::lead_of,
+  // first_query_lag_taken).
   void check_query_schedule() {
     const std::string schedule = std::to_string(params_.iterations) + " iterations and " +
                                  std::to_string(params_.contact_refreshes) + " contact refreshes";
     const int largest = cloth_frame().largest_lead();
+    const int lead = params_.query_schedule_asked().refresh_lead;
     if (params_.refresh_lead > largest)
       throw InputError("SimParams::refresh_lead " + std::to_string(params_.refresh_lead) + ": with " + schedule +
                        ", a refresh can start at most " + std::to_string(largest) + " iterations early");
     const int largest_lag = cloth_frame().largest_first_query_lag();
     if (params_.first_query_lag > largest_lag)
       throw InputError("SimParams::first_query_lag " + std::to_string(params_.first_query_lag) + ": with " + schedule +
-                       " and a refresh_lead of " + std::to_string(params_.refresh_lead) + ", at most " +
+                       " and a refresh_lead of " + std::to_string(lead) + ", at most " +
                        std::to_string(largest_lag) + " iterations can run before the first refresh starts");
   }
 

@@ -9,9 +9,11 @@
 //  - the CUDA backend's ClusterExec: the same on one thread-block cluster,
 //    the positions in global memory (the fused path of a single garment).
 // An executor provides for_each(n, f), for_each_colour(offsets, colours, f),
-// count(n, per_vertex, out) and fork_join(side, main) (two sequences of
+// count(n, per_vertex, out), fork_join(side, main) (two sequences of
 // stages that touch different data: side(ex) and main(ex), on two streams
-// where the backend has them).
+// where the backend has them) and has_second_stream (false: fork_join runs
+// one after the other, and ClothFrame arranges a query that does not wait
+// in one sequence instead).
 #pragma once
 
 #include <type_traits>
@@ -31,11 +33,19 @@ struct MarkNonNegative {
 struct SumInts {
   TRYON_HD int operator()(int a, int b) const { return a + b; }
 };
+// The answers of a query that did not wait, made the candidates: the part
+// of TakeRefreshed before its end of a substep, as a stage of its own.
+struct TakeAnswers {
+  const int* refreshed;
+  int* candidate;
+  TRYON_HD void operator()(int i) const { candidate[i] = refreshed[i]; }
+};
 }  // namespace frame_detail
 
 // Runs each stage as one Backend::for_each.
 template <class Backend>
 struct LaunchExec {
+  static constexpr bool has_second_stream = true;  // the backend's fork_join
   Backend& backend;
   const std::vector<int>& colour_offsets;  // host copy, for the launch sizes
   int* flags;                              // per-vertex scratch for count()
@@ -226,25 +236,29 @@ struct ClothFrame {
     const int most = largest_first_query_lag();
     return first_query_lag < most ? first_query_lag : most;
   }
-  // The iteration whose refresh starts after iteration `it` ends, early
-  // (lead_of > 0), or -1.
-  TRYON_HD int refresh_started_after(int it) const {
-    for (int r = it + 2; r < iterations && r <= it + 1 + refresh_lead; ++r)
+  // The iteration whose refresh starts after iteration `it` ends (the next
+  // one, without a lead), or -1.
+  TRYON_HD int refresh_starting_after(int it) const {
+    for (int r = it + 1; r < iterations && r <= it + 1 + refresh_lead; ++r)
       if (refresh_before(r) && r - 1 - lead_of(r) == it) return r;
     return -1;
   }
+  // The same, where it starts early (lead_of > 0), or -1.
+  TRYON_HD int refresh_started_after(int it) const {
+    const int r = refresh_starting_after(it);
+    return r > it + 1 ? r : -1;
+  }
 
   // The whole cloth part. S fixes the solver at compile time (it must be
-  // use_jacobi's); either: use_jacobi chooses. AllParts false leaves out of
-  // the code the parts that only the multi-kernel path runs: the face
-  // collisions, the refreshes started early and the lagging first query
-  // (the fused kernels: their registers stay as they were without them;
-  // SimParams::validate keeps all three off those paths).
+  // use_jacobi's); either: use_jacobi chooses. Faces false leaves the face
+  // collisions out of the code (the fused kernels: their registers stay as
+  // they were without them; SimParams::validate keeps face collisions off
+  // those paths).
   TRYON_EXEC_TEMPLATE
-  template <SolverStages S = SolverStages::either, bool AllParts = true, class Exec>
+  template <SolverStages S = SolverStages::either, bool Faces = true, class Exec>
   TRYON_HD void run(Exec& ex) const {
     drive(ex);
-    solve<S, AllParts>(ex);
+    solve<S, Faces>(ex);
   }
 
   // Step 1, and its count: it reads and writes only the free vertices'
@@ -261,16 +275,16 @@ struct ClothFrame {
 
   // Steps 2 to 4.
   TRYON_EXEC_TEMPLATE
-  template <SolverStages S = SolverStages::either, bool AllParts = true, class Exec>
+  template <SolverStages S = SolverStages::either, bool Faces = true, class Exec>
   TRYON_HD void solve(Exec& ex) const {
     if constexpr (S == SolverStages::jacobi)
-      jacobi_substeps<AllParts>(ex);
+      jacobi_substeps<Faces>(ex);
     else if constexpr (S == SolverStages::gauss_seidel)
-      gauss_seidel_substeps<AllParts>(ex);
+      gauss_seidel_substeps<Faces>(ex);
     else if (use_jacobi)
-      jacobi_substeps<AllParts>(ex);
+      jacobi_substeps<Faces>(ex);
     else
-      gauss_seidel_substeps<AllParts>(ex);
+      gauss_seidel_substeps<Faces>(ex);
     ex.count(num_vertices, finish.collide.contact, &counters[1]);
   }
 
@@ -298,15 +312,15 @@ struct ClothFrame {
   // stage: that stage's other parts read it for their own vertex only, and
   // a tether reads its anchor's in a later stage.
   TRYON_EXEC_TEMPLATE
-  template <bool AllParts, class Exec>
+  template <bool Faces, class Exec>
   TRYON_HD void gauss_seidel_substeps(Exec& ex) const {
-    first_stage_then_substeps<AllParts, false>(ex, integrate);
+    first_stage_then_substeps<Faces, false>(ex, integrate);
   }
 
   TRYON_EXEC_TEMPLATE
-  template <bool AllParts, class Exec>
+  template <bool Faces, class Exec>
   TRYON_HD void jacobi_substeps(Exec& ex) const {
-    first_stage_then_substeps<AllParts, true>(ex, jacobi.first_predictions());
+    first_stage_then_substeps<Faces, true>(ex, jacobi.first_predictions());
   }
 
   // The frame's first stage, whose contact query is for every substep, then
@@ -315,20 +329,22 @@ struct ClothFrame {
   // queries, a branch answers them beside the first iterations, and the
   // last stage of iteration lag - 1 takes the answers.
   TRYON_EXEC_TEMPLATE
-  template <bool AllParts, bool Jacobi, class Exec, class First>
+  template <bool Faces, bool Jacobi, class Exec, class First>
   TRYON_HD void first_stage_then_substeps(Exec& ex, const First& first) const {
-    if constexpr (AllParts) {
+    if constexpr (Exec::has_second_stream) {
       const int lag = first_query_lag_taken();
       if (lag > 0) {
         ex.for_each(num_vertices, chain(attachments, chain(start_query(iterations), first)));
-        ex.fork_join(RefreshBranch{*this, iterations}, IterationsBranch<Jacobi>{*this, 0, lag - 1});
+        ex.fork_join(RefreshBranch{*this, iterations}, IterationsBranch<Faces, Jacobi>{*this, 0, lag - 1});
         take_refreshed<Jacobi>(ex, lag - 1);
-        substeps<AllParts, Jacobi>(ex, lag);
-        return;
+      } else {
+        ex.for_each(num_vertices, chain(attachments, chain(candidates_for(iterations), first)));
       }
+      substeps<Faces, Jacobi>(ex, lag);
+    } else {
+      ex.for_each(num_vertices, chain(attachments, chain(start_query(iterations), first)));
+      substeps_in_one_sequence<Faces, Jacobi>(ex);
     }
-    ex.for_each(num_vertices, chain(attachments, chain(candidates_for(iterations), first)));
-    substeps<AllParts, Jacobi>(ex, 0);
   }
 
   // The iterations from `from`, after the frame's first stage. Each is its
@@ -336,17 +352,15 @@ struct ClothFrame {
   // stage of the iteration before the one it is for, or starts early
   // (refresh_early).
   TRYON_EXEC_TEMPLATE
-  template <bool AllParts, bool Jacobi, class Exec>
+  template <bool Faces, bool Jacobi, class Exec>
   TRYON_HD void substeps(Exec& ex, int from) const {
     for (int it = from; it < iterations; ++it) {
-      constraint_stages<AllParts, Jacobi>(ex);
-      if constexpr (AllParts) {
-        const int early = refresh_started_after(it);
-        if (early >= 0) {
-          refresh_early<Jacobi>(ex, it, early);
-          it = early;
-          continue;
-        }
+      constraint_stages<Faces, Jacobi>(ex);
+      const int early = refresh_started_after(it);
+      if (early >= 0) {
+        refresh_early<Faces, Jacobi>(ex, it, early);
+        it = early;
+        continue;
       }
       const bool refresh = it + 1 < iterations && refresh_before(it + 1);
       if constexpr (Jacobi) {
@@ -364,16 +378,51 @@ struct ClothFrame {
     }
   }
 
+  // The iterations on an executor with no second stream (the fused
+  // kernels), with the results of substeps() and its branches. Every
+  // contact query, the frame's first and each refresh, is kept where it
+  // starts there (StartRefresh), answered in a stage of its own at the top
+  // of the next iteration, and its answers copied in a stage of their own
+  // before the end of the substep that takes them. The first query's, with
+  // no lag, as with a lag of 1, which gives the same results: only the
+  // colours or the Jacobi steps run between, and they read no candidate.
+  // So the kernel holds one query and one or two ends of a substep,
+  // whatever the lead and the lag, for a few small stages more a frame.
+  TRYON_EXEC_TEMPLATE
+  template <bool Faces, bool Jacobi, class Exec>
+  TRYON_HD void substeps_in_one_sequence(Exec& ex) const {
+    // Face collisions read the candidates between a query and its take.
+    static_assert(!Faces, "the fused kernels have no face collisions");
+    const int lag = first_query_lag_taken();
+    const int first_taken = lag > 0 ? lag - 1 : 0;
+    const FinishRefresh<View> answer{candidates, refresh_queries, refreshed};
+    for (int it = 0; it < iterations; ++it) {
+      if (it == 0 || refresh_starting_after(it - 1) >= 0) ex.for_each(num_vertices, answer);
+      constraint_stages<Faces, Jacobi>(ex);
+      if (it == first_taken || refresh_before(it))
+        ex.for_each(num_vertices, frame_detail::TakeAnswers{refreshed, candidates.candidate});
+      const bool starts = refresh_starting_after(it) >= 0;
+      if (Jacobi || starts || it + 1 == iterations)
+        ex.for_each(num_vertices, substep_end<Jacobi>());
+      else
+        ex.for_each(num_vertices, then_next<Jacobi>(substep_end<Jacobi>()));
+      if (starts) {
+        ex.for_each(num_vertices, start_query(iterations - it - 1));
+        if (!Jacobi) ex.for_each(num_vertices, integrate);  // after the start: it keeps the end's positions
+      }
+    }
+  }
+
   // The constraints' stages of an iteration: Jacobi's steps, or
   // Gauss-Seidel's colours; then the face collisions.
   TRYON_EXEC_TEMPLATE
-  template <bool AllParts, bool Jacobi, class Exec>
+  template <bool Faces, bool Jacobi, class Exec>
   TRYON_HD void constraint_stages(Exec& ex) const {
     if constexpr (Jacobi)
       ex.for_each(num_constraints, jacobi.constraint_steps());
     else
       ex.for_each_colour(colour_offsets, num_colours, project);
-    face_collisions<AllParts>(ex);  // Jacobi: from the predictions, as the steps
+    face_collisions<Faces>(ex);  // Jacobi: from the predictions, as the steps
   }
 
   // The solver's per-vertex end of a substep: its tether and collision.
@@ -400,11 +449,11 @@ struct ClothFrame {
   // beside the iterations between, and the last stage of `early` takes
   // the answers.
   TRYON_EXEC_TEMPLATE
-  template <bool Jacobi, class Exec>
+  template <bool Faces, bool Jacobi, class Exec>
   TRYON_HD void refresh_early(Exec& ex, int it, int early) const {
     const int substeps_left = iterations - it - 1;
     ex.for_each(num_vertices, then_next<Jacobi>(chain(substep_end<Jacobi>(), start_query(substeps_left))));
-    ex.fork_join(RefreshBranch{*this, substeps_left}, IterationsBranch<Jacobi>{*this, it + 1, early});
+    ex.fork_join(RefreshBranch{*this, substeps_left}, IterationsBranch<Faces, Jacobi>{*this, it + 1, early});
     take_refreshed<Jacobi>(ex, early);
   }
 
@@ -440,7 +489,7 @@ struct ClothFrame {
       ex.for_each(frame.num_vertices, FinishRefresh<View>{s.candidates, frame.refresh_queries, frame.refreshed});
     }
   };
-  template <bool Jacobi>
+  template <bool Faces, bool Jacobi>
   struct IterationsBranch {
     const ClothFrame& frame;
     int from, to;
@@ -448,10 +497,10 @@ struct ClothFrame {
     template <class Exec>
     TRYON_HD void operator()(Exec& ex) const {
       for (int it = from; it < to; ++it) {  // none is the frame's last
-        frame.template constraint_stages<true, Jacobi>(ex);
+        frame.template constraint_stages<Faces, Jacobi>(ex);
         ex.for_each(frame.num_vertices, frame.template then_next<Jacobi>(frame.template substep_end<Jacobi>()));
       }
-      frame.template constraint_stages<true, Jacobi>(ex);
+      frame.template constraint_stages<Faces, Jacobi>(ex);
     }
   };
 };

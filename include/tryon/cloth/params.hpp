@@ -73,6 +73,15 @@ enum class FramePath { automatic, multi_kernel, fused };
 enum class Solver { gauss_seidel, jacobi };
 // Jacobi's default relaxation (measured in docs/solvers.md).
 constexpr float kJacobiRelaxation = 1.5f;
+// The contact queries' schedule that SimParams' automatic refresh_lead and
+// first_query_lag (-1) take, by solver: the fastest measured on a GPU that
+// kept the cloth out of the body as well as 0 and 0 did on the shipped
+// scenes (docs/solvers.md). A Jacobi lead costs quality, so it has none.
+struct QuerySchedule {
+  int refresh_lead, first_query_lag;
+};
+constexpr QuerySchedule kGaussSeidelQuerySchedule{1, 3};
+constexpr QuerySchedule kJacobiQuerySchedule{0, 8};
 
 struct SimParams {
   float frame_dt = 0.04f;  // seconds between body frames
@@ -96,10 +105,11 @@ struct SimParams {
   // stream beside those iterations, off the frame's critical path; the
   // walk then covers the motion since. At most what the iterations from
   // the frame's start, or from the refresh before, allow (more is an
-  // InputError from the Simulator). On the
-  // multi-kernel path only (frame_path fused is an error; a batch runs pair
-  // by pair); docs/solvers.md has what it gains and costs.
-  int refresh_lead = 0;
+  // InputError from the Simulator). -1: the solver's (QuerySchedule),
+  // shortened to what the iterations allow. The fused paths, which have
+  // no second stream, answer the queries where they start, with the same
+  // results; docs/solvers.md has what it gains and costs.
+  int refresh_lead = -1;
   // How many of a frame's first iterations run beside its first contact
   // query (0: none; the query comes first). The last stage of iteration
   // first_query_lag - 1, with its collision, takes the query's answers;
@@ -108,9 +118,10 @@ struct SimParams {
   // stages beside the query). The query is the same; it leaves the
   // frame's critical path on a GPU (a second stream). At most the
   // iterations before the first refresh starts (more is an InputError from
-  // the Simulator). On the multi-kernel path only, as refresh_lead;
-  // docs/solvers.md has what it gains and costs.
-  int first_query_lag = 0;
+  // the Simulator). -1: the solver's (QuerySchedule), shortened to what
+  // the lead and the iterations allow. The fused paths answer it where it
+  // starts, as refresh_lead's; docs/solvers.md has what it gains and costs.
+  int first_query_lag = -1;
   bool feature_points = true;  // the method's local driving; off only to measure its effect
   // Keep each cloth triangle's centroid and each edge's midpoint out of the
   // body too, not only the vertices: a thin or sharp body part (a hand, an
@@ -136,6 +147,9 @@ struct SimParams {
 
   void validate() const;
   float relaxation_in_effect() const;
+  // refresh_lead and first_query_lag, the solver's where they are -1 (the
+  // frame shortens those to what its iterations allow).
+  QuerySchedule query_schedule_asked() const;
 };
 
 }  // namespace tryon

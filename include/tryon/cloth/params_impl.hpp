@@ -38,6 +38,12 @@ inline float SimParams::relaxation_in_effect() const {
   return solver == Solver::jacobi ? kJacobiRelaxation : 1.f;
 }
 
+inline QuerySchedule SimParams::query_schedule_asked() const {
+  const QuerySchedule solvers = solver == Solver::jacobi ? kJacobiQuerySchedule : kGaussSeidelQuerySchedule;
+  return {refresh_lead >= 0 ? refresh_lead : solvers.refresh_lead,
+          first_query_lag >= 0 ? first_query_lag : solvers.first_query_lag};
+}
+
 inline void SimParams::validate() const {
   auto fail = [](const std::string& what) { throw InputError("tryon::SimParams: " + what); };
   if (!(frame_dt > 0.f) || !std::isfinite(frame_dt)) fail("frame_dt must be positive and finite");
@@ -54,14 +60,10 @@ inline void SimParams::validate() const {
   if (!is_finite(gravity)) fail("gravity must be finite");
   if (contact_refreshes < 0 || contact_refreshes > 10000)
     fail("contact_refreshes must be in [0, 10000], got " + std::to_string(contact_refreshes));
-  if (refresh_lead < 0 || refresh_lead > 10000)
-    fail("refresh_lead must be in [0, 10000], got " + std::to_string(refresh_lead));
-  if (refresh_lead > 0 && frame_path == FramePath::fused)
-    fail("refresh_lead runs on the multi-kernel path only: frame_path must be automatic or multi_kernel, not fused");
-  if (first_query_lag < 0 || first_query_lag > 10000)
-    fail("first_query_lag must be in [0, 10000], got " + std::to_string(first_query_lag));
-  if (first_query_lag > 0 && frame_path == FramePath::fused)
-    fail("first_query_lag runs on the multi-kernel path only: frame_path must be automatic or multi_kernel, not fused");
+  if (refresh_lead < -1 || refresh_lead > 10000)
+    fail("refresh_lead must be in [0, 10000], or -1 for the solver's, got " + std::to_string(refresh_lead));
+  if (first_query_lag < -1 || first_query_lag > 10000)
+    fail("first_query_lag must be in [0, 10000], or -1 for the solver's, got " + std::to_string(first_query_lag));
   if (dbvh_rebuild_interval < 1 || sbvh_rebuild_interval < 1) fail("BVH rebuild intervals must be at least 1");
   const Material& m = material;
   if (!(m.density > 0.f)) fail("material density must be positive");

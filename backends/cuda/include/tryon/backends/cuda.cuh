@@ -227,6 +227,7 @@ constexpr int kFusedThreads = 512;
 constexpr int fused_block_threads(int blocks_per_sm) { return blocks_per_sm == 1 ? 1024 : kFusedThreads; }
 
 struct BlockExec {
+  static constexpr bool has_second_stream = false;
   template <class F>
   __device__ void for_each(int n, const F& f) {
     for (int i = threadIdx.x; i < n; i += blockDim.x) f(i);
@@ -261,6 +262,7 @@ struct BlockExec {
 };
 
 struct ClusterExec {
+  static constexpr bool has_second_stream = false;
   int rank, threads;  // this thread's index in the cluster, and the cluster's threads
   __device__ static void barrier() { cooperative_groups::this_cluster().sync(); }
   template <class F>
