@@ -331,15 +331,14 @@ SimParams with_path(SimParams p, FramePath path) {
 // multi-kernel path: the same feature points and contacts every frame, over
 // every kind of frame (rebuilds of either tree, both, none), each replayed
 // from its CUDA graph.
-// With the solver's lead and lag (-1: Gauss-Seidel's refreshes started an
-// iteration early, the first query lagging 3; Jacobi's lagging 8), the
-// cluster answers each query where it starts, the multi-kernel path beside
-// the iterations; and with neither.
+// With the solver's lead and lag (-1: Gauss-Seidel's first query lagging
+// 1, Jacobi's 8) and with a lead of 1 and a lag of 3, the cluster answers
+// each query where it starts, the multi-kernel path beside the iterations.
 TEST_CASE("cuda: the fused and multi-kernel paths agree", "[cuda][fused]") {
   require_device();
   using namespace scenarios;
   const Solver solver = GENERATE(Solver::gauss_seidel, Solver::jacobi);
-  const auto [lead, lag] = GENERATE(table<int, int>({{-1, -1}, {0, 0}}));
+  const auto [lead, lag] = GENERATE(table<int, int>({{-1, -1}, {1, 3}}));
   INFO("solver " << solver_name(solver) << ", refresh lead " << lead << ", first query lag " << lag);
   SimParams p = with_solver(batch_params(), solver);
   p.refresh_lead = lead;

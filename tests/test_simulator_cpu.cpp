@@ -999,14 +999,14 @@ TEST_CASE("cpu: the first query lagging keeps the cloth out", "[sim]") {
   REQUIRE(differs);  // a lag of 3 has collisions before the answers
 }
 
-// The solver's schedule (-1, the default): Gauss-Seidel's lead 1 and lag
-// 3, Jacobi's lag 8, shortened where the iterations allow less; a value
-// given is taken as it is, and checked.
+// The solver's schedule (-1, the default): Gauss-Seidel's lag 1 (the
+// frames of 0), Jacobi's lag 8, shortened where the iterations allow less;
+// a value given is taken as it is, and checked.
 TEST_CASE("cpu: the solver's query schedule", "[sim]") {
   using namespace scenarios;
   SimParams p;
-  REQUIRE(p.query_schedule_asked().refresh_lead == 1);
-  REQUIRE(p.query_schedule_asked().first_query_lag == 3);
+  REQUIRE(p.query_schedule_asked().refresh_lead == 0);
+  REQUIRE(p.query_schedule_asked().first_query_lag == 1);
   p.solver = Solver::jacobi;
   REQUIRE(p.query_schedule_asked().refresh_lead == 0);
   REQUIRE(p.query_schedule_asked().first_query_lag == 8);
@@ -1020,8 +1020,8 @@ TEST_CASE("cpu: the solver's query schedule", "[sim]") {
   INFO("solver " << solver_name(solver));
   const SimParams automatic = with_solver(SimParams{}, solver);
   SimParams given = automatic, none = automatic;
-  given.refresh_lead = solver == Solver::jacobi ? 0 : 1;
-  given.first_query_lag = solver == Solver::jacobi ? 8 : 3;
+  given.refresh_lead = 0;
+  given.first_query_lag = solver == Solver::jacobi ? 8 : 1;
   none.refresh_lead = none.first_query_lag = 0;
   CpuVerlet a(garment_of(cloth), body_of(sphere), automatic), g(garment_of(cloth), body_of(sphere), given),
       n(garment_of(cloth), body_of(sphere), none);
@@ -1034,7 +1034,7 @@ TEST_CASE("cpu: the solver's query schedule", "[sim]") {
     REQUIRE(a.positions() == g.positions());
     differs = differs || a.positions() != n.positions();
   }
-  REQUIRE(differs);
+  REQUIRE(differs == (solver == Solver::jacobi));  // a lag of 1 gives the frames of 0
 
   // 5 iterations, 2 refreshes (before iterations 2 and 4): no room for a
   // lead, nor a lag past 1. The solver's is shortened; a value given is refused.

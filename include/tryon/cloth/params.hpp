@@ -74,13 +74,14 @@ enum class Solver { gauss_seidel, jacobi };
 // Jacobi's default relaxation (measured in docs/solvers.md).
 constexpr float kJacobiRelaxation = 1.5f;
 // The contact queries' schedule that SimParams' automatic refresh_lead and
-// first_query_lag (-1) take, by solver: the fastest measured on a GPU that
-// kept the cloth out of the body as well as 0 and 0 did on the shipped
-// scenes (docs/solvers.md). A Jacobi lead costs quality, so it has none.
+// first_query_lag (-1) take, by solver (docs/solvers.md): Gauss-Seidel's
+// gives the results of 0 and 0, to the bit; Jacobi's the fastest measured
+// on a GPU that kept the cloth out of the body as well as 0 and 0 did on
+// the shipped scenes (a Jacobi lead costs quality, so it has none).
 struct QuerySchedule {
   int refresh_lead, first_query_lag;
 };
-constexpr QuerySchedule kGaussSeidelQuerySchedule{1, 3};
+constexpr QuerySchedule kGaussSeidelQuerySchedule{0, 1};
 constexpr QuerySchedule kJacobiQuerySchedule{0, 8};
 
 struct SimParams {
