@@ -714,10 +714,7 @@ struct ScheduleRecorderOf {
   static std::string name(const FinishRefresh<V>&) {
     return "answer";
   }
-  template <class V, class E>
-  static std::string name(const frame_detail::AnswerThen<V, E>& a) {
-    return "answer+take+" + name(a.end);
-  }
+  static std::string name(const frame_detail::TakeAnswers&) { return "take"; }
   template <class I>
   static std::string name(const Integrate<I>&) {
     return "integrate";
@@ -818,13 +815,13 @@ TEST_CASE("cpu: the schedule of refreshes started early", "[sim]") {
   SECTION("without a second stream (the fused kernels): the same parts in the same order, in one sequence") {
     // Each stage's per-element parts in order, a chain split into its
     // parts. A query that does not wait is a start, its answer and a take
-    // (just before the end of a substep that takes it); the answer reads
-    // only the start's record and the body, so it is left out. A query in
-    // place is a start there, and a take before the next end of a substep,
-    // where only the integration, the colours or the Jacobi steps (which
-    // read no candidate) come between. Equal lists run the same parts on
-    // each vertex in the same order (a chain's parts read and write only
-    // their own vertex): the same results.
+    // (before the end of a substep that takes it); the answer reads only the
+    // start's record and the body, so it is left out. A query in place is a
+    // start there, and a take before the next end of a substep, where only
+    // the integration, the colours or the Jacobi steps (which read no
+    // candidate) come between. Equal lists run the same parts on each vertex
+    // in the same order (a chain's parts read and write only their own
+    // vertex): the same results.
     auto parts = [](const std::vector<std::string>& stages) {
       std::vector<std::string> r;
       bool queried = false;  // a query in place waits for its take
@@ -864,21 +861,13 @@ TEST_CASE("cpu: the schedule of refreshes started early", "[sim]") {
       f.run<SolverStages::either, false>(one);  // the fused kernels' program
       for (const std::string& s : one.stages) REQUIRE(s.rfind("side:", 0) == std::string::npos);
       REQUIRE(parts(one.stages) == parts(branches.stages));
-      // The first query and 2 refreshes, each answered in the stage that takes it.
-      REQUIRE(std::count_if(one.stages.begin(), one.stages.end(),
-                            [](const std::string& s) { return s.rfind("answer+take+", 0) == 0; }) == 3);
-      // A stage more a refresh (its start) than the frame with no lead and no lag.
-      ScheduleRecorderOf<true> plain;
-      frame_schedule(jacobi, 25, 2, 0, 0).run<SolverStages::either, false>(plain);
-      REQUIRE(one.stages.size() == plain.stages.size() + 2);
-      // Each end of a substep is one of four stages (Jacobi: two), whatever
+      REQUIRE(std::count(one.stages.begin(), one.stages.end(), "answer") == 3);  // the first query, 2 refreshes
+      REQUIRE(std::count(one.stages.begin(), one.stages.end(), "take") == 3);
+      // Each end of a substep is one of two stages (Jacobi: one), whatever
       // the lead and the lag: the kernel's code holds no more.
       std::set<std::string> ends;
       for (const std::string& e : iteration_ends(one.stages).ends) ends.insert(e);
-      const std::set<std::string> allowed =
-          jacobi ? std::set<std::string>{"jacobi", "answer+take+jacobi"}
-                 : std::set<std::string>{"finish", "finish+integrate", "answer+take+finish", "answer+take+finish+integrate"};
-      for (const std::string& e : ends) REQUIRE(allowed.count(e) == 1);
+      REQUIRE(ends == (jacobi ? std::set<std::string>{"jacobi"} : std::set<std::string>{"finish", "finish+integrate"}));
     }
   }
   SECTION("Faces false leaves out the face collisions, two stages an iteration, alone") {

@@ -33,6 +33,13 @@ struct MarkNonNegative {
 struct SumInts {
   TRYON_HD int operator()(int a, int b) const { return a + b; }
 };
+// The answers of a query that did not wait, made the candidates: the part
+// of TakeRefreshed before its end of a substep, as a stage of its own.
+struct TakeAnswers {
+  const int* refreshed;
+  int* candidate;
+  TRYON_HD void operator()(int i) const { candidate[i] = refreshed[i]; }
+};
 }  // namespace frame_detail
 
 // Runs each stage as one Backend::for_each.
@@ -133,22 +140,6 @@ template <class First, class Then>
 TRYON_HD Chain<First, Then> chain(const First& first, const Then& then) {
   return Chain<First, Then>{first, then};
 }
-
-namespace frame_detail {
-// A kept query answered (FinishRefresh), its answer made the candidate, then
-// `end` (the solver's end of a substep): one stage, on one thread a vertex.
-template <class View, class End>
-struct AnswerThen {
-  FinishRefresh<View> answer;
-  int* candidate;  // the one `end` reads
-  End end;
-  TRYON_HOT TRYON_HD void operator()(int i) const {
-    answer(i);
-    candidate[i] = answer.refreshed[i];
-    end(i);
-  }
-};
-}  // namespace frame_detail
 
 // The cloth part of a frame:
 //   1. feature points (FeaturePoints on the D-BVH), or none: `drive`, which
@@ -390,39 +381,35 @@ struct ClothFrame {
   // The iterations on an executor with no second stream (the fused
   // kernels), with the results of substeps() and its branches. Every
   // contact query, the frame's first and each refresh, is kept where it
-  // starts there (StartRefresh), and answered in the stage of the end of
-  // the substep that takes it, just before that end (AnswerThen). The
-  // first query's, with no lag, as with a lag of 1, which gives the same
-  // results: only the colours or the Jacobi steps run between, and they
-  // read no candidate. So the kernel holds two queries (Jacobi: one) and
-  // four ends of a substep (Jacobi: two) whatever the lead and the lag, as
-  // many as without them, and a frame a stage more a refresh.
+  // starts there (StartRefresh), answered in a stage of its own at the top
+  // of the next iteration, and its answers copied in a stage of their own
+  // before the end of the substep that takes them. The first query's, with
+  // no lag, as with a lag of 1, which gives the same results: only the
+  // colours or the Jacobi steps run between, and they read no candidate.
+  // So the kernel holds one query and one or two ends of a substep,
+  // whatever the lead and the lag, for a few small stages more a frame.
   TRYON_EXEC_TEMPLATE
   template <bool Faces, bool Jacobi, class Exec>
   TRYON_HD void substeps_in_one_sequence(Exec& ex) const {
-    // Face collisions read the candidates between a query and its answer.
+    // Face collisions read the candidates between a query and its take.
     static_assert(!Faces, "the fused kernels have no face collisions");
     const int lag = first_query_lag_taken();
     const int first_taken = lag > 0 ? lag - 1 : 0;
     const FinishRefresh<View> answer{candidates, refresh_queries, refreshed};
     for (int it = 0; it < iterations; ++it) {
+      if (it == 0 || refresh_starting_after(it - 1) >= 0) ex.for_each(num_vertices, answer);
       constraint_stages<Faces, Jacobi>(ex);
+      if (it == first_taken || refresh_before(it))
+        ex.for_each(num_vertices, frame_detail::TakeAnswers{refreshed, candidates.candidate});
       const bool starts = refresh_starting_after(it) >= 0;
-      const bool end_alone = Jacobi || starts || it + 1 == iterations;  // no integration after it here
-      if (it == first_taken || refresh_before(it)) {
-        const frame_detail::AnswerThen<View, std::decay_t<decltype(substep_end<Jacobi>())>> take{
-            answer, candidates.candidate, substep_end<Jacobi>()};
-        if (end_alone)
-          ex.for_each(num_vertices, take);
-        else
-          ex.for_each(num_vertices, then_next<Jacobi>(take));
-      } else if (end_alone) {
+      if (Jacobi || starts || it + 1 == iterations)
         ex.for_each(num_vertices, substep_end<Jacobi>());
-      } else {
+      else
         ex.for_each(num_vertices, then_next<Jacobi>(substep_end<Jacobi>()));
+      if (starts) {
+        ex.for_each(num_vertices, start_query(iterations - it - 1));
+        if (!Jacobi) ex.for_each(num_vertices, integrate);  // after the start: it keeps the end's positions
       }
-      // The start keeps the end's positions, before the next integration.
-      if (starts) ex.for_each(num_vertices, then_next<Jacobi>(start_query(iterations - it - 1)));
     }
   }
 
