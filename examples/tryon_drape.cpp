@@ -241,10 +241,12 @@ int main(int argc, char** argv) {
   app.add_option("--contact-refreshes", contact_refreshes, "Times the contact candidates are found again in a frame")
       ->check(non_negative);
   app.add_option("--refresh-lead", refresh_lead,
-                 "Iterations before the one it is for that a contact refresh starts (SimParams::refresh_lead)")
+                 "Iterations before the one it is for that a contact refresh starts (SimParams::refresh_lead; "
+                 "without it, the scene's, or the solver's)")
       ->check(non_negative);
   app.add_option("--first-query-lag", first_query_lag,
-                 "A frame's first iterations that run beside its first contact query (SimParams::first_query_lag)")
+                 "A frame's first iterations that run beside its first contact query (SimParams::first_query_lag; "
+                 "without it, the scene's, or the solver's)")
       ->check(non_negative);
   app.add_option("--frame-path", frame_path, "GPU frame path: automatic, multi_kernel or fused (SimParams::frame_path)")
       ->check(CLI::IsMember({"automatic", "multi_kernel", "fused"}));
