@@ -362,12 +362,13 @@ int main(int argc, char** argv) {
     std::string device = "CPU (OpenMP)";
     std::printf("tryon-drape: %s\n  garment %zu vertices, %zu triangles (%d welded, %d polygons triangulated%s); "
                 "%zu stitches, %zu attached\n  body %zu vertices, %zu triangles (%s), %d frames at %g fps\n"
-                "  backend %s, %s, %s solver, %d iterations, thickness %g m%s\n",
+                "  backend %s, %s, %s solver, %d iterations, thickness %g m, refresh lead %d, first query lag %d%s\n",
                 scene.path.c_str(), cloth.start.vertices.size(), cloth.start.triangles.size(), cloth.welded,
                 cloth.triangulated, cloth.rest.empty() ? "" : ", rest shape given", cloth.garment.stitches.size(),
                 cloth.garment.attachments.size(), pose0.size(), body.triangles().size(),
                 body.skinned() ? "skinned glTF" : "mesh sequence", body.count(), body.fps(), backend.c_str(),
                 scene.integrator.c_str(), scene.solver.c_str(), scene.iterations, scene.thickness,
+                p.query_schedule_asked().refresh_lead, p.query_schedule_asked().first_query_lag,
                 scene.face_collisions ? ", face collisions" : "");
     // Where the body's own surfaces cross, cloth between them is measured inside.
     const std::string crossings = find_crossings(pose0, body.triangles()).warnings("  body at frame 0");
