@@ -861,19 +861,13 @@ TEST_CASE("cpu: the schedule of refreshes started early", "[sim]") {
       f.run<SolverStages::either, false>(one);  // the fused kernels' program
       for (const std::string& s : one.stages) REQUIRE(s.rfind("side:", 0) == std::string::npos);
       REQUIRE(parts(one.stages) == parts(branches.stages));
-      // A query kept for later (the first past a lag of 1, a refresh
-      // started early) is answered and taken in stages of its own.
-      const int kept = (lag > 1 ? 1 : 0) + (lead > 0 ? 2 : 0);
-      REQUIRE(std::count(one.stages.begin(), one.stages.end(), "answer") == kept);
-      REQUIRE(std::count(one.stages.begin(), one.stages.end(), "take") == kept);
-      // Each end of a substep is one of the three stages (Jacobi: two) that
-      // the frame with no lead and no lag has: the kernel holds no more.
+      REQUIRE(std::count(one.stages.begin(), one.stages.end(), "answer") == 3);  // the first query, 2 refreshes
+      REQUIRE(std::count(one.stages.begin(), one.stages.end(), "take") == 3);
+      // Each end of a substep is one of two stages (Jacobi: one), whatever
+      // the lead and the lag: the kernel's code holds no more.
       std::set<std::string> ends;
       for (const std::string& e : iteration_ends(one.stages).ends) ends.insert(e);
-      const std::set<std::string> allowed =
-          jacobi ? std::set<std::string>{"jacobi", "jacobi+query"}
-                 : std::set<std::string>{"finish", "finish+integrate", "finish+query+integrate"};
-      for (const std::string& e : ends) REQUIRE(allowed.count(e) == 1);
+      REQUIRE(ends == (jacobi ? std::set<std::string>{"jacobi"} : std::set<std::string>{"finish", "finish+integrate"}));
     }
   }
   SECTION("Faces false leaves out the face collisions, two stages an iteration, alone") {

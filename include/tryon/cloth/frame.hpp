@@ -342,10 +342,7 @@ struct ClothFrame {
       }
       substeps<Faces, Jacobi>(ex, lag);
     } else {
-      if (first_query_kept())
-        ex.for_each(num_vertices, chain(attachments, chain(start_query(iterations), first)));
-      else
-        ex.for_each(num_vertices, chain(attachments, chain(candidates_for(iterations), first)));
+      ex.for_each(num_vertices, chain(attachments, chain(start_query(iterations), first)));
       substeps_in_one_sequence<Faces, Jacobi>(ex);
     }
   }
@@ -381,39 +378,38 @@ struct ClothFrame {
     }
   }
 
-  // Whether an executor with no second stream keeps the frame's first
-  // query for later (a lag of 1 gives the results of 0: it queries in place).
-  TRYON_HD bool first_query_kept() const { return first_query_lag_taken() > 1; }
-
   // The iterations on an executor with no second stream (the fused
-  // kernels), with the results of substeps() and its branches. A query
-  // that does not wait (a refresh started early, the first query with a
-  // lag past 1) is kept where it starts there (StartRefresh), answered in a
-  // stage of its own at the top of the next iteration, and its answers
-  // copied in a stage of their own before the end of the substep that
-  // takes them; the other queries run in place, as in substeps().
+  // kernels), with the results of substeps() and its branches. Every
+  // contact query, the frame's first and each refresh, is kept where it
+  // starts there (StartRefresh), answered in a stage of its own at the top
+  // of the next iteration, and its answers copied in a stage of their own
+  // before the end of the substep that takes them. The first query's, with
+  // no lag, as with a lag of 1, which gives the same results: only the
+  // colours or the Jacobi steps run between, and they read no candidate.
+  // So the kernel holds one query and one or two ends of a substep,
+  // whatever the lead and the lag, for a few small stages more a frame.
   TRYON_EXEC_TEMPLATE
   template <bool Faces, bool Jacobi, class Exec>
   TRYON_HD void substeps_in_one_sequence(Exec& ex) const {
     // Face collisions read the candidates between a query and its take.
     static_assert(!Faces, "the fused kernels have no face collisions");
-    const int lag = first_query_kept() ? first_query_lag_taken() : 0;
+    const int lag = first_query_lag_taken();
+    const int first_taken = lag > 0 ? lag - 1 : 0;
     const FinishRefresh<View> answer{candidates, refresh_queries, refreshed};
     for (int it = 0; it < iterations; ++it) {
-      if (it == 0 ? lag > 0 : refresh_started_after(it - 1) >= 0) ex.for_each(num_vertices, answer);
+      if (it == 0 || refresh_starting_after(it - 1) >= 0) ex.for_each(num_vertices, answer);
       constraint_stages<Faces, Jacobi>(ex);
-      if (it == lag - 1 || (refresh_before(it) && lead_of(it) > 0))
+      if (it == first_taken || refresh_before(it))
         ex.for_each(num_vertices, frame_detail::TakeAnswers{refreshed, candidates.candidate});
-      const bool last = it + 1 == iterations;
-      const bool starts = refresh_started_after(it) >= 0;
-      if (!last && refresh_before(it + 1) && lead_of(it + 1) == 0)
-        ex.for_each(num_vertices, then_next<Jacobi>(chain(substep_end<Jacobi>(), candidates_for(iterations - it - 1))));
-      else if (Jacobi || starts || last)
+      const bool starts = refresh_starting_after(it) >= 0;
+      if (Jacobi || starts || it + 1 == iterations)
         ex.for_each(num_vertices, substep_end<Jacobi>());
       else
         ex.for_each(num_vertices, then_next<Jacobi>(substep_end<Jacobi>()));
-      // The start keeps the end's positions, before the next integration.
-      if (starts) ex.for_each(num_vertices, then_next<Jacobi>(start_query(iterations - it - 1)));
+      if (starts) {
+        ex.for_each(num_vertices, start_query(iterations - it - 1));
+        if (!Jacobi) ex.for_each(num_vertices, integrate);  // after the start: it keeps the end's positions
+      }
     }
   }
 
