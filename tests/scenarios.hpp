@@ -38,6 +38,14 @@ inline MatrixX3f moved(const TriMesh& m, Vec3 d) {
   return to_matrix(c.vertices);
 }
 
+// The scene of the cases that run two simulators side by side: a 1 m cloth
+// just above a 0.3 m sphere, which rises 6 mm a frame into it.
+struct RisingSphere {
+  TriMesh sphere = make_sphere({0.f, 0.f, 0.f}, 0.3f, 32, 16);
+  TriMesh cloth = make_grid(40, 40, 1.0f, 1.0f, 0.305f);
+  MatrixX3f pose(int frame) const { return moved(sphere, {0.f, 0.006f * frame, 0.f}); }
+};
+
 // Free fall with no body: positions follow y0 - g t^2 / 2, up to Verlet's
 // start-up offset of g h t / 2.
 template <class Sim>

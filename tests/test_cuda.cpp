@@ -193,8 +193,8 @@ TEST_CASE("cuda: a skinned body is posed on the GPU", "[cuda]") {
 TEST_CASE("cuda: out of GPU memory is a clear error with nothing leaked", "[cuda]") {
   require_device();
   using namespace scenarios;
-  const TriMesh sphere = make_sphere({0.f, 0.f, 0.f}, 0.3f, 32, 16);
-  const TriMesh cloth = make_grid(40, 40, 1.0f, 1.0f, 0.305f);
+  const RisingSphere scene;
+  const TriMesh &sphere = scene.sphere, &cloth = scene.cloth;
   const std::size_t before = cuda::memory_in_use();
   cuda::set_memory_limit(before + 64 * 1024);
   REQUIRE_THROWS_WITH(GpuVerlet(garment_of(cloth), body_of(sphere), SimParams{}),
@@ -248,8 +248,8 @@ std::size_t require_same_contacts(const std::vector<int>& cpu, const std::vector
 TEST_CASE("cuda: the GPU agrees with the CPU backend", "[cuda]") {
   require_device();
   using namespace scenarios;
-  const TriMesh sphere = make_sphere({0.f, 0.f, 0.f}, 0.3f, 32, 16);
-  const TriMesh cloth = make_grid(40, 40, 1.0f, 1.0f, 0.305f);
+  const RisingSphere scene;
+  const TriMesh &sphere = scene.sphere, &cloth = scene.cloth;
   const Solver solver = GENERATE(Solver::gauss_seidel, Solver::jacobi);
   // 3: the refreshes' queries (lead), or the frame's first query (lag), on
   // a second stream, beside three iterations.
@@ -263,7 +263,7 @@ TEST_CASE("cuda: the GPU agrees with the CPU backend", "[cuda]") {
   int feature_points = 0;
   std::size_t ties = 0;
   for (int f = 1; f <= 10; ++f) {
-    const MatrixX3f body = moved(sphere, {0.f, 0.006f * f, 0.f});
+    const MatrixX3f body = scene.pose(f);
     cpu.step(body);
     gpu.step(body);
     INFO("frame " << f);
@@ -293,8 +293,8 @@ TEST_CASE("cuda: the GPU agrees with the CPU backend", "[cuda]") {
 TEST_CASE("cuda: the first query lagging 1 gives the frames of 0", "[cuda]") {
   require_device();
   using namespace scenarios;
-  const TriMesh sphere = make_sphere({0.f, 0.f, 0.f}, 0.3f, 32, 16);
-  const TriMesh cloth = make_grid(40, 40, 1.0f, 1.0f, 0.305f);
+  const RisingSphere scene;
+  const TriMesh &sphere = scene.sphere, &cloth = scene.cloth;
   const Solver solver = GENERATE(Solver::gauss_seidel, Solver::jacobi);
   INFO("solver " << solver_name(solver));
   SimParams p = with_solver(SimParams{}, solver);
@@ -304,7 +304,7 @@ TEST_CASE("cuda: the first query lagging 1 gives the frames of 0", "[cuda]") {
   GpuVerlet one(garment_of(cloth), body_of(sphere), p);
   int contacts = 0;
   for (int f = 1; f <= 10; ++f) {
-    const MatrixX3f body = moved(sphere, {0.f, 0.006f * f, 0.f});
+    const MatrixX3f body = scene.pose(f);
     first.step(body);
     one.step(body);
     INFO("frame " << f);

@@ -972,8 +972,8 @@ TEST_CASE("cpu: the first query lagging keeps the cloth out", "[sim]") {
   using namespace scenarios;
   const Solver solver = GENERATE(Solver::gauss_seidel, Solver::jacobi);
   INFO("solver " << solver_name(solver));
-  const TriMesh sphere = make_sphere({0.f, 0.f, 0.f}, 0.3f, 32, 16);
-  const TriMesh cloth = make_grid(40, 40, 1.0f, 1.0f, 0.305f);
+  const RisingSphere scene;
+  const TriMesh &sphere = scene.sphere, &cloth = scene.cloth;
   SimParams p = with_solver(SimParams{}, solver);
   p.first_query_lag = 0;
   CpuVerlet first(garment_of(cloth), body_of(sphere), p);
@@ -983,7 +983,7 @@ TEST_CASE("cpu: the first query lagging keeps the cloth out", "[sim]") {
   CpuVerlet sim(garment_of(cloth), body_of(sphere), p);
   bool differs = false;
   for (int f = 1; f <= 10; ++f) {
-    const MatrixX3f body = moved(sphere, {0.f, 0.006f * f, 0.f});
+    const MatrixX3f body = scene.pose(f);
     first.step(body);
     one.step(body);
     sim.step(body);
@@ -1014,8 +1014,8 @@ TEST_CASE("cpu: the solver's query schedule", "[sim]") {
   REQUIRE(p.query_schedule_asked().first_query_lag == 2);
   REQUIRE(p.query_schedule_asked().refresh_lead == 0);
 
-  const TriMesh sphere = make_sphere({0.f, 0.f, 0.f}, 0.3f, 32, 16);
-  const TriMesh cloth = make_grid(40, 40, 1.0f, 1.0f, 0.305f);
+  const RisingSphere scene;
+  const TriMesh &sphere = scene.sphere, &cloth = scene.cloth;
   const Solver solver = GENERATE(Solver::gauss_seidel, Solver::jacobi);
   INFO("solver " << solver_name(solver));
   const SimParams automatic = with_solver(SimParams{}, solver);
@@ -1027,7 +1027,7 @@ TEST_CASE("cpu: the solver's query schedule", "[sim]") {
       n(garment_of(cloth), body_of(sphere), none);
   bool differs = false;
   for (int f = 1; f <= 6; ++f) {
-    const MatrixX3f body = moved(sphere, {0.f, 0.006f * f, 0.f});
+    const MatrixX3f body = scene.pose(f);
     a.step(body);
     g.step(body);
     n.step(body);
