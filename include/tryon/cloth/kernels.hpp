@@ -524,11 +524,16 @@ struct TakeRefreshed {
 //    is about twelve fewer live registers, for the batch's fused kernel,
 //    which its 64 registers a thread bind (runs 66 to 69 in
 //    docs/gpu-fast-path.md).
+// The same trade sets how many entries the Jacobi gather loads at once on
+// a GPU (JacobiSubstep): 16 take a grid vertex's 12 in one round of loads,
+// 8 need two rounds and fewer registers.
 struct WalkKeepsCorners {
   static constexpr bool reloads = false;
+  static constexpr int gpu_gather_batch = 16;
 };
 struct WalkReloadsCorners {
   static constexpr bool reloads = true;
+  static constexpr int gpu_gather_batch = 8;
 };
 
 // From triangle t (whose corners are `corners`), the contact of p with the
@@ -804,12 +809,13 @@ struct JacobiConstraintSteps {
 
 template <class Integrator, class View, class Walk = WalkKeepsCorners>
 struct JacobiSubstep {
-  // Entries a gather batch (below). On the GPU, 8 keep that many
-  // independent loads in flight; the CPU's out-of-order cores need no batch,
-  // and there the batched loop ran a quarter more instructions in this stage
-  // (callgrind). Either size sums the same steps in the same order.
+  // Entries a gather batch (below). On the GPU, the walk policy's
+  // gpu_gather_batch keep that many independent loads in flight; the CPU's
+  // out-of-order cores need no batch, and there the batched loop ran a
+  // quarter more instructions in this stage (callgrind). Any size sums the
+  // same steps in the same order.
 #if defined(__CUDA_ARCH__)
-  static constexpr int kGatherBatch = 8;
+  static constexpr int kGatherBatch = Walk::gpu_gather_batch;
 #else
   static constexpr int kGatherBatch = 1;
 #endif
@@ -848,7 +854,8 @@ struct JacobiSubstep {
       // kGatherBatch entries at a time: first all their loads, then all
       // their steps' (each load of a batch waits for no other), then the
       // sums in the entries' order. A vertex of a grid has 12 entries (4
-      // stretch, 4 shear, 4 bend): two batches, four rounds of loads.
+      // stretch, 4 shear, 4 bend): at 16 a batch one round of two loads,
+      // at 8 two rounds.
       const int begin = vertex_offsets[i], end = vertex_offsets[i + 1];
       for (int e0 = begin; e0 < end; e0 += kGatherBatch) {
         VertexConstraint entry[kGatherBatch] = {};
