@@ -675,7 +675,6 @@ struct ScheduleRecorderOf {
   void for_each_colour(const int*, int, const F&) {
     stages.push_back(branch + "colours");
   }
-  void count(int, const int*, int*) { stages.push_back(branch + "count"); }
   template <class Side, class Main>
   void fork_join(const Side& side, const Main& main) {
     REQUIRE(branch.empty());  // no branch inside a branch
@@ -886,7 +885,7 @@ TEST_CASE("cpu: the schedule of refreshes started early", "[sim]") {
     ScheduleRecorder r;
     frame_schedule(jacobi, 25, 2, 0, 3).run(r);
     const std::string first = jacobi ? "other+start+other" : "other+start+integrate";
-    REQUIRE(r.stages[2] == first);  // after the feature points and their count
+    REQUIRE(r.stages[1] == first);  // after the feature points
     const IterationEnds e = iteration_ends(r.stages);
     REQUIRE(e.ends.size() == 25);
     REQUIRE(e.side == std::vector<std::pair<int, std::string>>{{-1, "answer"}});  // beside iterations 0 to 2

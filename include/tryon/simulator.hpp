@@ -473,7 +473,7 @@ class Simulator {
       refreshed_.resize(num_vertices_);
     }
     flags_.resize(num_vertices_);
-    counters_.resize(4);
+    counters_.resize(2);
     scratch_.resize(std::max<std::size_t>(num_vertices_, topology_->constraints.size()));
 
     backend_->fill(candidate_.data(), candidate_.size(), -1);
@@ -615,7 +615,8 @@ class Simulator {
 
  public:
   // Per-stage times and counts of the last frame (synchronizes with the
-  // backend). On the fused path the feature points are timed with the
+  // backend). The first call after a frame makes the counts: two
+  // reductions over the vertices. On the fused path the feature points are timed with the
   // iterations; in a fused batch, stage times are 0 (see
   // BatchSimulator::last_frame_ms).
   const FrameStats& stats() {
@@ -629,6 +630,11 @@ class Simulator {
         s.iterations_ms = backend_->elapsed_ms(events_[kTreesDone], events_[kFrameEnd]);
         s.total_ms = backend_->elapsed_ms(events_[kFrameStart], events_[kFrameEnd]);
       }
+      // Counted here, not in the frame, which a caller who never asks then
+      // does not pay for: hit_ and contact_ hold the last frame's.
+      LaunchExec<Backend> ex{*backend_, topology_->colour_offsets, flags_.data()};
+      ex.count(num_vertices_, hit_.data(), counters_.data());
+      ex.count(num_vertices_, contact_.data(), counters_.data() + 1);
       const std::vector<int> c = counters_.to_host();
       s.feature_points = c[0];
       s.contacts = c[1];
@@ -788,7 +794,6 @@ class Simulator {
                                               jacobi_steps_.data(), tables_->vertex_constraint_offsets.data(),
                                               tables_->vertex_constraints.data(), relaxation, finish},
         tables_->colour_offsets.data(),
-        counters_.data(),
         static_cast<int>(topology_->colour_offsets.size()) - 1,
         num_vertices_,
         static_cast<int>(topology_->constraints.size()),

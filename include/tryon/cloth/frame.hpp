@@ -9,7 +9,7 @@
 //  - the CUDA backend's ClusterExec: the same on one thread-block cluster,
 //    the positions in global memory (the fused path of a single garment).
 // An executor provides for_each(n, f), for_each_colour(offsets, colours, f),
-// count(n, per_vertex, out), fork_join(side, main) (two sequences of
+// fork_join(side, main) (two sequences of
 // stages that touch different data: side(ex) and main(ex), on two streams
 // where the backend has them) and has_second_stream (false: fork_join runs
 // one after the other, and ClothFrame arranges a query that does not wait
@@ -62,13 +62,13 @@ struct LaunchExec {
     backend.for_each_group(colour_offsets, f);
   }
   // side(*this) and main(*this), at once where the backend can (its
-  // fork_join: two streams); neither may touch what the other writes, nor
-  // count().
+  // fork_join: two streams); neither may touch what the other writes.
   template <class Side, class Main>
   void fork_join(const Side& side, const Main& main) {
     backend.fork_join([&] { side(*this); }, [&] { main(*this); });
   }
-  // *out = the number of i in [0, n) with per_vertex[i] >= 0.
+  // *out = the number of i in [0, n) with per_vertex[i] >= 0 (outside a
+  // frame: Simulator::stats).
   void count(int n, const int* per_vertex, int* out) {
     backend.for_each(static_cast<std::size_t>(n), frame_detail::MarkNonNegative{per_vertex, flags});
     backend.reduce(flags, static_cast<std::size_t>(n), 0, frame_detail::SumInts{}, out);
@@ -153,9 +153,9 @@ TRYON_HD Chain<First, Then> chain(const First& first, const Then& then) {
 //      JacobiConstraintSteps and JacobiSubstep; with face collisions,
 //      FaceCollide and FaceGather before TetherCollide or JacobiSubstep.
 //      The candidates are found again `refreshes` times, before the last
-//      iteration and every `spacing` back;
-//   4. the count of contacts into counters[1] (`drive` counts the feature
-//      points into counters[0]).
+//      iteration and every `spacing` back.
+// The counts of feature points and contacts are not part of a frame:
+// Simulator::stats makes them from `hit_triangle` and `contact` when asked.
 // The per-vertex parts between two constraint stages (TetherCollide or
 // JacobiSubstep, a refresh, the next Integrate) each read and write only
 // their own vertex's state and the body (a tether's anchor is a fixed
@@ -171,7 +171,6 @@ struct ClothFrame {
   TetherCollide<Integrator, View, Walk> finish;  // Gauss-Seidel's last stage of a substep
   JacobiSubstep<Integrator, View, Walk> jacobi;
   const int* colour_offsets;  // backend memory, num_colours + 1 entries
-  int* counters;
   int num_colours, num_vertices, num_constraints, iterations, refreshes, spacing;
   bool feature_points, use_jacobi;
   FaceCollide<View> faces;  // both run when num_face_samples > 0 (SimParams::face_collisions)
@@ -261,8 +260,8 @@ struct ClothFrame {
     solve<S, Faces>(ex);
   }
 
-  // Step 1, and its count: it reads and writes only the free vertices'
-  // state, the body's poses, the D-BVH and counters[0].
+  // Step 1: it reads and writes only the free vertices' state, the body's
+  // poses and the D-BVH.
   TRYON_EXEC_TEMPLATE
   template <class Exec>
   TRYON_HD void drive(Exec& ex) const {
@@ -270,10 +269,9 @@ struct ClothFrame {
       ex.for_each(num_vertices, features);
     else
       ex.for_each(num_vertices, Fill<int>{features.hit_triangle, -1});
-    ex.count(num_vertices, features.hit_triangle, &counters[0]);
   }
 
-  // Steps 2 to 4.
+  // Steps 2 and 3.
   TRYON_EXEC_TEMPLATE
   template <SolverStages S = SolverStages::either, bool Faces = true, class Exec>
   TRYON_HD void solve(Exec& ex) const {
@@ -285,7 +283,6 @@ struct ClothFrame {
       jacobi_substeps<Faces>(ex);
     else
       gauss_seidel_substeps<Faces>(ex);
-    ex.count(num_vertices, finish.collide.contact, &counters[1]);
   }
 
  private:

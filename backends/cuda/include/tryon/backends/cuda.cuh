@@ -247,18 +247,6 @@ struct BlockExec {
     side(*this);
     main(*this);
   }
-  // *out = the number of i in [0, n) with per_vertex[i] >= 0.
-  __device__ void count(int n, const int* per_vertex, int* out) {
-    __shared__ int total;
-    if (threadIdx.x == 0) total = 0;
-    __syncthreads();
-    int mine = 0;
-    for (int i = threadIdx.x; i < n; i += blockDim.x) mine += per_vertex[i] >= 0 ? 1 : 0;
-    atomicAdd(&total, mine);  // integers: the sum does not depend on the order
-    __syncthreads();
-    if (threadIdx.x == 0) *out = total;
-    __syncthreads();
-  }
 };
 
 struct ClusterExec {
@@ -283,18 +271,6 @@ struct ClusterExec {
   __device__ void fork_join(const Side& side, const Main& main) {
     side(*this);
     main(*this);
-  }
-  // Each warp adds its sum to *out once. No shared memory: the cluster
-  // kernel has none, so racecheck (which checks shared memory alone) need
-  // not instrument it.
-  __device__ void count(int n, const int* per_vertex, int* out) {
-    if (rank == 0) *out = 0;
-    barrier();
-    int mine = 0;
-    for (int i = rank; i < n; i += threads) mine += per_vertex[i] >= 0 ? 1 : 0;
-    for (int offset = 16; offset > 0; offset /= 2) mine += __shfl_down_sync(0xffffffffu, mine, offset);
-    if (threadIdx.x % 32 == 0 && mine) atomicAdd(out, mine);  // integers: any order gives the same sum
-    barrier();
   }
 };
 
@@ -418,8 +394,9 @@ class CudaBackend {
     TRYON_CUDA_CHECK(cudaGetDevice(&device));
     TRYON_CUDA_CHECK(cudaDeviceGetAttribute(&shared, cudaDevAttrMaxSharedMemoryPerBlockOptin, device));
     TRYON_CUDA_CHECK(cudaDeviceGetAttribute(&multiprocessors_, cudaDevAttrMultiProcessorCount, device));
-    // Less what the kernel's own shared variables take (BlockExec::count).
-    fused_shared_limit_ = shared > 1024 ? static_cast<std::size_t>(shared) - 1024 : 0;
+    // The fused kernels declare no shared variables of their own: all of it
+    // is the garment's.
+    fused_shared_limit_ = static_cast<std::size_t>(shared);
   }
   CudaBackend(const CudaBackend&) = delete;
   CudaBackend& operator=(const CudaBackend&) = delete;
