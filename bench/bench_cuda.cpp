@@ -285,15 +285,22 @@ static void BM_RumbaBatch(benchmark::State& state) {
 BENCHMARK(BM_RumbaBatch)->ArgNames({"pairs", "jacobi"})->Args({132, 0})->Args({132, 1})
     ->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(20);
 
-// Times a batch of CesiumMan walks: pair p walks 5 p frames ahead of pair 0.
-static void time_cesium_walks(benchmark::State& state, cuda::BatchSimulator<Verlet>& batch,
-                              const bench::RumbaCase& c, int pairs, int warm_up) {
+// The joints of a batch of CesiumMan walks, frame by frame: pair p walks
+// 5 p frames ahead of pair 0.
+static std::vector<std::vector<std::vector<JointTransform>>> cesium_walks(const bench::RumbaCase& c, int pairs) {
   std::vector<std::vector<std::vector<JointTransform>>> ring;
   for (std::size_t k = 0; k < c.joints.size(); ++k) {
     std::vector<std::vector<JointTransform>> v;
     for (int p = 0; p < pairs; ++p) v.push_back(c.joints[(k + 5 * p) % c.joints.size()]);
     ring.push_back(v);
   }
+  return ring;
+}
+
+// Times a batch of CesiumMan walks (cesium_walks).
+static void time_cesium_walks(benchmark::State& state, cuda::BatchSimulator<Verlet>& batch,
+                              const bench::RumbaCase& c, int pairs, int warm_up) {
+  const auto ring = cesium_walks(c, pairs);
   time_batch(
       state, batch, pairs, warm_up, [](std::size_t) {},
       [&](std::size_t frame) { batch.step_skinned(ring[frame % ring.size()]); });
@@ -390,3 +397,38 @@ int main(int argc, char** argv) {
   benchmark::Shutdown();
   return 0;
 }
+
+// Reading every pair's feature points and contacts after a frame of the
+// 1,056-pair CesiumMan batch (Gauss-Seidel): range(0) 0, one call of
+// BatchSimulator::counts (one launch for all the pairs); 1, stats(k) for
+// each pair (a launch and a copy each, and the trees' status). The host's
+// time of the reads alone; each frame is stepped before its timing.
+static void BM_CesiumBatchCounts(benchmark::State& state) {
+  static const bench::RumbaCase c = bench::cesium_skirt(56, 128, 48);
+  const int pairs = 1056;
+  static std::unique_ptr<cuda::BatchSimulator<Verlet>> batch;
+  if (!batch)
+    batch = std::make_unique<cuda::BatchSimulator<Verlet>>(std::vector<Garment>(pairs, c.garment),
+                                                           std::vector<Body>(pairs, c.body), c.params);
+  static const auto ring = cesium_walks(c, pairs);
+  static std::size_t f = 0;
+  const bool each_pair = state.range(0) != 0;
+  double contacts = 0;
+  for (auto _ : state) {
+    batch->step_skinned(ring[++f % ring.size()]);
+    batch->synchronize();
+    const auto t0 = std::chrono::steady_clock::now();
+    long frame_contacts = 0;
+    if (each_pair) {
+      for (int k = 0; k < pairs; ++k) frame_contacts += batch->stats(k).contacts;
+    } else {
+      for (const FrameCounts& n : batch->counts()) frame_contacts += n.contacts;
+    }
+    const auto t1 = std::chrono::steady_clock::now();
+    state.SetIterationTime(std::chrono::duration<double>(t1 - t0).count());
+    contacts += static_cast<double>(frame_contacts);
+  }
+  state.counters["contacts_per_frame"] = benchmark::Counter(contacts, benchmark::Counter::kAvgIterations);
+}
+BENCHMARK(BM_CesiumBatchCounts)->ArgNames({"each_pair"})->Arg(0)->Arg(1)
+    ->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(20);

@@ -61,7 +61,7 @@ if(TRYON_BUILD_TESTS)
                        PASS_REGULAR_EXPRESSION "jacobi solver.*checks: passed")
   # The batch example: on the CPU where there is no GPU (CI), on the GPU otherwise.
   add_test(NAME example_drape_batch COMMAND example_drape_batch 3 10)
-  set_tests_properties(example_drape_batch PROPERTIES PASS_REGULAR_EXPRESSION "3 pairs x 10 frames.*garment tables held: 1 for 3 pairs.*pair 2: inside 0")
+  set_tests_properties(example_drape_batch PROPERTIES PASS_REGULAR_EXPRESSION "3 pairs x 10 frames.*garment tables held: 1 for 3 pairs.*in contact after the last frame: [1-9][0-9]* over the 3 pairs.*pair 2: [0-9]+ feature points, [1-9][0-9]* in contact, inside 0")
   add_test(NAME example_drape_batch_usage COMMAND example_drape_batch 3x 10)
   set_tests_properties(example_drape_batch_usage PROPERTIES LABELS cpu PASS_REGULAR_EXPRESSION "usage: example_drape_batch")
   # -4294967295 would wrap to 1 in an int.

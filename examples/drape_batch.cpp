@@ -39,11 +39,18 @@ int run(Batch& batch, const TriMesh& sphere, int frames, const char* where) {
               where, pairs, frames, s, pairs * frames / s);
   // Every pair wears the same garment: one copy of its tables serves them all.
   std::printf("  garment tables held: %d for %d pairs\n", batch.garment_tables(), pairs);
+  // Every pair's counts of the last frame, in one reduction for the batch.
+  const std::vector<FrameCounts>& counts = batch.counts();
+  long contacts = 0;
+  for (const FrameCounts& c : counts) contacts += c.contacts;
+  std::printf("  vertices in contact after the last frame: %ld over the %d pairs\n", contacts, pairs);
   int bad = 0;
   for (int k = 0; k < pairs; ++k) {
     const QualityMetrics q = batch.measure(k);
-    if (k < 3 || !q.finite) std::printf("  pair %d: inside %d, max strain %.1f %%, mean %.2f %%%s\n", k, q.inside,
-                                        100 * q.max_strain, 100 * q.mean_strain, q.finite ? "" : ", NaN");
+    if (k < 3 || !q.finite)
+      std::printf("  pair %d: %d feature points, %d in contact, inside %d, max strain %.1f %%, mean %.2f %%%s\n", k,
+                  counts[k].feature_points, counts[k].contacts, q.inside, 100 * q.max_strain, 100 * q.mean_strain,
+                  q.finite ? "" : ", NaN");
     bad += q.finite ? 0 : 1;
   }
   return bad == 0 ? 0 : 1;
@@ -55,6 +62,7 @@ struct CpuBatch {
   int size() const { return batch.size(); }
   int garment_tables() const { return batch.garment_tables(); }
   void step(const std::vector<MatrixX3f>& poses) { batch.step(poses); }
+  const std::vector<FrameCounts>& counts() { return batch.counts(); }
   QualityMetrics measure(int k) { return batch[k].measure(); }
 };
 }  // namespace

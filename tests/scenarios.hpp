@@ -4,6 +4,7 @@
 #pragma once
 
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 #include <functional>
 
@@ -31,6 +32,11 @@ inline Body body_of(const TriMesh& m) {
   b.rest_vertices = to_matrix(m.vertices);
   b.triangles = to_matrix(m.triangles);
   return b;
+}
+// The vertices with a triangle (>= 0) in a list of feature-point or
+// contact triangles: what FrameCounts counts.
+inline int count_marked(const std::vector<int>& triangles) {
+  return static_cast<int>(std::count_if(triangles.begin(), triangles.end(), [](int t) { return t >= 0; }));
 }
 inline MatrixX3f moved(const TriMesh& m, Vec3 d) {
   TriMesh c = m;

@@ -432,7 +432,7 @@ TEST_CASE("cuda: results do not depend on the threads a query", "[cuda]") {
   // The candidates were in use: some vertices touch the body (on the CPU,
   // 50 of 441 at frame 12 with Gauss-Seidel, 70 with Jacobi).
   const std::vector<int> contacts = sims[0]->contact_triangles();
-  REQUIRE(std::count_if(contacts.begin(), contacts.end(), [](int t) { return t >= 0; }) > 0);
+  REQUIRE(scenarios::count_marked(contacts) > 0);
   for (std::size_t k = 1; k < lanes.size(); ++k) {
     INFO(lanes[k] << " threads a query against 1");
     REQUIRE((sims[k]->positions() - sims[0]->positions()).cwiseAbs().maxCoeff() == 0.f);
@@ -472,22 +472,30 @@ void require_batch_equals_singles(Solver solver, int blocks_per_sm, bool face_co
   std::vector<std::unique_ptr<GpuVerlet>> singles;
   for (int k = 0; k < pairs; ++k)
     singles.emplace_back(new GpuVerlet(garments[k], bodies[k], with_path(p, FramePath::multi_kernel)));
-  int feature_points = 0;
+  int feature_points = 0, contacts = 0;
   for (int f = 1; f <= frames; ++f) {
     std::vector<MatrixX3f> poses;
     for (int k = 0; k < pairs; ++k) poses.push_back(scenes[k].pose(f));
     batch.step(poses);
     if (batch.fused()) REQUIRE(batch.last_frame_ms() > 0.0);  // timed from the fused launch
+    const std::vector<FrameCounts> counts = batch.counts();  // every pair's, in one launch
+    REQUIRE(counts.size() == static_cast<std::size_t>(pairs));
     for (int k = 0; k < pairs; ++k) {
       INFO("frame " << f << " pair " << k);
       singles[k]->step(poses[k]);
-      REQUIRE(batch.feature_point_triangles(k) == singles[k]->feature_point_triangles());
-      REQUIRE(batch.contact_triangles(k) == singles[k]->contact_triangles());
+      const std::vector<int> hits = batch.feature_point_triangles(k), touching = batch.contact_triangles(k);
+      REQUIRE(hits == singles[k]->feature_point_triangles());
+      REQUIRE(touching == singles[k]->contact_triangles());
+      REQUIRE(counts[k].feature_points == scenarios::count_marked(hits));
+      REQUIRE(counts[k].contacts == scenarios::count_marked(touching));
       REQUIRE(batch.stats(k).feature_points == singles[k]->stats().feature_points);
-      feature_points += batch.stats(k).feature_points;
+      REQUIRE(batch.stats(k).contacts == counts[k].contacts);
+      feature_points += counts[k].feature_points;
+      contacts += counts[k].contacts;
     }
   }
   REQUIRE(feature_points > 0);
+  REQUIRE(contacts > 0);
   for (int k = 0; k < pairs; ++k) require_close(batch.positions(k), singles[k]->positions());
   REQUIRE_THROWS_WITH(batch.step({scenes[0].pose(1)}), Catch::Contains("1 poses for 6 pairs"));
   REQUIRE_THROWS_WITH(batch.set_blocks_per_sm(1), Catch::Contains("before the first step"));

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "segment_sums.hpp"
 #include "tree_checks.hpp"
 #include "tryon/backends/cuda.cuh"
 
@@ -161,4 +162,30 @@ TEST_CASE("cuda backend: trees built as a batch equal trees built one by one", "
   bvh_cases::check_batch_build<CudaBackend>({700, 0, 1, 2, 3, 5000, 1, 2500, 64, 65});
   // Many trees of a body's size, as a batch of pairs rebuilds them.
   bvh_cases::check_batch_build<CudaBackend>(std::vector<int>(300, 3000));
+}
+
+// One launch for the segments that fit a block's chunk, a second pass for
+// those past it; the sums equal the host's, element by element.
+TEST_CASE("cuda backend: reduce_segments over segments of 0 to 70,000 elements", "[cuda]") {
+  require_device();
+  CudaBackend be;
+  const std::vector<int> offsets = segment_sums::offsets();
+  const int segments = static_cast<int>(offsets.size()) - 1;
+  CudaBackend::Buffer<int> device_offsets;
+  device_offsets.upload(offsets);
+  CudaBackend::Buffer<std::int64_t> out;
+  out.upload(std::vector<std::int64_t>(segments, -1));
+  be.reduce_segments(device_offsets.data(), segments, 70000, segment_sums::Value{}, std::int64_t{0},
+                     segment_sums::Add{}, out.data());
+  REQUIRE(out.to_host() == segment_sums::expected());
+  // Segments that each fit one chunk take the single launch.
+  const std::vector<int> small = {0, 3, 3 + 4096};
+  device_offsets.upload(small);
+  be.reduce_segments(device_offsets.data(), 2, 4096, segment_sums::Value{}, std::int64_t{0}, segment_sums::Add{},
+                     out.data());
+  const std::vector<std::int64_t> got = out.to_host();
+  REQUIRE(got[0] == 3 * 1000003 + (0 + 1 + 2));
+  std::int64_t second = 0;
+  for (int j = 0; j < 4096; ++j) second += segment_sums::Value{}(1, j);
+  REQUIRE(got[1] == second);
 }

@@ -5,6 +5,7 @@
 #include <random>
 #include <thread>
 
+#include "segment_sums.hpp"
 #include "thread_lanes.hpp"
 #include "tree_checks.hpp"
 #include "tryon/backends/cpu.hpp"
@@ -134,6 +135,17 @@ TEST_CASE("cpu scan and reduce", "[backend]") {
   int sum = -1;
   be.reduce(in.data(), in.size(), 0, [](int a, int b) { return a + b; }, &sum);
   REQUIRE(sum == expect);
+}
+
+TEST_CASE("cpu reduce_segments", "[backend]") {
+  CpuBackend be;
+  const std::vector<int> offsets = segment_sums::offsets();
+  const int segments = static_cast<int>(offsets.size()) - 1;
+  std::vector<std::int64_t> out(segments, -1);
+  be.reduce_segments(offsets.data(), segments, 70000, segment_sums::Value{}, std::int64_t{0}, segment_sums::Add{},
+                     out.data());
+  REQUIRE(out == segment_sums::expected());
+  REQUIRE(out[0] == 0);  // the empty segment: init
 }
 
 TEST_CASE("LBVH of 0, 1 and 2 primitives", "[bvh]") {

@@ -231,18 +231,28 @@ TEST_CASE("cpu: a batch equals single runs", "[sim][batch]") {
   REQUIRE(batch.set_blocks_per_sm(2) == 1);
   std::vector<std::unique_ptr<CpuVerlet>> singles;
   for (int k = 0; k < pairs; ++k) singles.emplace_back(new CpuVerlet(garments[k], bodies[k], p));
-  int feature_points = 0;
+  REQUIRE(batch.counts().size() == static_cast<std::size_t>(pairs));
+  for (const FrameCounts& c : batch.counts()) REQUIRE((c.feature_points == 0 && c.contacts == 0));
+  int feature_points = 0, contacts = 0;
   for (int f = 1; f <= frames; ++f) {
     std::vector<MatrixX3f> poses;
     for (int k = 0; k < pairs; ++k) poses.push_back(scenes[k].pose(f));
     batch.step(poses);
+    const std::vector<FrameCounts> counts = batch.counts();  // before any pair's stats()
     for (int k = 0; k < pairs; ++k) {
+      INFO("frame " << f << " pair " << k);
       singles[k]->step(poses[k]);
       REQUIRE(batch[k].feature_point_triangles() == singles[k]->feature_point_triangles());
-      feature_points += batch[k].stats().feature_points;
+      REQUIRE(counts[k].feature_points == scenarios::count_marked(batch[k].feature_point_triangles()));
+      REQUIRE(counts[k].contacts == scenarios::count_marked(batch[k].contact_triangles()));
+      REQUIRE(batch[k].stats().feature_points == counts[k].feature_points);
+      REQUIRE(batch[k].stats().contacts == counts[k].contacts);
+      feature_points += counts[k].feature_points;
+      contacts += counts[k].contacts;
     }
   }
   REQUIRE(feature_points > 0);
+  REQUIRE(contacts > 0);
   REQUIRE_THROWS_WITH(batch.set_blocks_per_sm(1), Catch::Contains("before the first step"));
   for (int k = 0; k < pairs; ++k) {
     const MatrixX3f a = batch[k].positions(), b = singles[k]->positions();
@@ -697,10 +707,6 @@ struct ScheduleRecorderOf {
   static std::string name(const TetherCollide<I, V, W>&) {
     return "finish";
   }
-  template <class E>
-  static std::string name(const TakeRefreshed<E>& t) {
-    return name(t.end) + "(refreshed)";
-  }
   template <class V>
   static std::string name(const ContactCandidates<V>&) {
     return "query";
@@ -713,7 +719,7 @@ struct ScheduleRecorderOf {
   static std::string name(const FinishRefresh<V>&) {
     return "answer";
   }
-  static std::string name(const frame_detail::TakeAnswers&) { return "take"; }
+  static std::string name(const TakeRefreshed&) { return "take"; }
   template <class I>
   static std::string name(const Integrate<I>&) {
     return "integrate";
@@ -770,7 +776,7 @@ TEST_CASE("cpu: the schedule of refreshes started early", "[sim]") {
   const bool jacobi = GENERATE(false, true);
   INFO("jacobi " << jacobi);
   const std::string end = jacobi ? "jacobi" : "finish+integrate";
-  const std::string refreshed = jacobi ? "jacobi(refreshed)" : "finish(refreshed)+integrate";
+  const std::string refreshed = jacobi ? "take+jacobi" : "take+finish+integrate";
   auto ends_of = [&](int iterations, int refreshes, int lead, int lag = 0) {
     ScheduleRecorder r;
     frame_schedule(jacobi, iterations, refreshes, lead, lag).run(r);
@@ -830,11 +836,6 @@ TEST_CASE("cpu: the schedule of refreshes started early", "[sim]") {
           const std::size_t plus = std::min(s.find('+', at), s.size());
           std::string part = s.substr(at, plus - at);
           at = plus + 1;
-          const std::size_t taken = part.find("(refreshed)");
-          if (taken != std::string::npos) {
-            r.push_back("take");
-            part = part.substr(0, taken);
-          }
           if (part == "answer") continue;
           if (part == "query") {
             REQUIRE_FALSE(queried);
@@ -1107,7 +1108,7 @@ TEST_CASE("cpu: a refresh started early answers the query of where it started", 
   };
   std::vector<int> seen = {-2};
   candidate[0] = sphere.nearest_to(later);  // what the walks had left
-  TakeRefreshed<SeenCandidate>{SeenCandidate{candidate.data(), seen.data()}, refreshed.data(), candidate.data()}(0);
+  chain(TakeRefreshed{refreshed.data(), candidate.data()}, SeenCandidate{candidate.data(), seen.data()})(0);
   REQUIRE(seen[0] == refreshed[0]);
   REQUIRE(candidate[0] == refreshed[0]);
 }

@@ -100,6 +100,7 @@ class BatchSimulator {
       instances_[i]->load_pose(bodies_k[i], "BatchSimulator::step",
                                fused_ ? packed_host_.data() + input_offsets_[i] : nullptr);
     });
+    counts_valid_ = false;
     if (!fused_) {
       for (auto& s : instances_) s->step_loaded_pose();
       return;
@@ -123,6 +124,7 @@ class BatchSimulator {
       validate_joint_transforms(joints[i], s.num_joints_, "BatchSimulator::step_skinned");
       if (fused_) std::copy(joints[i].begin(), joints[i].end(), packed_joints_host_.begin() + joint_offsets_[i]);
     });
+    counts_valid_ = false;
     if (!fused_) {
       for (std::size_t i = 0; i < instances_.size(); ++i) instances_[i]->step_skinned(joints[i]);
       return;
@@ -130,6 +132,32 @@ class BatchSimulator {
     backend_.record(frame_events_[0]);
     backend_.upload_async(packed_joints_.data(), packed_joints_host_.data(), packed_joints_host_.size());
     advance_fused(kFusedBodySkin);
+  }
+
+  // Every pair's feature points and contacts of the last frame (pair i's
+  // are those of operator[](i).stats()), counted in one reduction over all
+  // the pairs' vertices: one launch, not one a pair (synchronizes). Zeros
+  // before the first step.
+  const std::vector<FrameCounts>& counts() {
+    if (frame() == 0) {
+      counts_.assign(instances_.size(), FrameCounts{0, 0});
+      return counts_;
+    }
+    if (!counts_valid_) {
+      if (!counter_ready_) {  // every pair's marks keep their address from its construction on
+        std::vector<GarmentMarks> marks;
+        std::vector<int> vertices;
+        for (const auto& s : instances_) {
+          marks.push_back({s->hit_.data(), s->contact_.data()});
+          vertices.push_back(s->num_vertices_);
+        }
+        counter_.set(backend_, marks, vertices);
+        counter_ready_ = true;
+      }
+      counts_ = counter_.count();
+      counts_valid_ = true;
+    }
+    return counts_;
   }
 
   // Device time of the last fused frame of the whole batch, from the input's
@@ -294,6 +322,9 @@ class BatchSimulator {
   std::size_t shared_bytes_ = 0;
   int blocks_per_sm_ = 1;
   bool fused_ = false, timed_ = false;
+  sim_detail::MarkCounter<Backend> counter_;  // counts(), set up on its first call
+  std::vector<FrameCounts> counts_;
+  bool counter_ready_ = false, counts_valid_ = false;
   typename Backend::Event frame_events_[2];
   typename Backend::Graph graphs_[8];  // by the trees a frame rebuilds (1, 2) and the input (4)
 };

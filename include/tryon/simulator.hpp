@@ -165,6 +165,36 @@ struct ResolveInside {
     }
   }
 };
+
+// The FrameCounts of one garment, or of each of a batch's, in one
+// reduction over all their vertices (Backend::reduce_segments).
+template <class Backend>
+class MarkCounter {
+ public:
+  void set(Backend& backend, const std::vector<GarmentMarks>& garments, const std::vector<int>& vertices) {
+    backend_ = &backend;
+    std::vector<int> offsets(1, 0);
+    for (int n : vertices) offsets.push_back(offsets.back() + n);
+    largest_ = vertices.empty() ? 0 : *std::max_element(vertices.begin(), vertices.end());
+    garments_.upload(garments);
+    offsets_.upload(offsets);
+    out_.resize(garments.size());
+  }
+  // Synchronizes with the backend.
+  std::vector<FrameCounts> count() {
+    const int segments = static_cast<int>(out_.size());
+    backend_->reduce_segments(offsets_.data(), segments, largest_, CountMarks{garments_.data()}, FrameCounts{0, 0},
+                              AddFrameCounts{}, out_.data());
+    return out_.to_host();
+  }
+
+ private:
+  Backend* backend_ = nullptr;
+  typename Backend::template Buffer<GarmentMarks> garments_;
+  typename Backend::template Buffer<int> offsets_;
+  typename Backend::template Buffer<FrameCounts> out_;
+  int largest_ = 0;
+};
 }  // namespace sim_detail
 
 template <class Backend, class Integrator, template <class> class BVH>
@@ -473,7 +503,7 @@ class Simulator {
       refreshed_.resize(num_vertices_);
     }
     flags_.resize(num_vertices_);
-    counters_.resize(2);
+    counter_.set(*backend_, {GarmentMarks{hit_.data(), contact_.data()}}, {num_vertices_});
     scratch_.resize(std::max<std::size_t>(num_vertices_, topology_->constraints.size()));
 
     backend_->fill(candidate_.data(), candidate_.size(), -1);
@@ -489,7 +519,7 @@ class Simulator {
       // The first frame's first collisions use these (where the garment
       // starts), as a later frame's use the last frame's. (With a lag of 1
       // the first collision takes the query's answers: none comes before.)
-      LaunchExec<Backend> ex{*backend_, topology_->colour_offsets, flags_.data()};
+      LaunchExec<Backend> ex{*backend_, topology_->colour_offsets};
       ex.for_each(num_vertices_, cloth_frame().candidates);
     }
     choose_frame_path();
@@ -575,7 +605,7 @@ class Simulator {
             if (params_.feature_points) update_tree(dbvh_, r.dbvh, swept_boxes_.data());
             backend_->record(events_[kDbvhDone]);
             if (!fused_) {  // else the fused kernel drives the cloth itself
-              LaunchExec<Backend> ex{*backend_, topology_->colour_offsets, flags_.data()};
+              LaunchExec<Backend> ex{*backend_, topology_->colour_offsets};
               cloth_frame().drive(ex);
             }
             backend_->record(events_[kDriveDone]);
@@ -609,15 +639,16 @@ class Simulator {
         return;
       }
     }
-    LaunchExec<Backend> ex{*backend_, topology_->colour_offsets, flags_.data()};
+    LaunchExec<Backend> ex{*backend_, topology_->colour_offsets};
     cloth_frame().solve(ex);
   }
 
  public:
   // Per-stage times and counts of the last frame (synchronizes with the
-  // backend). The first call after a frame makes the counts: two
-  // reductions over the vertices. On the fused path the feature points are timed with the
-  // iterations; in a fused batch, stage times are 0 (see
+  // backend). The first call after a frame makes the counts: one reduction
+  // over the vertices (a batch counts all its pairs in one:
+  // BatchSimulator::counts). On the fused path the feature points are
+  // timed with the iterations; in a fused batch, stage times are 0 (see
   // BatchSimulator::last_frame_ms).
   const FrameStats& stats() {
     if (!stats_valid_ && frame_ > 0) {
@@ -632,12 +663,9 @@ class Simulator {
       }
       // Counted here, not in the frame, which a caller who never asks then
       // does not pay for: hit_ and contact_ hold the last frame's.
-      LaunchExec<Backend> ex{*backend_, topology_->colour_offsets, flags_.data()};
-      ex.count(num_vertices_, hit_.data(), counters_.data());
-      ex.count(num_vertices_, contact_.data(), counters_.data() + 1);
-      const std::vector<int> c = counters_.to_host();
-      s.feature_points = c[0];
-      s.contacts = c[1];
+      const FrameCounts c = counter_.count().front();
+      s.feature_points = c.feature_points;
+      s.contacts = c.contacts;
       const BvhStatus sb = sbvh_.status();
       s.sbvh_depth = sb.depth;
       s.bvh_non_finite = sb.non_finite_boxes;
@@ -906,7 +934,8 @@ class Simulator {
   Buffer<Vec3> body_prev_, body_cur_, face_normals_, vertex_normals_;
   Buffer<BodyTriangle> body_triangles_;
   Buffer<Aabb> tri_boxes_, swept_boxes_;
-  Buffer<int> hit_, candidate_, contact_, flags_, counters_;
+  Buffer<int> hit_, candidate_, contact_, flags_;
+  sim_detail::MarkCounter<Backend> counter_;  // stats()' counts
   Buffer<RefreshQuery> refresh_queries_;  // a refresh started early (SimParams::refresh_lead)
   Buffer<int> refreshed_;
   // Where a frame's stage times are taken (stats()).

@@ -143,6 +143,10 @@ const FrameStats& BatchSimulator<I>::stats(int i) {
   return impl_->batch[i].stats();
 }
 template <class I>
+const std::vector<FrameCounts>& BatchSimulator<I>::counts() {
+  return impl_->batch.counts();
+}
+template <class I>
 QualityMetrics BatchSimulator<I>::measure(int i) {
   return impl_->batch[i].measure();
 }

@@ -24,23 +24,30 @@
 
 namespace tryon {
 
-namespace frame_detail {
-struct MarkNonNegative {
-  const int* in;
-  int* out;
-  TRYON_HD void operator()(int i) const { out[i] = in[i] >= 0 ? 1 : 0; }
+// The counts of a frame, made outside it when asked (Simulator::stats,
+// BatchSimulator::counts): the cloth vertices that were feature points
+// (hit triangle >= 0) and those in contact after the last iteration
+// (contact triangle >= 0). One garment is one segment of
+// Backend::reduce_segments, so a batch's pairs are counted in one launch.
+struct FrameCounts {
+  int feature_points, contacts;
 };
-struct SumInts {
-  TRYON_HD int operator()(int a, int b) const { return a + b; }
+struct AddFrameCounts {
+  TRYON_HD FrameCounts operator()(const FrameCounts& a, const FrameCounts& b) const {
+    return {a.feature_points + b.feature_points, a.contacts + b.contacts};
+  }
 };
-// The answers of a query that did not wait, made the candidates: the part
-// of TakeRefreshed before its end of a substep, as a stage of its own.
-struct TakeAnswers {
-  const int* refreshed;
-  int* candidate;
-  TRYON_HD void operator()(int i) const { candidate[i] = refreshed[i]; }
+struct GarmentMarks {
+  const int* hit;      // a vertex's feature-point triangle, or -1
+  const int* contact;  // its contact triangle, or -1
 };
-}  // namespace frame_detail
+struct CountMarks {
+  const GarmentMarks* garments;  // segment s: garments[s]'s vertices
+  TRYON_HD FrameCounts operator()(int s, int i) const {
+    const GarmentMarks g = garments[s];
+    return {g.hit[i] >= 0 ? 1 : 0, g.contact[i] >= 0 ? 1 : 0};
+  }
+};
 
 // Runs each stage as one Backend::for_each.
 template <class Backend>
@@ -48,7 +55,6 @@ struct LaunchExec {
   static constexpr bool has_second_stream = true;  // the backend's fork_join
   Backend& backend;
   const std::vector<int>& colour_offsets;  // host copy, for the launch sizes
-  int* flags;                              // per-vertex scratch for count()
 
   template <class F>
   void for_each(int n, const F& f) {
@@ -66,12 +72,6 @@ struct LaunchExec {
   template <class Side, class Main>
   void fork_join(const Side& side, const Main& main) {
     backend.fork_join([&] { side(*this); }, [&] { main(*this); });
-  }
-  // *out = the number of i in [0, n) with per_vertex[i] >= 0 (outside a
-  // frame: Simulator::stats).
-  void count(int n, const int* per_vertex, int* out) {
-    backend.for_each(static_cast<std::size_t>(n), frame_detail::MarkNonNegative{per_vertex, flags});
-    backend.reduce(flags, static_cast<std::size_t>(n), 0, frame_detail::SumInts{}, out);
   }
 };
 
@@ -155,7 +155,7 @@ TRYON_HD Chain<First, Then> chain(const First& first, const Then& then) {
 //      The candidates are found again `refreshes` times, before the last
 //      iteration and every `spacing` back.
 // The counts of feature points and contacts are not part of a frame:
-// Simulator::stats makes them from `hit_triangle` and `contact` when asked.
+// they are made from `hit_triangle` and `contact` when asked (FrameCounts).
 // The per-vertex parts between two constraint stages (TetherCollide or
 // JacobiSubstep, a refresh, the next Integrate) each read and write only
 // their own vertex's state and the body (a tether's anchor is a fixed
@@ -397,7 +397,7 @@ struct ClothFrame {
       if (it == 0 || refresh_starting_after(it - 1) >= 0) ex.for_each(num_vertices, answer);
       constraint_stages<Faces, Jacobi>(ex);
       if (it == first_taken || refresh_before(it))
-        ex.for_each(num_vertices, frame_detail::TakeAnswers{refreshed, candidates.candidate});
+        ex.for_each(num_vertices, TakeRefreshed{refreshed, candidates.candidate});
       const bool starts = refresh_starting_after(it) >= 0;
       if (Jacobi || starts || it + 1 == iterations)
         ex.for_each(num_vertices, substep_end<Jacobi>());
@@ -459,8 +459,7 @@ struct ClothFrame {
   TRYON_EXEC_TEMPLATE
   template <bool Jacobi, class Exec>
   TRYON_HD void take_refreshed(Exec& ex, int it) const {
-    using End = std::decay_t<decltype(substep_end<Jacobi>())>;
-    const TakeRefreshed<End> take{substep_end<Jacobi>(), refreshed, candidates.candidate};
+    const auto take = chain(TakeRefreshed{refreshed, candidates.candidate}, substep_end<Jacobi>());
     if (!Jacobi && it + 1 == iterations)
       ex.for_each(num_vertices, take);
     else

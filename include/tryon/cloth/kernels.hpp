@@ -501,17 +501,13 @@ struct FinishRefresh {
   TRYON_HOT TRYON_HD void operator()(int i) const { (*this)(i, OneLane{}); }
 };
 
-// `end` (the solver's end of a substep, TetherCollide or JacobiSubstep)
-// with each vertex's refreshed candidate in place of its own.
-template <class End>
+// Each vertex's refreshed candidate in place of its own: a stage of its
+// own, or chained before the solver's end of a substep (TetherCollide or
+// JacobiSubstep), which then reads it.
 struct TakeRefreshed {
-  End end;
   const int* refreshed;
-  int* candidate;  // the one `end` reads
-  TRYON_HOT TRYON_HD void operator()(int i) const {
-    candidate[i] = refreshed[i];
-    end(i);
-  }
+  int* candidate;
+  TRYON_HOT TRYON_HD void operator()(int i) const { candidate[i] = refreshed[i]; }
 };
 
 // What the collision's walk (walk_to_nearest) keeps of a step's best

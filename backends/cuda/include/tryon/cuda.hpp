@@ -159,6 +159,9 @@ class BatchSimulator {
   std::vector<int> feature_point_triangles(int i) const;
   std::vector<int> contact_triangles(int i) const;
   const FrameStats& stats(int i);
+  // Every pair's counts of the last frame, in one launch
+  // (tryon::BatchSimulator::counts).
+  const std::vector<FrameCounts>& counts();
   QualityMetrics measure(int i);
   // Device time of the last fused frame of the whole batch (synchronizes).
   double last_frame_ms();

@@ -175,6 +175,22 @@ class CpuBackend {
     *out = acc;
   }
 
+  // out[s] = op over init and value(s, j) for j in [0, offsets[s + 1] -
+  // offsets[s]), for each of `segments` segments (offsets and out in
+  // backend memory; init is op's identity). `largest`, the largest
+  // segment's size, shapes a device's launch.
+  template <class T, class F, class Op>
+  void reduce_segments(const int* offsets, int segments, int largest, const F& value, T init, Op op, T* out) {
+    (void)largest;
+#pragma omp parallel for schedule(dynamic, 1) if (segments > 1)
+    for (int s = 0; s < segments; ++s) {
+      T acc = init;
+      const int n = offsets[s + 1] - offsets[s];
+      for (int j = 0; j < n; ++j) acc = op(acc, value(s, j));
+      out[s] = acc;
+    }
+  }
+
   // Reads one value of backend memory back to the host.
   template <class T>
   T read(const T* src) {

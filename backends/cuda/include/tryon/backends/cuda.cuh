@@ -6,6 +6,7 @@
 
 #include <cooperative_groups.h>
 
+#include <cub/block/block_reduce.cuh>
 #include <cub/device/device_radix_sort.cuh>
 #include <cub/device/device_reduce.cuh>
 #include <cub/device/device_scan.cuh>
@@ -96,6 +97,37 @@ __global__ void for_each_offset_kernel(int begin, int n, F f) {
   const int i = blockIdx.x * blockDim.x + threadIdx.x;
   if (i < n) f(begin + i);
 }
+
+// CudaBackend::reduce_segments: block (s, c) reduces chunk c of segment s
+// into partial[s * gridDim.y + c]; a second pass (FoldChunks) adds a
+// segment's chunks where it has more than one.
+constexpr int kSegmentThreads = 256, kSegmentChunk = 16 * kSegmentThreads;
+template <class T, class F, class Op>
+__global__ void __launch_bounds__(kSegmentThreads)
+    reduce_segment_chunks_kernel(const int* offsets, F value, T init, Op op, T* partial) {
+  using Reduce = cub::BlockReduce<T, kSegmentThreads>;
+  __shared__ typename Reduce::TempStorage temp;
+  const int s = static_cast<int>(blockIdx.x), c = static_cast<int>(blockIdx.y);
+  const int n = offsets[s + 1] - offsets[s];
+  const int begin = c * kSegmentChunk, end = min(n, begin + kSegmentChunk);
+  T acc = init;
+  for (int j = begin + static_cast<int>(threadIdx.x); j < end; j += kSegmentThreads) acc = op(acc, value(s, j));
+  const T chunk = Reduce(temp).Reduce(acc, op);
+  if (threadIdx.x == 0) partial[static_cast<std::size_t>(s) * gridDim.y + c] = chunk;
+}
+template <class T, class Op>
+struct FoldChunks {
+  const T* partial;
+  int chunks;
+  T init;
+  Op op;
+  T* out;
+  __device__ void operator()(int s) const {
+    T acc = init;
+    for (int c = 0; c < chunks; ++c) acc = op(acc, partial[static_cast<std::size_t>(s) * chunks + c]);
+    out[s] = acc;
+  }
+};
 
 // A function's chunks (tryon::UsesChunks), one block each: chunk c of
 // f.chunks() is the elements f.chunk(c), each with a zeroed F::ChunkSlot in
@@ -646,6 +678,29 @@ class CudaBackend {
     grow_scratch(lane_.temp, bytes);
     TRYON_CUDA_CHECK(
         cub::DeviceReduce::Reduce(lane_.temp.data(), bytes, in, out, static_cast<int>(n), op, init, lane_.stream));
+  }
+
+  // out[s] = op over init and value(s, j) for j in [0, offsets[s + 1] -
+  // offsets[s]) (offsets and out device memory; init is op's identity;
+  // `largest` is the largest segment's size). One launch for all the
+  // segments, a second where a segment spans more than one block's chunk.
+  template <class T, class F, class Op>
+  void reduce_segments(const int* offsets, int segments, int largest, const F& value, T init, Op op, T* out) {
+    if (segments <= 0) return;
+    const int chunks = std::max(1, (largest + cuda_detail::kSegmentChunk - 1) / cuda_detail::kSegmentChunk);
+    if (chunks > 65535)
+      throw InputError("reduce_segments: a segment of " + std::to_string(largest) + " elements exceeds the " +
+                       std::to_string(65535 * cuda_detail::kSegmentChunk) + " one launch reduces");
+    T* partial = out;
+    if (chunks > 1) {
+      grow_scratch(lane_.temp, static_cast<std::size_t>(segments) * chunks * sizeof(T));
+      partial = reinterpret_cast<T*>(lane_.temp.data());
+    }
+    const dim3 grid(static_cast<unsigned>(segments), static_cast<unsigned>(chunks));
+    cuda_detail::reduce_segment_chunks_kernel<<<grid, cuda_detail::kSegmentThreads, 0, lane_.stream>>>(
+        offsets, value, init, op, partial);
+    TRYON_CUDA_CHECK(cudaGetLastError());
+    if (chunks > 1) for_each(static_cast<std::size_t>(segments), cuda_detail::FoldChunks<T, Op>{partial, chunks, init, op, out});
   }
 
   template <class T>
