@@ -241,6 +241,40 @@ std::size_t require_same_contacts(const std::vector<int>& cpu, const std::vector
   REQUIRE(ties * 100 <= cpu.size());
   return ties;
 }
+
+// Where a vertex lies in two triangles' swept volumes at heights equal to
+// the last bits (the RisingSphere's grid and sphere are symmetric, so a
+// vertex over a shared edge can be at one height above both), which of the
+// two drives it does not say which one a backend keeps. There both must have
+// found it a feature point, in both volumes, at heights within 1e-6 m of
+// each other, from where it was before the frame (`x_before`; the body from
+// `pose_before` to `pose`). Returns the count of such ties.
+std::size_t require_same_feature_points(const std::vector<int>& cpu, const std::vector<int>& gpu,
+                                        const MatrixX3f& x_before, const TriMesh& body, const MatrixX3f& pose_before,
+                                        const MatrixX3f& pose, float thickness) {
+  REQUIRE(cpu.size() == gpu.size());
+  auto at = [](const MatrixX3f& m, int i) { return Vec3{m(i, 0), m(i, 1), m(i, 2)}; };
+  auto height = [&](int t, Vec3 p) {
+    const Tri f = body.triangles[t];
+    float h = 0.f;
+    const bool inside = in_swept_prism(p, at(pose_before, f.a), at(pose_before, f.b), at(pose_before, f.c),
+                                       at(pose, f.a), at(pose, f.b), at(pose, f.c), thickness, h);
+    REQUIRE(inside);
+    return std::fabs(h);
+  };
+  std::size_t ties = 0;
+  for (std::size_t i = 0; i < cpu.size(); ++i) {
+    if (cpu[i] == gpu[i]) continue;
+    INFO("vertex " << i << ": CPU feature-point triangle " << cpu[i] << ", GPU " << gpu[i]);
+    REQUIRE(cpu[i] >= 0);
+    REQUIRE(gpu[i] >= 0);
+    const Vec3 p = at(x_before, static_cast<int>(i));
+    REQUIRE(std::fabs(height(cpu[i], p) - height(gpu[i], p)) <= 1e-6f);
+    ++ties;
+  }
+  REQUIRE(ties * 100 <= cpu.size());
+  return ties;
+}
 }  // namespace
 
 // CPU and GPU agree per stage (feature-point and contact sets, every frame)
@@ -252,8 +286,10 @@ TEST_CASE("cuda: the GPU agrees with the CPU backend", "[cuda]") {
   const TriMesh &sphere = scene.sphere, &cloth = scene.cloth;
   const Solver solver = GENERATE(Solver::gauss_seidel, Solver::jacobi);
   // 3: the refreshes' queries (lead), or the frame's first query (lag), on
-  // a second stream, beside three iterations.
-  const auto [lead, lag] = GENERATE(table<int, int>({{0, 0}, {3, 0}, {0, 3}, {3, 3}}));
+  // a second stream, beside three iterations; 8, beside eight (Jacobi's
+  // default lag); -1, the solver's own.
+  const auto [lead, lag] =
+      GENERATE(table<int, int>({{0, 0}, {3, 0}, {0, 3}, {3, 3}, {0, 8}, {3, 8}, {-1, -1}}));
   INFO("solver " << solver_name(solver) << ", refresh lead " << lead << ", first query lag " << lag);
   SimParams p = with_solver(SimParams{}, solver);
   p.refresh_lead = lead;
@@ -261,13 +297,14 @@ TEST_CASE("cuda: the GPU agrees with the CPU backend", "[cuda]") {
   Simulator<CpuBackend, Verlet, Lbvh> cpu(garment_of(cloth), body_of(sphere), p);
   GpuVerlet gpu(garment_of(cloth), body_of(sphere), p);
   int feature_points = 0;
-  std::size_t ties = 0;
+  std::size_t ties = 0, feature_ties = 0;
   for (int f = 1; f <= 10; ++f) {
-    const MatrixX3f body = scene.pose(f);
+    const MatrixX3f body = scene.pose(f), x_before = gpu.positions();
     cpu.step(body);
     gpu.step(body);
     INFO("frame " << f);
-    REQUIRE(cpu.feature_point_triangles() == gpu.feature_point_triangles());
+    feature_ties += require_same_feature_points(cpu.feature_point_triangles(), gpu.feature_point_triangles(),
+                                                x_before, sphere, scene.pose(f - 1), body, p.thickness);
     ties += require_same_contacts(cpu.contact_triangles(), gpu.contact_triangles(), gpu.positions(), sphere, body);
     feature_points += gpu.stats().feature_points;
   }
@@ -276,8 +313,9 @@ TEST_CASE("cuda: the GPU agrees with the CPU backend", "[cuda]") {
   const double scale = 1.0;  // the garment is 1 m across
   const double difference = (a - b).cwiseAbs().maxCoeff();
   // Printed with every run: how far the backends are from agreeing to the bit.
-  WARN("solver " << solver_name(solver) << ", refresh lead " << lead << ", first query lag " << lag << ": largest CPU-GPU position difference " << difference
-                 << " m, contacts differing at ties " << ties);
+  WARN("solver " << solver_name(solver) << ", refresh lead " << lead << ", first query lag " << lag
+                 << ": largest CPU-GPU position difference " << difference << " m, contacts differing at ties "
+                 << ties << ", feature points differing at ties " << feature_ties);
   // A contact taken on the other triangle of a tie pushes the vertex along
   // that triangle's normal: the sphere's neighbouring normals differ by about
   // 11 degrees, so the push differs by a fifth of its depth (run 6, Jacobi:
