@@ -253,6 +253,11 @@ TEST_CASE("cpu: a batch equals single runs", "[sim][batch]") {
   }
   REQUIRE(feature_points > 0);
   REQUIRE(contacts > 0);
+  // A pair stepped on its own is counted as it is now.
+  batch[2].step(scenes[2].pose(frames + 1));
+  singles[2]->step(scenes[2].pose(frames + 1));
+  REQUIRE(batch.counts()[2].contacts == scenarios::count_marked(singles[2]->contact_triangles()));
+  REQUIRE(batch.counts()[2].feature_points == scenarios::count_marked(singles[2]->feature_point_triangles()));
   REQUIRE_THROWS_WITH(batch.set_blocks_per_sm(1), Catch::Contains("before the first step"));
   for (int k = 0; k < pairs; ++k) {
     const MatrixX3f a = batch[k].positions(), b = singles[k]->positions();

@@ -100,7 +100,6 @@ class BatchSimulator {
       instances_[i]->load_pose(bodies_k[i], "BatchSimulator::step",
                                fused_ ? packed_host_.data() + input_offsets_[i] : nullptr);
     });
-    counts_valid_ = false;
     if (!fused_) {
       for (auto& s : instances_) s->step_loaded_pose();
       return;
@@ -124,7 +123,6 @@ class BatchSimulator {
       validate_joint_transforms(joints[i], s.num_joints_, "BatchSimulator::step_skinned");
       if (fused_) std::copy(joints[i].begin(), joints[i].end(), packed_joints_host_.begin() + joint_offsets_[i]);
     });
-    counts_valid_ = false;
     if (!fused_) {
       for (std::size_t i = 0; i < instances_.size(); ++i) instances_[i]->step_skinned(joints[i]);
       return;
@@ -134,29 +132,24 @@ class BatchSimulator {
     advance_fused(kFusedBodySkin);
   }
 
-  // Every pair's feature points and contacts of the last frame (pair i's
+  // Every pair's feature points and contacts of its last frame (pair i's
   // are those of operator[](i).stats()), counted in one reduction over all
-  // the pairs' vertices: one launch, not one a pair (synchronizes). Zeros
-  // before the first step.
+  // the pairs' vertices: one launch, not one a pair (synchronizes). Made at
+  // each call, so a pair stepped on its own is counted as it is now.
   const std::vector<FrameCounts>& counts() {
-    if (frame() == 0) {
-      counts_.assign(instances_.size(), FrameCounts{0, 0});
-      return counts_;
-    }
-    if (!counts_valid_) {
-      if (!counter_ready_) {  // every pair's marks keep their address from its construction on
-        std::vector<GarmentMarks> marks;
-        std::vector<int> vertices;
-        for (const auto& s : instances_) {
-          marks.push_back({s->hit_.data(), s->contact_.data()});
-          vertices.push_back(s->num_vertices_);
-        }
-        counter_.set(backend_, marks, vertices);
-        counter_ready_ = true;
+    if (!counter_ready_) {  // every pair's marks keep their address from its construction on
+      std::vector<GarmentMarks> marks;
+      std::vector<int> vertices;
+      for (const auto& s : instances_) {
+        marks.push_back({s->hit_.data(), s->contact_.data()});
+        vertices.push_back(s->num_vertices_);
       }
-      counts_ = counter_.count();
-      counts_valid_ = true;
+      counter_.set(backend_, marks, vertices);
+      counter_ready_ = true;
     }
+    counts_ = counter_.count();
+    for (std::size_t i = 0; i < instances_.size(); ++i)
+      if (instances_[i]->frame() == 0) counts_[i] = FrameCounts{0, 0};  // as stats(): no frame yet
     return counts_;
   }
 
@@ -324,7 +317,7 @@ class BatchSimulator {
   bool fused_ = false, timed_ = false;
   sim_detail::MarkCounter<Backend> counter_;  // counts(), set up on its first call
   std::vector<FrameCounts> counts_;
-  bool counter_ready_ = false, counts_valid_ = false;
+  bool counter_ready_ = false;
   typename Backend::Event frame_events_[2];
   typename Backend::Graph graphs_[8];  // by the trees a frame rebuilds (1, 2) and the input (4)
 };
