@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <limits>
 #include <set>
 
 #include "scenarios.hpp"
@@ -263,6 +264,17 @@ TEST_CASE("cpu: a batch equals single runs", "[sim][batch]") {
     const MatrixX3f a = batch[k].positions(), b = singles[k]->positions();
     REQUIRE(std::memcmp(a.data(), b.data(), sizeof(float) * a.size()) == 0);
   }
+}
+
+// The counts' offsets are ints: a batch whose vertices overflow them is an
+// error, not a wrapped offset.
+TEST_CASE("cpu: the counts refuse more than 2^31 - 1 vertices in all", "[sim][batch]") {
+  CpuBackend backend;
+  sim_detail::MarkCounter<CpuBackend> counter;
+  const std::vector<GarmentMarks> marks(2, GarmentMarks{nullptr, nullptr});
+  REQUIRE_THROWS_WITH(counter.set(backend, marks, {std::numeric_limits<int>::max(), 1}),
+                      Catch::Contains("more than 2^31 - 1 vertices"));
+  REQUIRE_NOTHROW(counter.set(backend, marks, {std::numeric_limits<int>::max() - 1, 1}));
 }
 
 // Pairs share a garment's (a body's) tables only where every table is the

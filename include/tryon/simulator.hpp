@@ -35,6 +35,7 @@
 #include <cfloat>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <memory>
 #include <string>
 #include <tuple>
@@ -174,7 +175,13 @@ class MarkCounter {
   void set(Backend& backend, const std::vector<GarmentMarks>& garments, const std::vector<int>& vertices) {
     backend_ = &backend;
     std::vector<int> offsets(1, 0);
-    for (int n : vertices) offsets.push_back(offsets.back() + n);
+    for (int n : vertices) {
+      // The offsets are ints, as the vertex indices are.
+      if (n > std::numeric_limits<int>::max() - offsets.back())
+        throw InputError("the counts of " + std::to_string(vertices.size()) +
+                         " garments: more than 2^31 - 1 vertices in all");
+      offsets.push_back(offsets.back() + n);
+    }
     largest_ = vertices.empty() ? 0 : *std::max_element(vertices.begin(), vertices.end());
     garments_.upload(garments);
     offsets_.upload(offsets);
