@@ -213,67 +213,63 @@ TEST_CASE("cuda: out of GPU memory is a clear error with nothing leaked", "[cuda
 }
 
 namespace {
-// The CPU's and the GPU's contact triangles are the same, except where a
-// vertex is equally near two triangles (over the edge they share): there
-// the distance does not say which one a backend keeps (the order its query
-// or walk meets them, or the last bit of a position). There
-// both must be contacts at the same distance from the vertex, within 1e-6 m;
-// such ties are rare.
-// Returns the count of such ties.
-std::size_t require_same_contacts(const std::vector<int>& cpu, const std::vector<int>& gpu, const MatrixX3f& x,
-                                  const TriMesh& body, const MatrixX3f& pose) {
+// Where the CPU's and the GPU's triangle for vertex i differ, both must be
+// triangles (not -1) whose measure(triangle, i) agrees within 1e-6 m: a tie,
+// which the backends may break either way. Ties must be rare (at most 1 %
+// of the vertices). Returns their count. `what` names the triangles.
+template <class Measure>
+std::size_t require_same_up_to_ties(const std::vector<int>& cpu, const std::vector<int>& gpu, const char* what,
+                                    Measure&& measure) {
   REQUIRE(cpu.size() == gpu.size());
-  auto corner = [&](int i) { return Vec3{pose(i, 0), pose(i, 1), pose(i, 2)}; };
-  auto distance = [&](int t, Vec3 p) {
-    const Tri f = body.triangles[t];
-    return length(closest_point_on_triangle(p, corner(f.a), corner(f.b), corner(f.c)).point - p);
-  };
   std::size_t ties = 0;
   for (std::size_t i = 0; i < cpu.size(); ++i) {
     if (cpu[i] == gpu[i]) continue;
-    INFO("vertex " << i << ": CPU contact " << cpu[i] << ", GPU contact " << gpu[i]);
+    INFO("vertex " << i << ": CPU " << what << " " << cpu[i] << ", GPU " << gpu[i]);
     REQUIRE(cpu[i] >= 0);
     REQUIRE(gpu[i] >= 0);
-    const Vec3 p{x(i, 0), x(i, 1), x(i, 2)};
-    REQUIRE(std::fabs(distance(cpu[i], p) - distance(gpu[i], p)) <= 1e-6f);
+    const int v = static_cast<int>(i);
+    REQUIRE(std::fabs(measure(cpu[i], v) - measure(gpu[i], v)) <= 1e-6f);
     ++ties;
   }
   REQUIRE(ties * 100 <= cpu.size());
   return ties;
 }
 
+Vec3 row(const MatrixX3f& m, int i) { return Vec3{m(i, 0), m(i, 1), m(i, 2)}; }
+
+// The CPU's and the GPU's contact triangles are the same, except where a
+// vertex is equally near two triangles (over the edge they share): there
+// the distance does not say which one a backend keeps (the order its query
+// or walk meets them, or the last bit of a position). There both must be
+// contacts at the same distance from the vertex (x).
+std::size_t require_same_contacts(const std::vector<int>& cpu, const std::vector<int>& gpu, const MatrixX3f& x,
+                                  const TriMesh& body, const MatrixX3f& pose) {
+  return require_same_up_to_ties(cpu, gpu, "contact", [&](int t, int i) {
+    const Tri f = body.triangles[t];
+    const Vec3 p = row(x, i);
+    return length(closest_point_on_triangle(p, row(pose, f.a), row(pose, f.b), row(pose, f.c)).point - p);
+  });
+}
+
 // Where a vertex lies in two triangles' swept volumes at heights equal to
 // the last bits (the RisingSphere's grid and sphere are symmetric, so a
 // vertex over a shared edge can be at one height above both), which of the
 // two drives it does not say which one a backend keeps. There both must have
-// found it a feature point, in both volumes, at heights within 1e-6 m of
-// each other, from where it was before the frame (`x_before`; the body from
-// `pose_before` to `pose`). Returns the count of such ties.
+// found it a feature point, in both volumes, at the same height, from where
+// it was before the frame (`x_before`; the body from `pose_before` to
+// `pose`).
 std::size_t require_same_feature_points(const std::vector<int>& cpu, const std::vector<int>& gpu,
                                         const MatrixX3f& x_before, const TriMesh& body, const MatrixX3f& pose_before,
                                         const MatrixX3f& pose, float thickness) {
-  REQUIRE(cpu.size() == gpu.size());
-  auto at = [](const MatrixX3f& m, int i) { return Vec3{m(i, 0), m(i, 1), m(i, 2)}; };
-  auto height = [&](int t, Vec3 p) {
+  return require_same_up_to_ties(cpu, gpu, "feature-point triangle", [&](int t, int i) {
     const Tri f = body.triangles[t];
     float h = 0.f;
-    const bool inside = in_swept_prism(p, at(pose_before, f.a), at(pose_before, f.b), at(pose_before, f.c),
-                                       at(pose, f.a), at(pose, f.b), at(pose, f.c), thickness, h);
+    const bool inside = in_swept_prism(row(x_before, i), row(pose_before, f.a), row(pose_before, f.b),
+                                       row(pose_before, f.c), row(pose, f.a), row(pose, f.b), row(pose, f.c),
+                                       thickness, h);
     REQUIRE(inside);
     return std::fabs(h);
-  };
-  std::size_t ties = 0;
-  for (std::size_t i = 0; i < cpu.size(); ++i) {
-    if (cpu[i] == gpu[i]) continue;
-    INFO("vertex " << i << ": CPU feature-point triangle " << cpu[i] << ", GPU " << gpu[i]);
-    REQUIRE(cpu[i] >= 0);
-    REQUIRE(gpu[i] >= 0);
-    const Vec3 p = at(x_before, static_cast<int>(i));
-    REQUIRE(std::fabs(height(cpu[i], p) - height(gpu[i], p)) <= 1e-6f);
-    ++ties;
-  }
-  REQUIRE(ties * 100 <= cpu.size());
-  return ties;
+  });
 }
 }  // namespace
 
