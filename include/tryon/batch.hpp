@@ -75,7 +75,7 @@ class BatchSimulator {
   // of 1,024 threads a pair) or 2 (two blocks of 512 threads; needs two
   // blocks' shared memory on one multiprocessor, else 1 is used); 0, the
   // default: 1, measured the faster for both solvers
-  // (docs/gpu-fast-path.md). Returns the setting in effect.
+  // (docs/gpu-fast-path-runs.md). Returns the setting in effect.
   int set_blocks_per_sm(int blocks) {
     if (blocks < 0 || blocks > 2) throw InputError("BatchSimulator::set_blocks_per_sm: 0, 1 or 2, not " + std::to_string(blocks));
     // The frames' graphs hold the kernel they were captured with.

@@ -519,7 +519,7 @@ struct TakeRefreshed {
 //    are loaded again (from L1) and its closest point computed again. That
 //    is about twelve fewer live registers, for the batch's fused kernel,
 //    which its 64 registers a thread bind (runs 66 to 69 in
-//    docs/gpu-fast-path.md).
+//    docs/gpu-fast-path-runs.md).
 // The same trade sets how many entries the Jacobi gather loads at once on
 // a GPU (JacobiSubstep): 16 take a grid vertex's 12 in one round of loads,
 // 8 need two rounds and fewer registers.

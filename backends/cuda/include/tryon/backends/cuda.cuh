@@ -173,7 +173,7 @@ inline std::atomic<int>& query_lanes_setting() {
 // minimum is a butterfly of shuffles, which serves the warp's groups at
 // once: __reduce_min_sync on a group's mask runs them one after another
 // (WARPSYNC.EXCLUSIVE), and run 41 measured it slower (the dress's Jacobi
-// frame by 1.8 %; docs/gpu-fast-path.md).
+// frame by 1.8 %; docs/gpu-fast-path-runs.md).
 template <int G>
 struct TileLanes {
   static_assert(G >= 2 && G <= 32 && (G & (G - 1)) == 0, "TileLanes: 2, 4, 8, 16 or 32 lanes");
@@ -255,7 +255,7 @@ constexpr int kFusedThreads = 512;
 // 512 at two. Either way a multiprocessor runs 1,024 threads at 64
 // registers each; one block leaves to L1 the shared memory that a second
 // garment's positions would take, and measured faster (run 60 in
-// docs/gpu-fast-path.md).
+// docs/gpu-fast-path-runs.md).
 constexpr int fused_block_threads(int blocks_per_sm) { return blocks_per_sm == 1 ? 1024 : kFusedThreads; }
 
 struct BlockExec {
