@@ -520,16 +520,11 @@ struct TakeRefreshed {
 //    is about twelve fewer live registers, for the batch's fused kernel,
 //    which its 64 registers a thread bind (runs 66 to 69 in
 //    docs/gpu-fast-path-runs.md).
-// The same trade sets how many entries the Jacobi gather loads at once on
-// a GPU (JacobiSubstep): 16 take a grid vertex's 12 in one round of loads,
-// 8 need two rounds and fewer registers.
 struct WalkKeepsCorners {
   static constexpr bool reloads = false;
-  static constexpr int gpu_gather_batch = 16;
 };
 struct WalkReloadsCorners {
   static constexpr bool reloads = true;
-  static constexpr int gpu_gather_batch = 8;
 };
 
 // From triangle t (whose corners are `corners`), the contact of p with the
@@ -805,13 +800,15 @@ struct JacobiConstraintSteps {
 
 template <class Integrator, class View, class Walk = WalkKeepsCorners>
 struct JacobiSubstep {
-  // Entries a gather batch (below). On the GPU, the walk policy's
-  // gpu_gather_batch keep that many independent loads in flight; the CPU's
-  // out-of-order cores need no batch, and there the batched loop ran a
-  // quarter more instructions in this stage (callgrind). Any size sums the
-  // same steps in the same order.
+  // Entries a gather batch (below). On the GPU, 16 independent loads in
+  // flight take a grid vertex's 12 entries in one round: in the per-element
+  // kernels (run 83) and in the fused ones (run 90: the Jacobi batch +0.9 %
+  // against 8), though they hold more registers. The CPU's out-of-order
+  // cores need no batch, and there the batched loop ran a quarter more
+  // instructions in this stage (callgrind). Any size sums the same steps in
+  // the same order.
 #if defined(__CUDA_ARCH__)
-  static constexpr int kGatherBatch = Walk::gpu_gather_batch;
+  static constexpr int kGatherBatch = 16;
 #else
   static constexpr int kGatherBatch = 1;
 #endif
