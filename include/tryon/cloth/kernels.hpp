@@ -802,11 +802,11 @@ template <class Integrator, class View, class Walk = WalkKeepsCorners>
 struct JacobiSubstep {
   // Entries a gather batch (below). On the GPU, 16 independent loads in
   // flight take a grid vertex's 12 entries in one round: in the per-element
-  // kernels (run 83) and in the fused ones (run 90: the Jacobi batch +0.9 %
-  // against 8), though they hold more registers. The CPU's out-of-order
-  // cores need no batch, and there the batched loop ran a quarter more
-  // instructions in this stage (callgrind). Any size sums the same steps in
-  // the same order.
+  // kernels (run 83) and in the fused ones (runs 90 and 92: the Jacobi batch
+  // +0.7 to +0.8 % against 8), though they hold more registers. The CPU's
+  // out-of-order cores need no batch, and there the batched loop ran a
+  // quarter more instructions in this stage (callgrind). Any size sums the
+  // same steps in the same order.
 #if defined(__CUDA_ARCH__)
   static constexpr int kGatherBatch = 16;
 #else
